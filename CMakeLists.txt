@@ -1,0 +1,39 @@
+cmake_minimum_required(VERSION 3.25)
+project(pomcpe LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+# RelWithDebInfo's default -O2 keeps asserts off (NDEBUG); the planner's hot
+# loop is what the experiments measure, so keep optimisation on.
+add_compile_options(-Wall -Wextra)
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+# Everything comes from Debian 12 packages (see scripts/setup). Protobuf has no
+# CMake config on Debian, so this is CMake's FindProtobuf module.
+find_package(Protobuf REQUIRED)
+find_package(absl CONFIG REQUIRED)
+find_package(GTest CONFIG REQUIRED)
+find_package(benchmark CONFIG REQUIRED)
+
+include(cmake/proto_library.cmake)
+
+# All generated code lives in this one library, so it is compiled once.
+proto_library(pomcpe_proto IMPORT_DIR ${CMAKE_CURRENT_SOURCE_DIR}/proto
+  PROTOS pomcpe/v1/summary.proto)
+
+# The generative-model interface: the only thing the planner and the domains share.
+add_library(pomcpe_model INTERFACE)
+target_include_directories(pomcpe_model INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pomcpe_model INTERFACE absl::status absl::statusor absl::strings)
+
+add_subdirectory(domains)
+add_subdirectory(planner)
+add_subdirectory(experiment)
+
+enable_testing()
+add_subdirectory(tests)

@@ -1,0 +1,6 @@
+add_library(pomcpe_domains
+  long_hallway.cc
+  registry.cc
+  rocksample.cc
+  tiger.cc)
+target_link_libraries(pomcpe_domains PUBLIC pomcpe_model absl::status absl::statusor absl::strings)

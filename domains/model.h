@@ -1,0 +1,102 @@
+// Copyright 2026 The pomcpe Authors.
+//
+// The generative-model interface: the one boundary between the search
+// (planner/) and the worlds it plans in (domains/). The planner only ever
+// calls what is declared here; a domain never sees the planner.
+//
+// A model is a black-box simulator G(s, a) -> (s', o, r, terminal) in the
+// sense of Silver & Veness (2010), plus an initial-state sampler and names for
+// its actions and observations. States are opaque 64-bit values that the
+// model encodes as it likes (a room and a heading, a position and a bit mask
+// of rocks, an index into a .pomdp file's state list). That keeps every
+// particle a plain integer: no heap object per particle, and hashing and
+// equality for the particle counts come for free.
+//
+// Thread safety: a Model is immutable after construction; all methods are
+// const and may be called concurrently. Randomness comes only from the Rng
+// argument, so a run is reproducible from its seeds.
+
+#ifndef POMCPE_DOMAINS_MODEL_H_
+#define POMCPE_DOMAINS_MODEL_H_
+
+#include <cstdint>
+#include <string>
+
+#include "domains/random.h"
+
+namespace pomcpe {
+
+using State = uint64_t;
+
+// What a step meant for the task, for success statistics only; the planner
+// never reads it.
+enum class Outcome : uint8_t {
+  kNone = 0,
+  kSuccess,  // e.g. Long Hallway's star, RockSample's exit, Tiger's gold door.
+  kFailure,  // e.g. Long Hallway's trap, Tiger's tiger door.
+};
+
+struct StepResult {
+  State next;
+  int observation;
+  double reward;
+  // True when `next` is terminal; must equal IsTerminal(next).
+  bool terminal;
+  Outcome outcome;
+};
+
+class Model {
+ public:
+  virtual ~Model() = default;
+
+  // Short registry name, e.g. "long_hallway".
+  virtual std::string name() const = 0;
+
+  virtual int num_actions() const = 0;
+  virtual int num_observations() const = 0;
+  // Number of distinct states, or 0 when the model does not enumerate them.
+  virtual int64_t num_states() const { return 0; }
+
+  // Human-readable names; `a` / `o` must be in range.
+  virtual std::string ActionName(int a) const = 0;
+  virtual std::string ObservationName(int o) const = 0;
+  virtual std::string StateToString(State s) const = 0;
+
+  // The model's discount factor gamma in (0, 1].
+  virtual double discount() const = 0;
+
+  // Smallest and largest one-step reward. The planner derives its default
+  // exploration constant from the range (Silver & Veness use c = max - min).
+  virtual double min_reward() const = 0;
+  virtual double max_reward() const = 0;
+
+  // True when the model has terminal states, i.e. an episode may end before
+  // its step limit. Used by the experiment runner's success statistics.
+  virtual bool episodic() const = 0;
+
+  virtual State SampleInitialState(Rng& rng) const = 0;
+
+  // One step of the generative model. `s` must not be terminal.
+  virtual StepResult Step(State s, int action, Rng& rng) const = 0;
+
+  virtual bool IsTerminal(State s) const = 0;
+
+  // Rollout knowledge (Silver & Veness's "preferred actions"). A model may
+  // keep a small digest of the action-observation history in 64 bits
+  // (`memory`; InitialMemory() at the start of an episode), updated by UpdateMemory after
+  // every step, and choose rollout actions from it and the state. The default
+  // is the uniform random rollout policy, which needs no memory.
+  virtual bool has_rollout_policy() const { return false; }
+  virtual uint64_t InitialMemory() const { return 0; }
+  virtual uint64_t UpdateMemory(uint64_t memory, int /*action*/,
+                                int /*observation*/) const {
+    return memory;
+  }
+  virtual int RolloutAction(State /*s*/, uint64_t /*memory*/, Rng& rng) const {
+    return static_cast<int>(rng.Uniform(num_actions()));
+  }
+};
+
+}  // namespace pomcpe
+
+#endif  // POMCPE_DOMAINS_MODEL_H_

@@ -1,0 +1,154 @@
+// Copyright 2026 The pomcpe Authors.
+
+#include "domains/registry.h"
+
+#include <functional>
+
+#include "absl/strings/ascii.h"
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "absl/strings/str_split.h"
+#include "domains/long_hallway.h"
+#include "domains/rocksample.h"
+#include "domains/tiger.h"
+
+namespace pomcpe {
+namespace {
+
+using Params = std::map<std::string, std::string>;
+
+const DomainInfo* FindDomain(absl::string_view name) {
+  for (const DomainInfo& info : BuiltinDomains()) {
+    if (info.name == name) return &info;
+  }
+  return nullptr;
+}
+
+// Fills in defaults and rejects parameters the domain does not have.
+absl::StatusOr<Params> Complete(const DomainInfo& info, Params given) {
+  std::vector<std::string> allowed;
+  for (const DomainParameter& p : info.parameters) allowed.push_back(p.name);
+  for (const auto& [key, value] : given) {
+    bool known = false;
+    for (const DomainParameter& p : info.parameters) known |= p.name == key;
+    if (!known) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          info.name, ": unknown parameter '", key, "'; allowed: ",
+          allowed.empty() ? "none" : absl::StrJoin(allowed, ", ")));
+    }
+  }
+  for (const DomainParameter& p : info.parameters) given.emplace(p.name, p.default_value);
+  return given;
+}
+
+absl::StatusOr<int> IntParam(const DomainInfo& info, const Params& params,
+                             const std::string& key, int lo, int hi) {
+  int value = 0;
+  const std::string& text = params.at(key);
+  if (!absl::SimpleAtoi(text, &value) || value < lo || value > hi) {
+    return absl::InvalidArgumentError(absl::StrCat(info.name, ": parameter ", key,
+                                                   " must be an integer in [", lo, ", ",
+                                                   hi, "], got '", text, "'"));
+  }
+  return value;
+}
+
+absl::StatusOr<std::unique_ptr<Model>> MakeLongHallway(const DomainInfo& info,
+                                                       const Params& p) {
+  absl::StatusOr<int> k1 = IntParam(info, p, "k1", 0, 1000);
+  if (!k1.ok()) return k1.status();
+  absl::StatusOr<int> k2 = IntParam(info, p, "k2", 0, 1000);
+  if (!k2.ok()) return k2.status();
+  const std::string start = absl::AsciiStrToUpper(p.at("start"));
+  if (start != "A" && start != "E") {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "long_hallway: parameter start must be A or E, got '", p.at("start"), "'"));
+  }
+  return std::make_unique<LongHallway>(*k1, *k2, start == "E");
+}
+
+absl::StatusOr<std::unique_ptr<Model>> MakeTiger(const DomainInfo& info,
+                                                 const Params& p) {
+  double accuracy = 0;
+  if (!absl::SimpleAtod(p.at("accuracy"), &accuracy) || !(accuracy >= 0.5) ||
+      !(accuracy <= 1.0)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(info.name, ": parameter accuracy must be a number in [0.5, 1], got '",
+                     p.at("accuracy"), "'"));
+  }
+  return std::make_unique<Tiger>(accuracy);
+}
+
+absl::StatusOr<std::unique_ptr<Model>> MakeRockSample(const DomainInfo& info,
+                                                      const Params& p) {
+  absl::StatusOr<int> n = IntParam(info, p, "n", 1, RockSample::kMaxSize);
+  if (!n.ok()) return n.status();
+  absl::StatusOr<int> k = IntParam(info, p, "k", 1, RockSample::kMaxRocks);
+  if (!k.ok()) return k.status();
+  absl::StatusOr<RockSample> model = RockSample::Create(*n, *k);
+  if (!model.ok()) return model.status();
+  return std::make_unique<RockSample>(std::move(*model));
+}
+
+}  // namespace
+
+const std::vector<DomainInfo>& BuiltinDomains() {
+  static const auto* domains = new std::vector<DomainInfo>{
+      {"long_hallway",
+       "Pokharel's Long Hallway: two identical hallways, information only in room F",
+       {{"k1", "1", "rooms between the junction D and the top junction K"},
+        {"k2", "1", "rooms between the start room A and the junction D"},
+        {"start", "A", "A (room A facing north) or E (room E facing west)"}}},
+      {"tiger",
+       "Tiger (Kaelbling, Littman & Cassandra 1998)",
+       {{"accuracy", "0.85", "probability that listening hears the tiger's side"}}},
+      {"rocksample",
+       "RockSample(n, k) (Smith & Simmons 2004), published layouts for (7,8) and (11,11)",
+       {{"n", "7", "grid size"}, {"k", "8", "number of rocks"}}},
+  };
+  return *domains;
+}
+
+absl::StatusOr<std::map<std::string, std::string>> ParseDomainParams(
+    absl::string_view text) {
+  Params params;
+  for (absl::string_view item : absl::StrSplit(text, ',', absl::SkipWhitespace())) {
+    const size_t eq = item.find('=');
+    if (eq == absl::string_view::npos) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "domain parameters: expected key=value, got '", item, "'"));
+    }
+    const std::string key(absl::StripAsciiWhitespace(item.substr(0, eq)));
+    const std::string value(absl::StripAsciiWhitespace(item.substr(eq + 1)));
+    if (key.empty()) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("domain parameters: empty key in '", item, "'"));
+    }
+    if (!params.emplace(key, value).second) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("domain parameters: '", key, "' given twice"));
+    }
+  }
+  return params;
+}
+
+absl::StatusOr<std::unique_ptr<Model>> MakeModel(absl::string_view name,
+                                                 absl::string_view params_text) {
+  const DomainInfo* info = FindDomain(name);
+  if (info == nullptr) {
+    std::vector<std::string> names;
+    for (const DomainInfo& d : BuiltinDomains()) names.push_back(d.name);
+    return absl::NotFoundError(absl::StrCat("unknown domain '", name,
+                                            "'; available: ", absl::StrJoin(names, ", ")));
+  }
+  absl::StatusOr<Params> given = ParseDomainParams(params_text);
+  if (!given.ok()) return given.status();
+  absl::StatusOr<Params> params = Complete(*info, *std::move(given));
+  if (!params.ok()) return params.status();
+  if (info->name == "long_hallway") return MakeLongHallway(*info, *params);
+  if (info->name == "tiger") return MakeTiger(*info, *params);
+  return MakeRockSample(*info, *params);
+}
+
+}  // namespace pomcpe

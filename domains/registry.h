@@ -1,0 +1,52 @@
+// Copyright 2026 The pomcpe Authors.
+//
+// Looks built-in domains up by name, with parameters given as a string
+// "key=value,key=value" (for example "k1=1,k2=1,start=E" or "n=7,k=8").
+// Every error is an absl::Status (INVALID_ARGUMENT for a bad request,
+// NOT_FOUND for an unknown domain) whose message names what was wrong and what
+// is allowed, so a client can show it to a person as is.
+
+#ifndef POMCPE_DOMAINS_REGISTRY_H_
+#define POMCPE_DOMAINS_REGISTRY_H_
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
+#include "domains/model.h"
+
+namespace pomcpe {
+
+struct DomainParameter {
+  std::string name;
+  std::string default_value;
+  std::string description;
+};
+
+struct DomainInfo {
+  std::string name;
+  std::string description;
+  std::vector<DomainParameter> parameters;
+};
+
+// Every built-in domain, in a fixed order.
+const std::vector<DomainInfo>& BuiltinDomains();
+
+// Parses "key=value,key=value". Whitespace around keys and values is ignored;
+// an empty string is no parameters. Duplicate keys and entries without '='
+// are errors.
+absl::StatusOr<std::map<std::string, std::string>> ParseDomainParams(
+    absl::string_view text);
+
+// Creates domain `name` with `params`; parameters not given take their
+// defaults. NOT_FOUND for an unknown name, INVALID_ARGUMENT for an unknown
+// parameter or a bad value.
+absl::StatusOr<std::unique_ptr<Model>> MakeModel(absl::string_view name,
+                                                 absl::string_view params);
+
+}  // namespace pomcpe
+
+#endif  // POMCPE_DOMAINS_REGISTRY_H_

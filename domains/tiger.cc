@@ -1,0 +1,39 @@
+// Copyright 2026 The pomcpe Authors.
+
+#include "domains/tiger.h"
+
+namespace pomcpe {
+
+std::string Tiger::ActionName(int a) const {
+  static constexpr const char* kNames[3] = {"listen", "open_left", "open_right"};
+  return kNames[a];
+}
+
+std::string Tiger::ObservationName(int o) const {
+  return o == kTigerLeft ? "tiger_left" : "tiger_right";
+}
+
+std::string Tiger::StateToString(State s) const {
+  return s == kTigerLeft ? "tiger_left" : "tiger_right";
+}
+
+State Tiger::SampleInitialState(Rng& rng) const { return rng.Uniform(2); }
+
+StepResult Tiger::Step(State s, int action, Rng& rng) const {
+  StepResult result{s, 0, 0, false, Outcome::kNone};
+  if (action == kListen) {
+    result.reward = -1;
+    const bool correct = rng.Bernoulli(listen_accuracy_);
+    result.observation = static_cast<int>(correct ? s : 1 - s);
+    return result;
+  }
+  const State opened = action == kOpenLeft ? kTigerLeft : kTigerRight;
+  const bool found_tiger = opened == s;
+  result.reward = found_tiger ? -100 : 10;
+  result.outcome = found_tiger ? Outcome::kFailure : Outcome::kSuccess;
+  result.next = rng.Uniform(2);
+  result.observation = static_cast<int>(rng.Uniform(2));
+  return result;
+}
+
+}  // namespace pomcpe

@@ -1,0 +1,7 @@
+add_library(pomcpe_experiment runner.cc)
+target_link_libraries(pomcpe_experiment PUBLIC pomcpe_planner pomcpe_domains pomcpe_proto
+  absl::status absl::statusor absl::strings absl::str_format absl::time)
+
+add_executable(pomcpe-experiment experiment_main.cc)
+target_link_libraries(pomcpe-experiment PRIVATE pomcpe_experiment
+  absl::flags absl::flags_parse absl::flags_usage)

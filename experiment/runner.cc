@@ -1,0 +1,354 @@
+// Copyright 2026 The pomcpe Authors.
+
+#include "experiment/runner.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <mutex>
+#include <thread>
+
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_split.h"
+#include "domains/registry.h"
+#include "google/protobuf/util/json_util.h"
+#include "planner/planner.h"
+
+namespace pomcpe {
+namespace {
+
+absl::Status BadValue(const std::string& key, const std::string& value,
+                      absl::string_view allowed) {
+  return absl::InvalidArgumentError(
+      absl::StrCat("option ", key, ": bad value '", value, "'; expected ", allowed));
+}
+
+const char* DecayName(EntropyDecay d) {
+  switch (d) {
+    case EntropyDecay::kUcb:
+      return "ucb";
+    case EntropyDecay::kLinear:
+      return "linear";
+    default:
+      return "log";
+  }
+}
+
+struct MeanSe {
+  double mean = 0, se = 0;
+};
+
+MeanSe Stats(const std::vector<double>& xs) {
+  MeanSe out;
+  if (xs.empty()) return out;
+  const double n = static_cast<double>(xs.size());
+  for (double x : xs) out.mean += x;
+  out.mean /= n;
+  if (xs.size() > 1) {
+    double ss = 0;
+    for (double x : xs) ss += (x - out.mean) * (x - out.mean);
+    out.se = std::sqrt(ss / (n - 1) / n);
+  }
+  return out;
+}
+
+}  // namespace
+
+absl::StatusOr<EpisodeResult> RunEpisode(std::shared_ptr<const Model> model,
+                                         const PlannerOptions& options, int64_t sims_per_step,
+                                         absl::Duration time_per_step, int max_steps,
+                                         uint64_t world_seed) {
+  absl::StatusOr<std::unique_ptr<Planner>> planner = Planner::Create(model, options);
+  if (!planner.ok()) return planner.status();
+  Rng world(world_seed);
+  State state = model->SampleInitialState(world);
+  Budget budget;
+  budget.simulations = sims_per_step;
+  budget.time = time_per_step;
+  EpisodeResult out;
+  double discount = 1.0;
+  for (int t = 0; t < max_steps; ++t) {
+    absl::StatusOr<PlanResult> plan = (*planner)->Plan(budget);
+    if (!plan.ok()) return plan.status();
+    out.simulations += plan->simulations;
+    out.model_steps += plan->model_steps;
+    out.plan_seconds += absl::ToDoubleSeconds(plan->elapsed);
+    const StepResult step = model->Step(state, plan->best_action, world);
+    out.discounted += discount * step.reward;
+    out.cumulative += step.reward;
+    discount *= model->discount();
+    ++out.steps;
+    if (step.outcome == Outcome::kSuccess) ++out.successes;
+    if (step.outcome == Outcome::kFailure) ++out.failures;
+    if (step.terminal) return out;
+    if (!(*planner)->Advance(plan->best_action, step.observation).ok()) {
+      out.advance_failed = true;
+      return out;
+    }
+    state = step.next;
+  }
+  out.hit_step_limit = true;
+  return out;
+}
+
+absl::Status SetOption(const std::string& key, const std::string& value,
+                       ExperimentConfig* config) {
+  PlannerOptions& o = config->planner;
+  double number = 0;
+  const bool numeric = absl::SimpleAtod(value, &number);
+  if (key == "algorithm") {
+    if (value == "pomcp") {
+      // Plain POMCP: no entropy term, and SPEC section 1's argmax-Q
+      // recommendation whatever variant was set before.
+      o.algorithm = Algorithm::kPomcp;
+      o.recommendation = Recommendation::kAuto;
+      config->variant.clear();
+    } else if (value == "pomcpe") {
+      o.algorithm = Algorithm::kPomcpe;
+    } else {
+      return BadValue(key, value, "pomcp or pomcpe");
+    }
+  } else if (key == "variant") {
+    // A variant is a set of POMCPe parameters; POMCP has none.
+    PlannerOptions preset = o;
+    if (absl::Status s = ApplyVariant(value, &preset); !s.ok()) return s;
+    if (o.algorithm == Algorithm::kPomcpe) {
+      o = preset;
+      config->variant = value;
+    }
+  } else if (key == "entropy_decay") {
+    if (value == "log") {
+      o.entropy_decay = EntropyDecay::kLog;
+    } else if (value == "ucb") {
+      o.entropy_decay = EntropyDecay::kUcb;
+    } else if (value == "linear") {
+      o.entropy_decay = EntropyDecay::kLinear;
+    } else {
+      return BadValue(key, value, "log, ucb or linear");
+    }
+  } else if (key == "recommendation") {
+    if (value == "q") {
+      o.recommendation = Recommendation::kQ;
+    } else if (value == "visits") {
+      o.recommendation = Recommendation::kVisits;
+    } else {
+      return BadValue(key, value, "q or visits");
+    }
+  } else if (key == "entropy_gamma_discount") {
+    if (value == "true" || value == "1") {
+      o.entropy_gamma_discount = true;
+    } else if (value == "false" || value == "0") {
+      o.entropy_gamma_discount = false;
+    } else {
+      return BadValue(key, value, "true or false");
+    }
+  } else if (key == "c" || key == "e" || key == "entropy_discount" ||
+             key == "entropy_gate") {
+    if (!numeric || std::isnan(number)) return BadValue(key, value, "a number");
+    if (key == "c") o.c = number;
+    if (key == "e") o.e = number;
+    if (key == "entropy_discount") o.entropy_discount = number;
+    if (key == "entropy_gate") o.entropy_gate = number;
+  } else if (key == "k_threshold" || key == "particles") {
+    int integer = 0;
+    if (!absl::SimpleAtoi(value, &integer)) return BadValue(key, value, "an integer");
+    if (key == "k_threshold") o.k_threshold = integer;
+    if (key == "particles") o.particles = integer;
+  } else {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "unknown option '", key,
+        "'; allowed: algorithm, variant, c, e, k_threshold, entropy_discount, "
+        "entropy_gate, entropy_decay, entropy_gamma_discount, recommendation, particles"));
+  }
+  return absl::OkStatus();
+}
+
+pomcpe::v1::ExperimentSummary Summarize(const ExperimentConfig& config, const Model& model,
+                                        const std::vector<EpisodeResult>& episodes,
+                                        double wall_seconds) {
+  pomcpe::v1::ExperimentSummary s;
+  const PlannerOptions& o = config.planner;
+  s.set_domain(config.domain);
+  s.set_params(config.params);
+  const bool entropy = o.algorithm == Algorithm::kPomcpe;
+  s.set_algorithm(entropy ? "pomcpe" : "pomcp");
+  s.set_variant(entropy ? config.variant : "");
+  s.set_c(std::isnan(o.c) ? DefaultExploration(model) : o.c);
+  s.set_e(!entropy ? 0 : std::isnan(o.e) ? DefaultEntropyWeight(model) : o.e);
+  s.set_k_threshold(o.k_threshold);
+  s.set_entropy_discount(o.entropy_discount);
+  s.set_entropy_gate(o.entropy_gate);
+  s.set_entropy_decay(DecayName(o.entropy_decay));
+  s.set_entropy_gamma_discount(o.entropy_gamma_discount);
+  const bool by_visits = o.recommendation == Recommendation::kVisits ||
+                         (o.recommendation == Recommendation::kAuto && entropy);
+  s.set_recommendation(by_visits ? "visits" : "q");
+  s.set_particles(o.particles);
+  s.set_sims_per_step(static_cast<int32_t>(config.sims_per_step));
+  s.set_time_per_step_ms(absl::ToDoubleMilliseconds(config.time_per_step));
+  s.set_max_steps(config.max_steps);
+  s.set_seed(config.seed);
+  s.set_episodes(static_cast<int32_t>(episodes.size()));
+
+  std::vector<double> discounted, cumulative;
+  double steps = 0, sims = 0, model_steps = 0, plan_seconds = 0;
+  int64_t successes = 0, failures = 0, limits = 0, advance_failures = 0;
+  for (const EpisodeResult& e : episodes) {
+    discounted.push_back(e.discounted);
+    cumulative.push_back(e.cumulative);
+    steps += e.steps;
+    sims += static_cast<double>(e.simulations);
+    model_steps += static_cast<double>(e.model_steps);
+    plan_seconds += e.plan_seconds;
+    successes += e.successes;
+    failures += e.failures;
+    if (model.episodic() && (e.hit_step_limit || e.advance_failed)) ++limits;
+    advance_failures += e.advance_failed;
+  }
+  const MeanSe d = Stats(discounted), c = Stats(cumulative);
+  s.set_mean_discounted(d.mean);
+  s.set_se_discounted(d.se);
+  s.set_mean_cumulative(c.mean);
+  s.set_se_cumulative(c.se);
+  const int64_t events = successes + failures + limits;
+  s.set_success_rate(events > 0 ? static_cast<double>(successes) / events : 0.0);
+  const double n = std::max<double>(1.0, static_cast<double>(episodes.size()));
+  s.set_mean_steps(steps / n);
+  s.set_sims_per_sec(plan_seconds > 0 ? sims / plan_seconds : 0);
+  s.set_mean_sims_per_step(steps > 0 ? sims / steps : 0);
+  s.set_model_steps_per_sim(sims > 0 ? model_steps / sims : 0);
+  s.set_advance_failures(static_cast<int32_t>(advance_failures));
+  s.set_wall_seconds(wall_seconds);
+  return s;
+}
+
+absl::StatusOr<pomcpe::v1::ExperimentSummary> RunExperiment(
+    const ExperimentConfig& config, const std::function<void(int)>& progress) {
+  if (config.episodes < 1) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("episodes must be >= 1, got ", config.episodes));
+  }
+  if (config.max_steps < 1) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("max_steps must be >= 1, got ", config.max_steps));
+  }
+  if (config.sims_per_step < 0 || config.time_per_step < absl::ZeroDuration() ||
+      (config.sims_per_step == 0 && config.time_per_step == absl::ZeroDuration())) {
+    return absl::InvalidArgumentError(
+        "need sims_per_step > 0 and/or time_per_step > 0 (neither negative)");
+  }
+  absl::StatusOr<std::unique_ptr<Model>> made = MakeModel(config.domain, config.params);
+  if (!made.ok()) return made.status();
+  std::shared_ptr<const Model> model = *std::move(made);
+  // Fail early on bad options rather than in every worker.
+  if (absl::StatusOr<std::unique_ptr<Planner>> probe = Planner::Create(model, config.planner);
+      !probe.ok()) {
+    return probe.status();
+  }
+
+  std::vector<EpisodeResult> results(config.episodes);
+  std::atomic<int> next{0};
+  std::mutex mu;
+  int finished = 0;
+  absl::Status error;
+  const auto start = std::chrono::steady_clock::now();
+  auto worker = [&] {
+    for (int i = next++; i < config.episodes; i = next++) {
+      PlannerOptions options = config.planner;
+      options.seed = DeriveSeed(config.seed, 2 * static_cast<uint64_t>(i) + 1);
+      absl::StatusOr<EpisodeResult> r =
+          RunEpisode(model, options, config.sims_per_step, config.time_per_step,
+                     config.max_steps, DeriveSeed(config.seed, 2 * static_cast<uint64_t>(i)));
+      std::lock_guard<std::mutex> lock(mu);
+      if (!r.ok()) {
+        error = r.status();
+        next = config.episodes;
+        return;
+      }
+      results[i] = *r;
+      ++finished;
+      if (progress) progress(finished);
+    }
+  };
+  const int threads = std::clamp(config.threads, 1, config.episodes);
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
+  if (!error.ok()) return error;
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return Summarize(config, *model, results, wall);
+}
+
+absl::StatusOr<std::vector<std::pair<std::string, std::vector<std::string>>>> ParseGrid(
+    const std::string& text) {
+  std::vector<std::pair<std::string, std::vector<std::string>>> axes;
+  for (absl::string_view axis : absl::StrSplit(text, ';', absl::SkipWhitespace())) {
+    const size_t eq = axis.find('=');
+    if (eq == absl::string_view::npos || eq == 0) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("grid axis '", axis, "' must look like key=v1,v2,..."));
+    }
+    std::vector<std::string> values =
+        absl::StrSplit(axis.substr(eq + 1), ',', absl::SkipWhitespace());
+    if (values.empty()) {
+      return absl::InvalidArgumentError(absl::StrCat("grid axis '", axis, "' has no values"));
+    }
+    axes.emplace_back(std::string(axis.substr(0, eq)), std::move(values));
+  }
+  if (axes.empty()) return absl::InvalidArgumentError("empty grid");
+  return axes;
+}
+
+absl::StatusOr<std::vector<ExperimentConfig>> ExpandGrid(const ExperimentConfig& base,
+                                                         const std::string& grid) {
+  auto axes = ParseGrid(grid);
+  if (!axes.ok()) return axes.status();
+  std::vector<ExperimentConfig> configs = {base};
+  for (const auto& [key, values] : *axes) {
+    std::vector<ExperimentConfig> expanded;
+    for (const ExperimentConfig& c : configs) {
+      for (const std::string& v : values) {
+        ExperimentConfig next = c;
+        if (absl::Status s = SetOption(key, v, &next); !s.ok()) return s;
+        expanded.push_back(std::move(next));
+      }
+    }
+    configs = std::move(expanded);
+  }
+  return configs;
+}
+
+std::string FormatTable(const std::vector<pomcpe::v1::ExperimentSummary>& rows) {
+  std::string out = absl::StrFormat(
+      "%-12s %-16s %-7s %-8s %7s %7s %5s %5s %-6s %-6s | %18s %18s %7s %7s %10s %9s\n",
+      "domain", "params", "algo", "variant", "c", "e", "lam", "gate", "decay", "rec",
+      "discounted", "cumulative", "success", "steps", "sims/s", "sims/step");
+  for (const auto& r : rows) {
+    absl::StrAppendFormat(
+        &out,
+        "%-12s %-16s %-7s %-8s %7.1f %7.1f %5.2f %5.1f %-6s %-6s | %9.3f +- %6.3f %9.3f +- "
+        "%6.3f %6.1f%% %7.1f %10.0f %9.0f\n",
+        r.domain(), r.params().empty() ? "-" : r.params(), r.algorithm(),
+        r.variant().empty() ? "-" : r.variant(), r.c(), r.e(), r.entropy_discount(),
+        r.entropy_gate(), r.entropy_decay(), r.recommendation(), r.mean_discounted(),
+        r.se_discounted(), r.mean_cumulative(), r.se_cumulative(), 100 * r.success_rate(),
+        r.mean_steps(), r.sims_per_sec(), r.mean_sims_per_step());
+  }
+  return out;
+}
+
+std::string ToJson(const pomcpe::v1::ExperimentSummary& summary) {
+  google::protobuf::util::JsonPrintOptions options;
+  options.always_print_primitive_fields = true;
+  options.preserve_proto_field_names = true;
+  std::string json;
+  (void)google::protobuf::util::MessageToJsonString(summary, &json, options);
+  return json;
+}
+
+}  // namespace pomcpe

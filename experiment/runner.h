@@ -1,0 +1,97 @@
+// Copyright 2026 The pomcpe Authors.
+//
+// Plays whole episodes in-process: the runner simulates the true world with
+// its own generator, the planner plans from its belief and is advanced with
+// the action taken and the observation the world returned. Episode i of a run
+// with seed S uses world seed DeriveSeed(S, 2i) and planner seed
+// DeriveSeed(S, 2i + 1), so results do not depend on the number of threads
+// or on the order episodes finish in.
+//
+// Episodes end at a terminal state, at max_steps, or when the planner cannot
+// follow the world (particle depletion: Advance fails), which is counted in
+// advance_failures. Models without terminal states (Tiger, .pomdp files)
+// always run max_steps steps.
+
+#ifndef POMCPE_EXPERIMENT_RUNNER_H_
+#define POMCPE_EXPERIMENT_RUNNER_H_
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "absl/time/time.h"
+#include "domains/model.h"
+#include "planner/options.h"
+#include "pomcpe/v1/summary.pb.h"
+
+namespace pomcpe {
+
+struct ExperimentConfig {
+  std::string domain = "long_hallway";
+  std::string params;
+  std::string variant = "default";
+  PlannerOptions planner;  // the seed field is ignored: seeds are per episode
+  int episodes = 100;
+  int max_steps = 200;
+  int64_t sims_per_step = 10000;
+  absl::Duration time_per_step = absl::ZeroDuration();
+  uint64_t seed = 1;
+  int threads = 2;
+};
+
+struct EpisodeResult {
+  double discounted = 0;
+  double cumulative = 0;
+  int steps = 0;
+  int successes = 0;
+  int failures = 0;
+  bool hit_step_limit = false;
+  bool advance_failed = false;
+  int64_t simulations = 0;
+  int64_t model_steps = 0;
+  double plan_seconds = 0;
+};
+
+// One episode of `model` planned with `options` (options.seed is used).
+absl::StatusOr<EpisodeResult> RunEpisode(std::shared_ptr<const Model> model,
+                                         const PlannerOptions& options, int64_t sims_per_step,
+                                         absl::Duration time_per_step, int max_steps,
+                                         uint64_t world_seed);
+
+// Sets one planner option by name from text, for flags and grid axes:
+// algorithm, variant, c, e, k_threshold, entropy_discount, entropy_gate,
+// entropy_decay, entropy_gamma_discount, recommendation, particles.
+absl::Status SetOption(const std::string& key, const std::string& value,
+                       ExperimentConfig* config);
+
+// Runs config.episodes episodes on config.threads threads. `progress`, when
+// given, is called after each episode with the number finished (serialised).
+absl::StatusOr<pomcpe::v1::ExperimentSummary> RunExperiment(
+    const ExperimentConfig& config, const std::function<void(int)>& progress = nullptr);
+
+// Summary statistics of finished episodes, with the configuration echoed.
+pomcpe::v1::ExperimentSummary Summarize(const ExperimentConfig& config, const Model& model,
+                                        const std::vector<EpisodeResult>& episodes,
+                                        double wall_seconds);
+
+// A grid "c=10,20;e=0,100" as axes of (key, values), in the order given.
+absl::StatusOr<std::vector<std::pair<std::string, std::vector<std::string>>>> ParseGrid(
+    const std::string& text);
+
+// Every combination of the grid's values applied to `base`, first axis
+// slowest.
+absl::StatusOr<std::vector<ExperimentConfig>> ExpandGrid(const ExperimentConfig& base,
+                                                         const std::string& grid);
+
+// Human-readable table of summaries, one row each.
+std::string FormatTable(const std::vector<pomcpe::v1::ExperimentSummary>& rows);
+
+// One JSON object per summary (protobuf's JSON printer, field names as in
+// summary.proto).
+std::string ToJson(const pomcpe::v1::ExperimentSummary& summary);
+
+}  // namespace pomcpe
+
+#endif  // POMCPE_EXPERIMENT_RUNNER_H_

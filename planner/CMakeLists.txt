@@ -1,0 +1,6 @@
+add_library(pomcpe_planner
+  options.cc
+  particle_counts.cc
+  planner.cc)
+target_link_libraries(pomcpe_planner PUBLIC pomcpe_model absl::status absl::statusor
+  absl::strings absl::time)

@@ -1,0 +1,54 @@
+// Copyright 2026 The pomcpe Authors.
+//
+// Entropy of a particle multiset, H = -sum_s p(s) log p(s) (natural log), with
+// p(s) = c(s) / n, and its O(1) update when one particle is added.
+//
+// Pokharel's Proposition 1: adding a particle to a state that had c particles
+// out of n gives
+//
+//   H_{n+1} = n H_n / (n+1)
+//             - [c (log(c+1) - log c) + log(c+1) + n log n - (n+1) log(n+1)] / (n+1).
+//
+// As written it subtracts nearly equal logarithms of large numbers, and drifts
+// on skewed sets (relative error 1.8e-6 after 10^7 additions with one rare
+// particle). The same identity rearranged with log1p,
+//
+//   H_{n+1} = [n H_n - c log1p(1/c) + n log1p(1/n) + log1p((n-c)/(c+1))] / (n+1),
+//
+// computes each term without cancellation, and for a one-state set (c = n)
+// the first two terms are the same expression, so H stays exactly 0.
+
+#ifndef POMCPE_PLANNER_ENTROPY_H_
+#define POMCPE_PLANNER_ENTROPY_H_
+
+#include <cmath>
+#include <cstdint>
+
+namespace pomcpe {
+
+// x log1p(1/x), taken as 0 at x = 0 (its limit).
+inline double XLog1pInv(double x) { return x > 0 ? x * std::log1p(1.0 / x) : 0.0; }
+
+// Entropy after adding one particle to a state holding `c` of the `n`
+// particles of a set whose entropy was `h` (c = 0 for a new state).
+inline double EntropyAfterAdd(double h, int64_t n, int64_t c) {
+  const double dn = static_cast<double>(n), dc = static_cast<double>(c);
+  const double next = (dn * h - XLog1pInv(dc) + XLog1pInv(dn) +
+                       std::log1p((dn - dc) / (dc + 1.0))) /
+                      (dn + 1.0);
+  return next > 0 ? next : 0.0;
+}
+
+// Proposition 1 exactly as the thesis writes it; kept for the numerics test
+// that shows why EntropyAfterAdd is used instead.
+inline double ThesisEntropyAfterAdd(double h, int64_t n, int64_t c) {
+  const double dn = static_cast<double>(n), dc = static_cast<double>(c);
+  const double clogc = c > 0 ? dc * (std::log(dc + 1) - std::log(dc)) : 0.0;
+  const double nlogn = n > 0 ? dn * std::log(dn) : 0.0;
+  return (-1.0 / (dn + 1)) * (clogc + std::log(dc + 1) + nlogn - (dn + 1) * std::log(dn + 1)) +
+         h * dn / (dn + 1);
+}
+
+}  // namespace pomcpe
+
+#endif  // POMCPE_PLANNER_ENTROPY_H_

@@ -1,0 +1,144 @@
+// Copyright 2026 The pomcpe Authors.
+//
+// Configuration, budgets and results of a Planner (planner/planner.h).
+
+#ifndef POMCPE_PLANNER_OPTIONS_H_
+#define POMCPE_PLANNER_OPTIONS_H_
+
+#include <atomic>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
+#include "absl/time/time.h"
+
+namespace pomcpe {
+
+enum class Algorithm { kPomcp, kPomcpe };
+
+// How the entropy term of POMCPe's selection score shrinks with N(b, a).
+enum class EntropyDecay {
+  // e * (DH + maxDH) / sqrt(log(N(b,a) + 1)): the thesis's form. It decays so
+  // slowly that one action takes almost every visit.
+  kLog,
+  // e * (DH + maxDH) * sqrt(log N(b) / N(b,a)): shrinks like the UCB1 term, so
+  // the bonus steers exploration without swamping Q.
+  kUcb,
+  // e * (DH + maxDH) / N(b,a).
+  kLinear,
+};
+
+// How the action to execute is chosen after the search.
+enum class Recommendation {
+  // kVisits for POMCPe, kQ for POMCP; resolved by Planner::Create.
+  kAuto,
+  kQ,       // argmax Q (ties: more visits): the thesis and SPEC section 1.
+  kVisits,  // argmax N(b,a) (ties: higher Q).
+};
+
+// Field defaults are the "default" variant: the POMCPe form chosen from the
+// measurements in docs/pomcpe.md. ApplyVariant("thesis") gives SPEC section 1
+// exactly (lambda = 1, no gate, log decay, argmax Q).
+struct PlannerOptions {
+  Algorithm algorithm = Algorithm::kPomcpe;
+
+  // UCB1 exploration constant. NaN: the model's reward range
+  // (max_reward - min_reward), as Silver & Veness do.
+  double c = std::numeric_limits<double>::quiet_NaN();
+  // Weight of the entropy term. NaN: DefaultEntropyWeight() (planner.h).
+  // e = 0 makes POMCPe select exactly as POMCP.
+  double e = std::numeric_limits<double>::quiet_NaN();
+  // A one-step reduction is offered upward (to maxDH) only once its action
+  // node's children hold at least this many particles.
+  int k_threshold = 10;
+  // lambda in (0, 1]: a reduction found d action levels below is multiplied
+  // by lambda^d before it competes for maxDH. 1 = the thesis.
+  double entropy_discount = 0.7;
+  // Also multiply that reduction by gamma^d (the planning discount), so a
+  // reduction far away is worth less, as a reward would be.
+  bool entropy_gamma_discount = false;
+  EntropyDecay entropy_decay = EntropyDecay::kLog;
+  // Noise gate z: the plug-in entropy of a small particle set is biased low
+  // by about (m - 1) / (2 n) (Miller-Madow), so a one-step reduction counts
+  // only beyond z (m_b - 1) / (2 n_a), m_b the distinct states of the parent
+  // belief, n_a the particles in the action's children. 0 = no gate.
+  double entropy_gate = 15.0;
+  Recommendation recommendation = Recommendation::kAuto;
+
+  // Particles at the root: sampled from the model's initial distribution at
+  // creation, and the target of the rejection top-up after Advance.
+  int particles = 1000;
+  // Top up the new root after Advance when it holds fewer than this many
+  // particles. -1: `particles`.
+  int min_particles = -1;
+  // Rejection top-up tries per missing particle.
+  int topup_tries_per_particle = 20;
+
+  // Planning discount. NaN: the model's discount.
+  double gamma = std::numeric_limits<double>::quiet_NaN();
+  // A simulation stops when gamma^depth < epsilon, or at max_depth.
+  double epsilon = 0.01;
+  int max_depth = 100;
+  // Tree size limit in belief nodes; the tree stops growing there and the
+  // search goes on with rollouts below it. 0 = unlimited.
+  int64_t max_nodes = 0;
+
+  uint64_t seed = 1;
+};
+
+// The named parameter sets behind PlannerOptions::variant.
+//   "thesis": SPEC section 1 exactly (log decay, no gate, lambda = 1, argmax Q).
+//   "default": the form chosen from this project's measurements (docs/pomcpe.md).
+//   "custom": nothing preset; every field as given.
+absl::Status ApplyVariant(absl::string_view variant, PlannerOptions* options);
+
+
+// When to stop a Plan call; whichever limit is reached first ends it. At
+// least one of `simulations` and `time` must be positive.
+struct Budget {
+  int64_t simulations = 0;               // 0 = no simulation limit
+  absl::Duration time = absl::ZeroDuration();  // zero = no time limit
+  // Absolute deadline (for example a caller's RPC deadline).
+  absl::Time deadline = absl::InfiniteFuture();
+  // Set from another thread to stop the search early.
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+struct ActionStats {
+  int action;
+  int64_t visits;
+  double q;       // mean discounted return; 0 when not visited
+  double dh;      // one-step entropy reduction DH(b, a) (0 for POMCP)
+  double max_dh;  // largest reduction offered from below
+};
+
+struct PlanResult {
+  int best_action = -1;
+  std::vector<ActionStats> actions;  // one per model action, by index
+  int64_t simulations = 0;           // run by this call
+  absl::Duration elapsed;            // wall time of this call
+  int64_t nodes = 0;                 // belief nodes in the tree after the call
+  int max_depth = 0;                 // deepest tree level a simulation reached
+  int64_t model_steps = 0;           // generative-model calls of this call
+  bool tree_full = false;            // max_nodes stopped the tree growing
+  bool stopped_early = false;        // cancel or deadline ended the search
+};
+
+struct BeliefSummary {
+  double entropy = 0;       // of the root's particle multiset, natural log
+  int64_t particles = 0;
+  int64_t distinct_states = 0;
+  struct Entry {
+    uint64_t state;
+    std::string name;
+    double probability;
+  };
+  std::vector<Entry> top;  // most probable first
+};
+
+}  // namespace pomcpe
+
+#endif  // POMCPE_PLANNER_OPTIONS_H_

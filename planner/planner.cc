@@ -1,0 +1,529 @@
+// Copyright 2026 The pomcpe Authors.
+
+#include "planner/planner.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+
+namespace pomcpe {
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+absl::Status Invalid(absl::string_view field, absl::string_view rule, double got) {
+  return absl::InvalidArgumentError(
+      absl::StrCat("planner option ", field, " must be ", rule, ", got ", got));
+}
+
+absl::Status Validate(const Model& model, const PlannerOptions& o) {
+  if (!(o.c >= 0)) return Invalid("c", ">= 0", o.c);
+  if (!(o.e >= 0)) return Invalid("e", ">= 0", o.e);
+  if (o.k_threshold < 0) return Invalid("k_threshold", ">= 0", o.k_threshold);
+  if (!(o.entropy_discount > 0 && o.entropy_discount <= 1)) {
+    return Invalid("entropy_discount", "in (0, 1]", o.entropy_discount);
+  }
+  if (!(o.entropy_gate >= 0)) return Invalid("entropy_gate", ">= 0", o.entropy_gate);
+  if (o.particles < 1 || o.particles > 10'000'000) {
+    return Invalid("particles", "in [1, 10^7]", o.particles);
+  }
+  if (o.min_particles < 0 || o.min_particles > 10'000'000) {
+    return Invalid("min_particles", "in [0, 10^7] (or -1: particles)", o.min_particles);
+  }
+  if (o.topup_tries_per_particle < 1) {
+    return Invalid("topup_tries_per_particle", ">= 1", o.topup_tries_per_particle);
+  }
+  if (!(o.gamma > 0 && o.gamma <= 1)) return Invalid("gamma", "in (0, 1]", o.gamma);
+  if (!(o.epsilon > 0 && o.epsilon < 1)) return Invalid("epsilon", "in (0, 1)", o.epsilon);
+  if (o.max_depth < 1 || o.max_depth > 100'000) {
+    return Invalid("max_depth", "in [1, 100000]", o.max_depth);
+  }
+  if (o.max_nodes < 0) return Invalid("max_nodes", ">= 0", static_cast<double>(o.max_nodes));
+  if (model.num_actions() < 1 || model.num_observations() < 1) {
+    return absl::InvalidArgumentError("model has no actions or no observations");
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+double DefaultExploration(const Model& model) {
+  return model.max_reward() - model.min_reward();
+}
+
+double DefaultEntropyWeight(const Model& model) {
+  return model.max_reward() - model.min_reward();
+}
+
+absl::StatusOr<std::unique_ptr<Planner>> Planner::Create(
+    std::shared_ptr<const Model> model, const PlannerOptions& options) {
+  if (model == nullptr) return absl::InvalidArgumentError("no model");
+  PlannerOptions o = options;
+  if (std::isnan(o.c)) o.c = DefaultExploration(*model);
+  if (std::isnan(o.e)) o.e = o.algorithm == Algorithm::kPomcpe ? DefaultEntropyWeight(*model) : 0;
+  if (std::isnan(o.gamma)) o.gamma = model->discount();
+  if (o.min_particles == -1) o.min_particles = o.particles;
+  if (o.recommendation == Recommendation::kAuto) {
+    o.recommendation = o.algorithm == Algorithm::kPomcpe ? Recommendation::kVisits
+                                                         : Recommendation::kQ;
+  }
+  if (absl::Status s = Validate(*model, o); !s.ok()) return s;
+  std::unique_ptr<Planner> planner(new Planner(std::move(model), o));
+  return planner;
+}
+
+Planner::Planner(std::shared_ptr<const Model> model, const PlannerOptions& options)
+    : model_(std::move(model)),
+      options_(options),
+      entropy_(options.algorithm == Algorithm::kPomcpe),
+      gamma_(options.gamma),
+      rng_(options.seed) {
+  ParticleCounts initial;
+  for (int i = 0; i < options_.particles; ++i) {
+    initial.Add(model_->SampleInitialState(rng_), /*track_entropy=*/false);
+  }
+  beliefs_.emplace_back();
+  SetRoot(0, std::move(initial), model_->InitialMemory());
+}
+
+void Planner::Expand(int32_t b) {
+  beliefs_[b].first_action = static_cast<int32_t>(actions_.size());
+  actions_.resize(actions_.size() + model_->num_actions());
+}
+
+int32_t Planner::FindChild(const ActionNode& a, int observation) const {
+  for (int32_t c = a.first_child; c >= 0; c = beliefs_[c].next_sibling) {
+    if (beliefs_[c].observation == observation) return c;
+  }
+  return -1;
+}
+
+double Planner::Reduction(const BeliefNode& b, const ActionNode& a) const {
+  if (a.child_particles == 0) return 0.0;
+  const double n = static_cast<double>(a.child_particles);
+  double dh = b.particles.entropy() - a.sum_nh / n;
+  if (options_.entropy_gate > 0) {
+    const double bias =
+        options_.entropy_gate * static_cast<double>(b.particles.distinct() - 1) / (2.0 * n);
+    dh = std::max(0.0, dh - bias);
+  }
+  return dh;
+}
+
+int Planner::SelectAction(int32_t b) {
+  const BeliefNode& node = beliefs_[b];
+  const double log_n = std::log(static_cast<double>(std::max<int64_t>(node.visits, 1)));
+  const int num_actions = model_->num_actions();
+  double best = -kInfinity;
+  int choice = 0;
+  uint32_t ties = 0;
+  for (int i = 0; i < num_actions; ++i) {
+    const ActionNode& a = actions_[node.first_action + i];
+    double score;
+    if (a.visits == 0) {
+      score = kInfinity;
+    } else {
+      const double n = static_cast<double>(a.visits);
+      const double ucb = std::sqrt(log_n / n);
+      score = a.q + options_.c * ucb;
+      if (entropy_) {
+        double decay;
+        switch (options_.entropy_decay) {
+          case EntropyDecay::kUcb:
+            decay = ucb;
+            break;
+          case EntropyDecay::kLinear:
+            decay = 1.0 / n;
+            break;
+          default:
+            decay = 1.0 / std::sqrt(std::log(n + 1.0));
+            break;
+        }
+        score += options_.e * (Reduction(node, a) + a.max_dh) * decay;
+      }
+    }
+    if (score > best) {
+      best = score;
+      choice = i;
+      ties = 1;
+    } else if (score == best && rng_.Uniform(++ties) == 0) {
+      choice = i;
+    }
+  }
+  return choice;
+}
+
+double Planner::Rollout(State s, uint64_t memory, int depth, double gamma_pow) {
+  const Model& model = *model_;
+  const bool knowledge = model.has_rollout_policy();
+  const uint32_t num_actions = static_cast<uint32_t>(model.num_actions());
+  double total = 0.0, discount = 1.0;
+  while (gamma_pow >= options_.epsilon && depth < options_.max_depth) {
+    const int a = knowledge ? model.RolloutAction(s, memory, rng_)
+                            : static_cast<int>(rng_.Uniform(num_actions));
+    const StepResult r = model.Step(s, a, rng_);
+    ++steps_;
+    total += discount * r.reward;
+    if (r.terminal) break;
+    if (knowledge) memory = model.UpdateMemory(memory, a, r.observation);
+    s = r.next;
+    discount *= gamma_;
+    gamma_pow *= gamma_;
+    ++depth;
+  }
+  return total;
+}
+
+Planner::SimResult Planner::Simulate(State s, int32_t b, int depth, double gamma_pow) {
+  if (gamma_pow < options_.epsilon || depth >= options_.max_depth) return {0.0, 0.0};
+  max_depth_seen_ = std::max(max_depth_seen_, depth);
+  if (beliefs_[b].first_action < 0) {
+    Expand(b);
+    ++beliefs_[b].visits;
+    return {Rollout(s, beliefs_[b].memory, depth, gamma_pow), 0.0};
+  }
+
+  const int a = SelectAction(b);
+  const int32_t an = beliefs_[b].first_action + a;
+  const StepResult step = model_->Step(s, a, rng_);
+  ++steps_;
+  const uint64_t child_memory =
+      model_->has_rollout_policy()
+          ? model_->UpdateMemory(beliefs_[b].memory, a, step.observation)
+          : 0;
+
+  int32_t child = FindChild(actions_[an], step.observation);
+  if (child < 0 && options_.max_nodes > 0 &&
+      static_cast<int64_t>(beliefs_.size()) >= options_.max_nodes) {
+    tree_full_ = true;
+  } else if (child < 0) {
+    child = static_cast<int32_t>(beliefs_.size());
+    beliefs_.emplace_back();
+    BeliefNode& node = beliefs_.back();
+    node.observation = step.observation;
+    node.memory = child_memory;
+    node.next_sibling = actions_[an].first_child;
+    actions_[an].first_child = child;
+  }
+
+  if (child >= 0) {
+    ParticleCounts& particles = beliefs_[child].particles;
+    if (entropy_) {
+      const double before = static_cast<double>(particles.total()) * particles.entropy();
+      particles.Add(step.next, /*track_entropy=*/true);
+      ActionNode& node = actions_[an];
+      node.sum_nh += static_cast<double>(particles.total()) * particles.entropy() - before;
+      ++node.child_particles;
+    } else {
+      particles.Add(step.next, /*track_entropy=*/false);
+    }
+  }
+
+  double future = 0.0, below = 0.0;
+  if (!step.terminal) {
+    if (child >= 0) {
+      const SimResult sub = Simulate(step.next, child, depth + 1, gamma_pow * gamma_);
+      future = sub.value;
+      below = sub.offer;
+    } else {
+      future = Rollout(step.next, child_memory, depth + 1, gamma_pow * gamma_);
+    }
+  }
+  const double value = step.reward + gamma_ * future;
+
+  BeliefNode& node = beliefs_[b];
+  ActionNode& action = actions_[an];
+  ++node.visits;
+  ++action.visits;
+  action.q += (value - action.q) / static_cast<double>(action.visits);
+
+  double offer = 0.0;
+  if (entropy_) {
+    action.max_dh = std::max(action.max_dh, below);
+    double candidate = below;
+    if (action.child_particles >= options_.k_threshold) {
+      candidate = std::max(candidate, Reduction(node, action));
+    }
+    double per_level = options_.entropy_discount;
+    if (options_.entropy_gamma_discount) per_level *= gamma_;
+    offer = per_level * candidate;
+  }
+  return {value, offer};
+}
+
+int Planner::Recommend(int32_t b) const {
+  const BeliefNode& node = beliefs_[b];
+  int best = -1;
+  for (int i = 0; i < model_->num_actions(); ++i) {
+    const ActionNode& a = actions_[node.first_action + i];
+    if (a.visits == 0) continue;
+    if (best < 0) {
+      best = i;
+      continue;
+    }
+    const ActionNode& incumbent = actions_[node.first_action + best];
+    bool better;
+    if (options_.recommendation == Recommendation::kVisits) {
+      better = a.visits > incumbent.visits ||
+               (a.visits == incumbent.visits && a.q > incumbent.q);
+    } else {
+      better = a.q > incumbent.q || (a.q == incumbent.q && a.visits > incumbent.visits);
+    }
+    if (better) best = i;
+  }
+  return best;
+}
+
+void Planner::CollectStats(PlanResult* result) const {
+  const BeliefNode& root = beliefs_[root_];
+  result->actions.clear();
+  for (int i = 0; i < model_->num_actions(); ++i) {
+    const ActionNode& a = actions_[root.first_action + i];
+    result->actions.push_back(ActionStats{i, a.visits, a.q,
+                                          entropy_ ? Reduction(root, a) : 0.0, a.max_dh});
+  }
+  result->best_action = Recommend(root_);
+  result->nodes = node_count();
+}
+
+PlanResult Planner::Statistics() const {
+  PlanResult result;
+  CollectStats(&result);
+  return result;
+}
+
+absl::StatusOr<PlanResult> Planner::Plan(const Budget& budget) {
+  if (terminal_) {
+    return absl::FailedPreconditionError("the episode has ended: every particle is terminal");
+  }
+  if (budget.simulations < 0) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("budget simulations must be >= 0, got ", budget.simulations));
+  }
+  if (budget.time < absl::ZeroDuration()) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "budget time must be >= 0, got ", absl::FormatDuration(budget.time)));
+  }
+  if (budget.simulations == 0 && budget.time == absl::ZeroDuration() &&
+      budget.deadline == absl::InfiniteFuture() && budget.cancel == nullptr) {
+    return absl::InvalidArgumentError(
+        "budget needs a positive simulation count, a time or a deadline");
+  }
+
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point start = Clock::now();
+  // The time limit is the budget's time or what is left before the deadline,
+  // whichever is shorter; only the latter counts as stopping early.
+  absl::Duration limit = absl::InfiniteDuration();
+  if (budget.time > absl::ZeroDuration()) limit = budget.time;
+  bool deadline_first = false;
+  if (budget.deadline != absl::InfiniteFuture()) {
+    const absl::Duration left = budget.deadline - absl::Now();
+    deadline_first = left < limit;
+    limit = std::min(limit, left);
+  }
+  const bool timed = limit != absl::InfiniteDuration();
+  const Clock::time_point end =
+      timed ? start + absl::ToChronoNanoseconds(std::max(limit, absl::ZeroDuration()))
+            : Clock::time_point::max();
+
+  max_depth_seen_ = 0;
+  steps_ = 0;
+  tree_full_ = false;
+  PlanResult result;
+  // Reading the clock costs about as much as a short simulation: read it
+  // every `interval` simulations, adapted so that checks are ~20 us apart.
+  int64_t interval = 1, next_check = 1;
+  Clock::time_point last_check = start;
+  const uint32_t n = static_cast<uint32_t>(root_samples_.size());
+  int64_t done = 0;
+  while (true) {
+    const State s = root_samples_[rng_.Uniform(n)];
+    Simulate(s, root_, 0, 1.0);
+    ++done;
+    if (budget.simulations > 0 && done >= budget.simulations) break;
+    if (budget.cancel != nullptr && budget.cancel->load(std::memory_order_relaxed)) {
+      result.stopped_early = true;
+      break;
+    }
+    if (timed && done >= next_check) {
+      const Clock::time_point now = Clock::now();
+      if (now >= end) {
+        result.stopped_early = deadline_first;
+        break;
+      }
+      const auto gap = now - last_check;
+      if (gap < std::chrono::microseconds(10) && interval < 4096) interval *= 2;
+      if (gap > std::chrono::microseconds(40) && interval > 1) interval /= 2;
+      last_check = now;
+      next_check = done + interval;
+    }
+  }
+  result.simulations = done;
+  result.elapsed = absl::FromChrono(Clock::now() - start);
+  result.max_depth = max_depth_seen_;
+  result.model_steps = steps_;
+  result.tree_full = tree_full_;
+  CollectStats(&result);
+  return result;
+}
+
+void Planner::SetRoot(int32_t child, ParticleCounts particles, uint64_t memory) {
+  // Copy the kept subtree into fresh arrays, so the discarded part is freed
+  // and the tree stays compact.
+  std::vector<BeliefNode> beliefs;
+  std::vector<ActionNode> actions;
+  if (child == 0 && beliefs_.size() == 1 && actions_.empty()) {
+    beliefs.swap(beliefs_);
+  } else {
+    beliefs.reserve(64);
+    beliefs.push_back(std::move(beliefs_[child]));
+    for (size_t next = 0; next < beliefs.size(); ++next) {
+      BeliefNode& b = beliefs[next];
+      b.next_sibling = -1;
+      if (b.first_action < 0) continue;
+      const int32_t old_first = b.first_action;
+      b.first_action = static_cast<int32_t>(actions.size());
+      for (int i = 0; i < model_->num_actions(); ++i) {
+        ActionNode a = actions_[old_first + i];
+        int32_t new_first = -1;
+        for (int32_t c = a.first_child; c >= 0;) {
+          const int32_t sibling = beliefs_[c].next_sibling;
+          beliefs.push_back(std::move(beliefs_[c]));
+          beliefs.back().next_sibling = new_first;
+          new_first = static_cast<int32_t>(beliefs.size() - 1);
+          c = sibling;
+        }
+        a.first_child = new_first;
+        actions.push_back(a);
+      }
+    }
+  }
+  beliefs_ = std::move(beliefs);
+  actions_ = std::move(actions);
+  root_ = 0;
+  BeliefNode& root = beliefs_[0];
+  root.particles = std::move(particles);
+  root.particles.RecomputeEntropy();
+  root.memory = memory;
+  root.observation = -1;
+  if (root.first_action < 0) Expand(0);
+  // The root's entropy was just recomputed; recompute its actions' sums too,
+  // so that DH at the root is exact.
+  for (int i = 0; i < model_->num_actions(); ++i) {
+    ActionNode& a = actions_[beliefs_[0].first_action + i];
+    a.sum_nh = 0;
+    a.child_particles = 0;
+    for (int32_t c = a.first_child; c >= 0; c = beliefs_[c].next_sibling) {
+      const ParticleCounts& p = beliefs_[c].particles;
+      a.sum_nh += static_cast<double>(p.total()) * p.entropy();
+      a.child_particles += p.total();
+    }
+  }
+  root_samples_.clear();
+  for (const ParticleCounts::Entry& e : beliefs_[0].particles.entries()) {
+    if (model_->IsTerminal(e.state)) continue;
+    root_samples_.insert(root_samples_.end(), static_cast<size_t>(e.count), e.state);
+  }
+  terminal_ = root_samples_.empty();
+}
+
+absl::Status Planner::Advance(int action, int observation) {
+  if (action < 0 || action >= model_->num_actions()) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "action ", action, " out of range [0, ", model_->num_actions(), ")"));
+  }
+  if (observation < 0 || observation >= model_->num_observations()) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "observation ", observation, " out of range [0, ", model_->num_observations(), ")"));
+  }
+  if (terminal_) {
+    return absl::FailedPreconditionError("the episode has ended: every particle is terminal");
+  }
+  const BeliefNode& root = beliefs_[root_];
+  const int32_t child = FindChild(actions_[root.first_action + action], observation);
+  ParticleCounts particles;
+  if (child >= 0) particles = beliefs_[child].particles;
+
+  // Work on a copy of the generator: a failed call must leave no trace.
+  Rng rng = rng_;
+  const int64_t target = options_.min_particles;
+  if (particles.total() < target) {
+    const int64_t tries = (target - particles.total()) * options_.topup_tries_per_particle;
+    const uint32_t n = static_cast<uint32_t>(root_samples_.size());
+    for (int64_t t = 0; t < tries && particles.total() < target; ++t) {
+      const State s = root_samples_[rng.Uniform(n)];
+      const StepResult r = model_->Step(s, action, rng);
+      if (r.observation == observation) particles.Add(r.next, /*track_entropy=*/false);
+    }
+  }
+  if (particles.total() == 0) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "observation ", model_->ObservationName(observation), " (", observation,
+        ") is not possible after action ", model_->ActionName(action), " (", action,
+        ") from the current belief"));
+  }
+  rng_ = rng;
+  const uint64_t memory =
+      child >= 0 ? beliefs_[child].memory
+                 : model_->UpdateMemory(root.memory, action, observation);
+  if (child >= 0) {
+    SetRoot(child, std::move(particles), memory);
+  } else {
+    beliefs_.emplace_back();
+    beliefs_.back().observation = observation;
+    SetRoot(static_cast<int32_t>(beliefs_.size() - 1), std::move(particles), memory);
+  }
+  return absl::OkStatus();
+}
+
+BeliefSummary Planner::Belief(int top_k) const {
+  const ParticleCounts& p = beliefs_[root_].particles;
+  BeliefSummary summary;
+  summary.entropy = p.entropy();
+  summary.particles = p.total();
+  summary.distinct_states = p.distinct();
+  std::vector<ParticleCounts::Entry> entries = p.entries();
+  std::stable_sort(entries.begin(), entries.end(),
+                   [](const auto& x, const auto& y) { return x.count > y.count; });
+  const double total = static_cast<double>(std::max<int64_t>(p.total(), 1));
+  for (size_t i = 0; i < entries.size() && static_cast<int>(i) < top_k; ++i) {
+    summary.top.push_back({entries[i].state, model_->StateToString(entries[i].state),
+                           static_cast<double>(entries[i].count) / total});
+  }
+  return summary;
+}
+
+std::vector<Planner::ChildView> Planner::RootChildren(int action) const {
+  std::vector<ChildView> out;
+  const ActionNode& a = actions_[beliefs_[root_].first_action + action];
+  for (int32_t c = a.first_child; c >= 0; c = beliefs_[c].next_sibling) {
+    out.push_back({beliefs_[c].observation, beliefs_[c].visits, &beliefs_[c].particles});
+  }
+  return out;
+}
+
+double Planner::RootReductionByDefinition(int action) const {
+  double weighted = 0;
+  int64_t n = 0;
+  for (const ChildView& c : RootChildren(action)) {
+    weighted += static_cast<double>(c.particles->total()) * c.particles->ComputeEntropy();
+    n += c.particles->total();
+  }
+  if (n == 0) return 0;
+  return beliefs_[root_].particles.ComputeEntropy() - weighted / static_cast<double>(n);
+}
+
+size_t Planner::MemoryBytes() const {
+  size_t bytes = beliefs_.capacity() * sizeof(BeliefNode) +
+                 actions_.capacity() * sizeof(ActionNode) +
+                 root_samples_.capacity() * sizeof(State);
+  for (const BeliefNode& b : beliefs_) bytes += b.particles.HeapBytes();
+  return bytes;
+}
+
+}  // namespace pomcpe

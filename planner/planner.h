@@ -1,0 +1,180 @@
+// Copyright 2026 The pomcpe Authors.
+//
+// POMCP and POMCPe: online Monte-Carlo planning in POMDPs.
+//
+// POMCP (Silver & Veness, "Monte-Carlo Planning in Large POMDPs", NeurIPS
+// 2010) grows a search tree of alternating belief nodes b (one per
+// action-observation history) and action nodes (b, a) by simulations from
+// states sampled from the root's particles. In a belief node it picks
+//
+//     a* = argmax_a  Q(b,a) + c sqrt(log N(b) / N(b,a))            (UCB1)
+//
+// (untried actions first, ties at random), steps the generative model, and
+// descends into the child for the observation. A new leaf gets its action
+// nodes and the value of a rollout. Every belief node below the root on the
+// path receives the simulated state as a particle, so each node's particle
+// multiset approximates its belief. After a real step (a, o) the child
+// (a, o) becomes the root with its subtree; if it holds too few particles it
+// is topped up by rejection sampling.
+//
+// POMCPe (Pokharel, "Increasing the Value of Information During Planning in
+// Uncertain Environments", Oberlin honors thesis) adds an entropy-reduction
+// bonus that makes information-gathering actions visible to the search:
+//
+//     a* = argmax_a  Q(b,a) + c sqrt(log N(b) / N(b,a))
+//                           + e (DH(b,a) + maxDH(b,a)) / sqrt(log(N(b,a) + 1))
+//
+//   H(b)      entropy of b's particle multiset, updated in O(1) per particle
+//             (Proposition 1; planner/entropy.h);
+//   DH(b,a)   = H(b) - sum_i (n_i / n_a) H(b_i) over the children b_i of
+//             (b, a): the one-step reduction, O(1) from a maintained
+//             sum_i n_i H(b_i);
+//   maxDH     the largest DH offered from the action nodes below (b, a),
+//             once their children hold K_threshold particles, each
+//             multiplied by lambda^d at d levels below (entropy_discount).
+//
+// log(N(b,a) + 1) replaces the thesis's log N(b,a), which is 0 at
+// N(b,a) = 1. With e = 0 POMCPe builds the same tree and picks the same
+// actions as POMCP. The thesis's form, measured as written, locks the root
+// onto the first action whose subtree finds a reduction and recommends among
+// barely-visited actions; PlannerOptions offers the variants measured in
+// docs/pomcpe.md (decay of the entropy term, a noise gate on DH, distance
+// discounts, recommendation by visits), and ApplyVariant names the sets.
+//
+// Reproducibility: a Planner draws all randomness from one generator seeded by
+// PlannerOptions::seed; with a simulation-count budget its results are the
+// same bit for bit on every run.
+//
+// Thread safety: a Planner is not thread-safe; one caller at a time. Budget's
+// `cancel` flag may be set from any thread.
+
+#ifndef POMCPE_PLANNER_PLANNER_H_
+#define POMCPE_PLANNER_PLANNER_H_
+
+#include <memory>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "domains/model.h"
+#include "planner/options.h"
+#include "planner/particle_counts.h"
+
+namespace pomcpe {
+
+// c when PlannerOptions::c is NaN: the model's one-step reward range.
+double DefaultExploration(const Model& model);
+// e when PlannerOptions::e is NaN (see docs/pomcpe.md for the rule's data).
+double DefaultEntropyWeight(const Model& model);
+
+class Planner {
+ public:
+  // Validates `options` (INVALID_ARGUMENT naming the bad field), resolves
+  // NaN defaults, and samples the root's particles from the model's initial
+  // distribution. `model` must outlive nothing: the planner shares it.
+  static absl::StatusOr<std::unique_ptr<Planner>> Create(
+      std::shared_ptr<const Model> model, const PlannerOptions& options);
+
+  Planner(const Planner&) = delete;
+  Planner& operator=(const Planner&) = delete;
+
+  // Runs simulations from the current root until the budget is spent, the
+  // deadline passes or `cancel` is set; at least one simulation always runs,
+  // so best_action is always valid on success. The tree persists across
+  // calls: a second Plan continues the same search.
+  // INVALID_ARGUMENT for a budget without any positive limit;
+  // FAILED_PRECONDITION when the episode has ended (terminal()).
+  absl::StatusOr<PlanResult> Plan(const Budget& budget);
+
+  // Moves the root to the child (action, observation), keeping its subtree
+  // and freeing the rest, and tops it up to min_particles by rejection
+  // sampling from the old root. INVALID_ARGUMENT for an index out of range;
+  // FAILED_PRECONDITION when the episode has ended, or when no particle
+  // consistent with the observation can be produced ("observation o is not
+  // possible after action a"). On any error the planner is left exactly as it
+  // was: same tree, same particles, same random state.
+  absl::Status Advance(int action, int observation);
+
+  // The root belief: entropy, particle count and the `top_k` most probable
+  // states.
+  BeliefSummary Belief(int top_k = 10) const;
+
+  // The current statistics of the root's actions, as Plan reports them.
+  PlanResult Statistics() const;
+
+  // True when every root particle is terminal: the episode is over.
+  bool terminal() const { return terminal_; }
+
+  const PlannerOptions& options() const { return options_; }
+  const Model& model() const { return *model_; }
+  int64_t node_count() const { return static_cast<int64_t>(beliefs_.size()); }
+  int64_t action_node_count() const { return static_cast<int64_t>(actions_.size()); }
+  // Visits of the root belief node (all simulations since it became root).
+  int64_t root_visits() const { return beliefs_[root_].visits; }
+  // Approximate bytes held by the tree (nodes and particle storage).
+  size_t MemoryBytes() const;
+
+  // For tests: the root's particle multiset and one root action's children.
+  const ParticleCounts& root_particles() const { return beliefs_[root_].particles; }
+  struct ChildView {
+    int observation;
+    int64_t visits;
+    const ParticleCounts* particles;
+  };
+  std::vector<ChildView> RootChildren(int action) const;
+  // DH(b, a) of a root action computed from its definition, O(children).
+  double RootReductionByDefinition(int action) const;
+
+ private:
+  struct ActionNode {
+    double q = 0;
+    double sum_nh = 0;  // sum_i n_i H(b_i) over the children
+    double max_dh = 0;
+    int64_t visits = 0;
+    int64_t child_particles = 0;  // n_a = sum_i n_i
+    int32_t first_child = -1;
+  };
+  struct BeliefNode {
+    ParticleCounts particles;
+    int64_t visits = 0;
+    int32_t first_action = -1;  // -1 for a leaf
+    int32_t next_sibling = -1;
+    int32_t observation = -1;
+    uint64_t memory = 0;  // the model's rollout memory at this history
+  };
+  struct SimResult {
+    double value;
+    double offer;  // reduction offered to the action node above
+  };
+
+  Planner(std::shared_ptr<const Model> model, const PlannerOptions& options);
+
+  SimResult Simulate(State s, int32_t b, int depth, double gamma_pow);
+  double Rollout(State s, uint64_t memory, int depth, double gamma_pow);
+  int SelectAction(int32_t b);
+  int Recommend(int32_t b) const;
+  double Reduction(const BeliefNode& b, const ActionNode& a) const;
+  void Expand(int32_t b);
+  int32_t FindChild(const ActionNode& a, int observation) const;
+  void SetRoot(int32_t child, ParticleCounts particles, uint64_t memory);
+  void CollectStats(PlanResult* result) const;
+
+  std::shared_ptr<const Model> model_;
+  PlannerOptions options_;
+  bool entropy_ = false;  // POMCPe bookkeeping on
+  double gamma_;
+  Rng rng_;
+  std::vector<BeliefNode> beliefs_;
+  std::vector<ActionNode> actions_;
+  int32_t root_ = 0;
+  std::vector<State> root_samples_;  // the root's non-terminal particles, flat
+  bool terminal_ = false;
+  // Per Plan call.
+  int max_depth_seen_ = 0;
+  int64_t steps_ = 0;
+  bool tree_full_ = false;
+};
+
+}  // namespace pomcpe
+
+#endif  // POMCPE_PLANNER_PLANNER_H_

@@ -1,0 +1,14 @@
+include(GoogleTest)
+
+# One executable per area; each test's name says what it proves.
+function(pomcpe_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE pomcpe_experiment GTest::gtest_main GTest::gmock)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+pomcpe_test(entropy_test entropy_test.cc)
+pomcpe_test(domains_test long_hallway_test.cc tiger_test.cc rocksample_test.cc registry_test.cc)
+pomcpe_test(planner_test planner_test.cc)
+pomcpe_test(statistical_test statistical_test.cc)
+pomcpe_test(experiment_test experiment_test.cc)

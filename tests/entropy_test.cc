@@ -1,0 +1,97 @@
+// Copyright 2026 The pomcpe Authors.
+//
+// The O(1) entropy update against the definition.
+
+#include "planner/entropy.h"
+
+#include <cmath>
+#include <vector>
+
+#include "domains/random.h"
+#include "gtest/gtest.h"
+#include "planner/particle_counts.h"
+
+namespace pomcpe {
+namespace {
+
+double EntropyOf(const std::vector<int64_t>& counts) {
+  double n = 0;
+  for (int64_t c : counts) n += static_cast<double>(c);
+  double h = 0;
+  for (int64_t c : counts) {
+    if (c > 0) h -= (c / n) * std::log(c / n);
+  }
+  return h;
+}
+
+TEST(EntropyUpdate, IncrementalEqualsRecomputationOverLongRandomInsertions) {
+  for (int states : {2, 7, 50, 1000}) {
+    Rng rng(states);
+    ParticleCounts counts;
+    std::vector<int64_t> reference(states, 0);
+    for (int i = 1; i <= 200000; ++i) {
+      // Skewed draws: low state numbers far more likely.
+      const int s = static_cast<int>(rng.Uniform(1 + rng.Uniform(states)));
+      counts.Add(s, /*track_entropy=*/true);
+      ++reference[s];
+      if (i % 997 == 0 || i < 50) {
+        const double exact = EntropyOf(reference);
+        ASSERT_NEAR(counts.entropy(), exact, 1e-9 * std::max(exact, 1e-3))
+            << "states=" << states << " after " << i << " insertions";
+      }
+    }
+    EXPECT_NEAR(counts.entropy(), counts.ComputeEntropy(), 1e-9 * counts.ComputeEntropy());
+  }
+}
+
+TEST(EntropyUpdate, OneStateSetStaysExactlyZero) {
+  ParticleCounts counts;
+  for (int i = 0; i < 100000; ++i) counts.Add(42, true);
+  EXPECT_EQ(counts.entropy(), 0.0);
+}
+
+TEST(EntropyUpdate, SkewedSetWithOneRareParticleStaysAccurate) {
+  // One rare particle, then 10^6 copies of another state: the thesis's form
+  // drifts here, the log1p form must not.
+  ParticleCounts counts;
+  double thesis = 0;
+  counts.Add(1, true);
+  thesis = ThesisEntropyAfterAdd(thesis, 0, 0);
+  const int64_t n = 1000000;
+  for (int64_t i = 0; i < n; ++i) {
+    thesis = ThesisEntropyAfterAdd(thesis, i + 1, i);
+    counts.Add(2, true);
+  }
+  const double total = static_cast<double>(n + 1);
+  const double exact = std::log(total) - static_cast<double>(n) * std::log(static_cast<double>(n)) / total;
+  EXPECT_NEAR(counts.entropy(), exact, 3e-10 * exact);
+  // Not a requirement, a record of why the rearranged form is used.
+  EXPECT_GT(std::abs(thesis - exact), std::abs(counts.entropy() - exact));
+}
+
+TEST(EntropyUpdate, ThesisFormulaReproducesItsOwnBaseCases) {
+  // Appendix of the thesis: H_1 = 0; H_2 = 0 for a repeated particle and
+  // log 2 for a new one.
+  EXPECT_NEAR(ThesisEntropyAfterAdd(0, 0, 0), 0, 1e-15);
+  EXPECT_NEAR(ThesisEntropyAfterAdd(0, 1, 1), 0, 1e-15);
+  EXPECT_NEAR(ThesisEntropyAfterAdd(0, 1, 0), std::log(2.0), 1e-15);
+  EXPECT_NEAR(EntropyAfterAdd(0, 1, 0), std::log(2.0), 1e-15);
+  EXPECT_EQ(EntropyAfterAdd(0, 1, 1), 0.0);
+}
+
+TEST(ParticleCounts, CountsAndInsertionOrderSurviveTheSwitchToHashing) {
+  ParticleCounts counts;
+  for (int round = 0; round < 3; ++round) {
+    for (State s = 100; s < 200; ++s) counts.Add(s * 7919, false);
+  }
+  ASSERT_EQ(counts.distinct(), 100);
+  EXPECT_EQ(counts.total(), 300);
+  for (int i = 0; i < 100; ++i) {
+    EXPECT_EQ(counts.entries()[i].state, static_cast<State>(100 + i) * 7919);
+    EXPECT_EQ(counts.entries()[i].count, 3);
+  }
+  EXPECT_NEAR(counts.ComputeEntropy(), std::log(100.0), 1e-12);
+}
+
+}  // namespace
+}  // namespace pomcpe

@@ -1,0 +1,95 @@
+// Copyright 2026 The pomcpe Authors.
+
+#include "experiment/runner.h"
+
+#include "absl/strings/str_cat.h"
+#include "domains/registry.h"
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+
+namespace pomcpe {
+namespace {
+
+using ::testing::HasSubstr;
+
+ExperimentConfig Small() {
+  ExperimentConfig c;
+  c.domain = "long_hallway";
+  c.episodes = 6;
+  c.sims_per_step = 300;
+  c.max_steps = 40;
+  return c;
+}
+
+TEST(Experiment, ResultsDoNotDependOnTheThreadCount) {
+  ExperimentConfig one = Small(), two = Small();
+  one.threads = 1;
+  two.threads = 3;
+  auto a = RunExperiment(one), b = RunExperiment(two);
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_EQ(a->mean_discounted(), b->mean_discounted());
+  EXPECT_EQ(a->mean_steps(), b->mean_steps());
+  EXPECT_EQ(a->success_rate(), b->success_rate());
+}
+
+TEST(Experiment, JsonHasTheDocumentedKeys) {
+  auto s = RunExperiment(Small());
+  ASSERT_TRUE(s.ok());
+  const std::string json = ToJson(*s);
+  for (const char* key : {"domain", "params", "algorithm", "c", "e", "k_threshold",
+                          "entropy_discount", "episodes", "mean_discounted", "se_discounted",
+                          "mean_cumulative", "se_cumulative", "success_rate", "mean_steps",
+                          "sims_per_sec", "mean_sims_per_step"}) {
+    EXPECT_THAT(json, HasSubstr(absl::StrCat("\"", key, "\":"))) << key;
+  }
+  EXPECT_EQ(s->episodes(), 6);
+  EXPECT_EQ(s->mean_sims_per_step(), 300);
+}
+
+TEST(Experiment, GridExpandsEveryCombinationInOrder) {
+  auto configs = ExpandGrid(Small(), "c=10,20;e=0,100,500");
+  ASSERT_TRUE(configs.ok());
+  ASSERT_EQ(configs->size(), 6u);
+  EXPECT_EQ((*configs)[0].planner.c, 10);
+  EXPECT_EQ((*configs)[0].planner.e, 0);
+  EXPECT_EQ((*configs)[5].planner.c, 20);
+  EXPECT_EQ((*configs)[5].planner.e, 500);
+  EXPECT_FALSE(ExpandGrid(Small(), "c").ok());
+  EXPECT_THAT(ExpandGrid(Small(), "z=1").status().message(), HasSubstr("unknown option"));
+}
+
+TEST(Experiment, OptionsRejectBadValues) {
+  ExperimentConfig c = Small();
+  EXPECT_FALSE(SetOption("algorithm", "mcts", &c).ok());
+  EXPECT_FALSE(SetOption("c", "abc", &c).ok());
+  EXPECT_FALSE(SetOption("entropy_decay", "fast", &c).ok());
+  EXPECT_TRUE(SetOption("entropy_decay", "ucb", &c).ok());
+  EXPECT_EQ(c.planner.entropy_decay, EntropyDecay::kUcb);
+  // POMCP has no variant: choosing it resets the recommendation to argmax Q.
+  EXPECT_TRUE(SetOption("algorithm", "pomcp", &c).ok());
+  EXPECT_TRUE(SetOption("variant", "default", &c).ok());
+  EXPECT_EQ(c.variant, "");
+  c.episodes = 0;
+  EXPECT_EQ(RunExperiment(c).status().code(), absl::StatusCode::kInvalidArgument);
+  c = Small();
+  c.domain = "nope";
+  EXPECT_EQ(RunExperiment(c).status().code(), absl::StatusCode::kNotFound);
+}
+
+TEST(Experiment, SuccessRateCountsEventsAndEpisodesCutShort) {
+  EpisodeResult tiger;
+  tiger.successes = 3;
+  tiger.failures = 1;
+  tiger.hit_step_limit = true;  // Tiger has no terminal states: not a failure
+  ExperimentConfig config;
+  EXPECT_DOUBLE_EQ(Summarize(config, **MakeModel("tiger", ""), {tiger}, 1).success_rate(), 0.75);
+  EpisodeResult star, lost;
+  star.successes = 1;
+  lost.hit_step_limit = true;  // Long Hallway: an episode that never ended failed
+  EXPECT_DOUBLE_EQ(
+      Summarize(config, **MakeModel("long_hallway", ""), {star, lost}, 1).success_rate(), 0.5);
+}
+
+}  // namespace
+}  // namespace pomcpe

@@ -1,0 +1,278 @@
+// Copyright 2026 The pomcpe Authors.
+//
+// Contracts of planner/planner.h: equivalence of POMCPe at e = 0 with POMCP,
+// reproducibility, tree reuse, failed calls that change nothing, budgets.
+
+#include "planner/planner.h"
+
+#include <atomic>
+#include <thread>
+
+#include "domains/long_hallway.h"
+#include "domains/rocksample.h"
+#include "domains/tiger.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+
+namespace pomcpe {
+namespace {
+
+using ::testing::HasSubstr;
+using LH = LongHallway;
+
+std::shared_ptr<const Model> Hallway(int k = 1, bool at_e = false) {
+  return std::make_shared<LongHallway>(k, k, at_e);
+}
+
+std::unique_ptr<Planner> MakePlanner(std::shared_ptr<const Model> model, PlannerOptions o) {
+  auto planner = Planner::Create(std::move(model), o);
+  EXPECT_TRUE(planner.ok()) << planner.status();
+  return *std::move(planner);
+}
+
+Budget Sims(int64_t n) {
+  Budget b;
+  b.simulations = n;
+  return b;
+}
+
+void ExpectSameStats(const PlanResult& a, const PlanResult& b) {
+  ASSERT_EQ(a.actions.size(), b.actions.size());
+  EXPECT_EQ(a.best_action, b.best_action);
+  EXPECT_EQ(a.nodes, b.nodes);
+  EXPECT_EQ(a.model_steps, b.model_steps);
+  for (size_t i = 0; i < a.actions.size(); ++i) {
+    EXPECT_EQ(a.actions[i].visits, b.actions[i].visits) << "action " << i;
+    EXPECT_EQ(a.actions[i].q, b.actions[i].q) << "action " << i;
+  }
+}
+
+TEST(Planner, PomcpeWithZeroEntropyWeightBuildsTheSameTreeAsPomcp) {
+  for (auto model : {Hallway(), std::shared_ptr<const Model>(std::make_shared<Tiger>()),
+                     std::shared_ptr<const Model>(
+                         std::make_shared<RockSample>(*RockSample::Create(7, 8)))}) {
+    PlannerOptions pomcp;
+    pomcp.algorithm = Algorithm::kPomcp;
+    pomcp.seed = 7;
+    PlannerOptions pomcpe = pomcp;
+    pomcpe.algorithm = Algorithm::kPomcpe;
+    pomcpe.e = 0;
+    pomcpe.recommendation = Recommendation::kQ;
+    auto p = MakePlanner(model, pomcp), q = MakePlanner(model, pomcpe);
+    Rng world(3);
+    State s = model->SampleInitialState(world);
+    for (int step = 0; step < 5; ++step) {
+      auto a = p->Plan(Sims(2000)), b = q->Plan(Sims(2000));
+      ASSERT_TRUE(a.ok() && b.ok());
+      ExpectSameStats(*a, *b);
+      const StepResult r = model->Step(s, a->best_action, world);
+      if (r.terminal) break;
+      ASSERT_TRUE(p->Advance(a->best_action, r.observation).ok());
+      ASSERT_TRUE(q->Advance(a->best_action, r.observation).ok());
+      s = r.next;
+    }
+  }
+}
+
+TEST(Planner, SameSeedSameResultsBitForBit) {
+  PlannerOptions o;
+  o.seed = 99;
+  auto p = MakePlanner(Hallway(), o), q = MakePlanner(Hallway(), o);
+  for (int i = 0; i < 3; ++i) {
+    auto a = p->Plan(Sims(3000)), b = q->Plan(Sims(3000));
+    ExpectSameStats(*a, *b);
+    for (size_t k = 0; k < a->actions.size(); ++k) {
+      EXPECT_EQ(a->actions[k].dh, b->actions[k].dh);
+      EXPECT_EQ(a->actions[k].max_dh, b->actions[k].max_dh);
+    }
+  }
+  o.seed = 100;
+  auto other = MakePlanner(Hallway(), o);
+  auto c = other->Plan(Sims(3000));
+  auto d = MakePlanner(Hallway(), PlannerOptions{})->Plan(Sims(3000));
+  EXPECT_NE(c->model_steps, d->model_steps);  // the seed matters
+}
+
+TEST(Planner, MaintainedReductionEqualsTheDefinition) {
+  PlannerOptions o;
+  o.entropy_gate = 0;  // DH itself, not the gated value
+  auto p = MakePlanner(Hallway(1, /*at_e=*/true), o);
+  auto plan = p->Plan(Sims(5000));
+  ASSERT_TRUE(plan.ok());
+  bool some_reduction = false;
+  for (const ActionStats& a : plan->actions) {
+    EXPECT_NEAR(a.dh, p->RootReductionByDefinition(a.action), 1e-9);
+    some_reduction |= a.dh > 0.5;
+  }
+  // From E, moving backward into F reveals the hallway: log 2 of entropy.
+  EXPECT_TRUE(some_reduction);
+  EXPECT_NEAR(plan->actions[LH::kBackward].dh, std::log(2.0), 0.05);
+}
+
+TEST(Planner, AdvanceMakesTheChildTheRootWithItsCountsIntact) {
+  auto p = MakePlanner(Hallway(), PlannerOptions{});
+  ASSERT_TRUE(p->Plan(Sims(5000)).ok());
+  auto children = p->RootChildren(LH::kForward);
+  ASSERT_EQ(children.size(), 1u);  // deterministic: one observation
+  const int64_t child_visits = children[0].visits;
+  const int64_t child_particles = children[0].particles->total();
+  const int observation = children[0].observation;
+  ASSERT_GT(child_visits, 0);
+  ASSERT_TRUE(p->Advance(LH::kForward, observation).ok());
+  EXPECT_EQ(p->root_visits(), child_visits);
+  EXPECT_EQ(p->root_particles().total(), std::max<int64_t>(child_particles, 1000));
+  // Both hallways remain possible after one step north: entropy log 2.
+  EXPECT_NEAR(p->Belief().entropy, std::log(2.0), 0.01);
+  // The subtree's statistics came along: the new root already has tried actions.
+  EXPECT_GE(p->Statistics().best_action, 0);
+}
+
+TEST(Planner, ImpossibleObservationFailsAndLeavesThePlannerAsItWas) {
+  PlannerOptions o;
+  o.seed = 5;
+  auto p = MakePlanner(Hallway(), o), twin = MakePlanner(Hallway(), o);
+  ASSERT_TRUE(p->Plan(Sims(2000)).ok());
+  ASSERT_TRUE(twin->Plan(Sims(2000)).ok());
+  // Stepping forward from A can never show room F's "left" observation.
+  const absl::Status bad = p->Advance(LH::kForward, 16);
+  EXPECT_EQ(bad.code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(bad.message(), HasSubstr("not possible"));
+  EXPECT_EQ(p->Advance(-1, 0).code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(p->Advance(0, 48).code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(p->node_count(), twin->node_count());
+  ExpectSameStats(*p->Plan(Sims(2000)), *twin->Plan(Sims(2000)));
+  EXPECT_EQ(p->Belief().entropy, twin->Belief().entropy);
+}
+
+TEST(Planner, AdvanceToAnUnexpandedObservationTopsUpByRejection) {
+  PlannerOptions o;
+  o.particles = 500;
+  auto p = MakePlanner(std::make_shared<Tiger>(), o);
+  ASSERT_TRUE(p->Plan(Sims(10)).ok());
+  ASSERT_TRUE(p->Advance(Tiger::kListen, Tiger::kTigerLeft).ok());
+  EXPECT_GE(p->root_particles().total(), 500);
+  // Bayes: P(tiger left | heard left) = 0.85.
+  const BeliefSummary belief = p->Belief();
+  ASSERT_FALSE(belief.top.empty());
+  EXPECT_EQ(belief.top[0].name, "tiger_left");
+  EXPECT_NEAR(belief.top[0].probability, 0.85, 0.05);
+}
+
+TEST(Planner, TerminalRootEndsTheEpisode) {
+  auto model = Hallway(1, /*at_e=*/true);
+  PlannerOptions o;
+  auto p = MakePlanner(model, o);
+  // Walk the optimal route by hand, feeding the planner the true observations.
+  const LongHallway& lh = static_cast<const LongHallway&>(*model);
+  State s = lh.MakeState(LH::kLeftHallway, 1, 2, LH::kWest);
+  Rng rng(1);
+  for (int a : {LH::kBackward, LH::kForward, LH::kForward, LH::kTurnRight, LH::kForward,
+                LH::kForward, LH::kTurnLeft, LH::kForward, LH::kForward}) {
+    ASSERT_FALSE(p->terminal());
+    const StepResult r = lh.Step(s, a, rng);
+    ASSERT_TRUE(p->Advance(a, r.observation).ok()) << lh.StateToString(s);
+    s = r.next;
+  }
+  EXPECT_TRUE(lh.IsTerminal(s));
+  EXPECT_TRUE(p->terminal());
+  EXPECT_EQ(p->Plan(Sims(10)).status().code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_EQ(p->Advance(0, 0).code(), absl::StatusCode::kFailedPrecondition);
+}
+
+TEST(Planner, BudgetWithoutLimitsOrNegativeIsRejected) {
+  auto p = MakePlanner(Hallway(), PlannerOptions{});
+  EXPECT_EQ(p->Plan(Budget{}).status().code(), absl::StatusCode::kInvalidArgument);
+  Budget negative;
+  negative.simulations = -1;
+  EXPECT_EQ(p->Plan(negative).status().code(), absl::StatusCode::kInvalidArgument);
+  Budget time;
+  time.time = absl::Milliseconds(-5);
+  EXPECT_EQ(p->Plan(time).status().code(), absl::StatusCode::kInvalidArgument);
+}
+
+TEST(Planner, TimeBudgetAndDeadlineEndTheSearchAnytime) {
+  auto p = MakePlanner(Hallway(2), PlannerOptions{});
+  Budget b;
+  b.time = absl::Milliseconds(30);
+  auto timed = p->Plan(b);
+  ASSERT_TRUE(timed.ok());
+  EXPECT_GT(timed->simulations, 10);
+  EXPECT_GE(timed->best_action, 0);
+  EXPECT_LT(timed->elapsed, absl::Seconds(2));  // loose: timing is measured in bench/
+  Budget late;
+  late.time = absl::Seconds(10);
+  late.deadline = absl::Now() - absl::Seconds(1);  // already passed
+  auto rushed = p->Plan(late);
+  ASSERT_TRUE(rushed.ok());
+  EXPECT_EQ(rushed->simulations, 1);  // one simulation always runs
+  EXPECT_TRUE(rushed->stopped_early);
+  EXPECT_GE(rushed->best_action, 0);
+}
+
+TEST(Planner, CancelFlagStopsALongSearch) {
+  auto p = MakePlanner(Hallway(2), PlannerOptions{});
+  std::atomic<bool> cancel{false};
+  Budget b;
+  b.time = absl::Seconds(60);
+  b.cancel = &cancel;
+  std::thread stopper([&] {
+    absl::SleepFor(absl::Milliseconds(20));
+    cancel = true;
+  });
+  const absl::Time start = absl::Now();
+  auto r = p->Plan(b);
+  stopper.join();
+  ASSERT_TRUE(r.ok());
+  EXPECT_TRUE(r->stopped_early);
+  EXPECT_LT(absl::Now() - start, absl::Seconds(10));
+}
+
+TEST(Planner, NodeLimitStopsTheTreeGrowingButPlanStillAnswers) {
+  PlannerOptions o;
+  o.max_nodes = 200;
+  auto p = MakePlanner(Hallway(2), o);
+  auto r = p->Plan(Sims(20000));
+  ASSERT_TRUE(r.ok());
+  EXPECT_LE(r->nodes, 200);
+  EXPECT_TRUE(r->tree_full);
+  EXPECT_EQ(r->simulations, 20000);
+  EXPECT_GE(r->best_action, 0);
+}
+
+TEST(Planner, InvalidOptionsNameTheField) {
+  PlannerOptions o;
+  o.c = -1;
+  EXPECT_THAT(Planner::Create(Hallway(), o).status().message(), HasSubstr("option c"));
+  o = PlannerOptions{};
+  o.entropy_discount = 0;
+  EXPECT_THAT(Planner::Create(Hallway(), o).status().message(), HasSubstr("entropy_discount"));
+  o = PlannerOptions{};
+  o.particles = 0;
+  EXPECT_THAT(Planner::Create(Hallway(), o).status().message(), HasSubstr("particles"));
+  EXPECT_FALSE(Planner::Create(nullptr, PlannerOptions{}).ok());
+}
+
+TEST(Planner, DefaultsComeFromTheModelsRewardRange) {
+  auto p = MakePlanner(std::make_shared<Tiger>(), PlannerOptions{});
+  EXPECT_DOUBLE_EQ(p->options().c, 110);
+  EXPECT_DOUBLE_EQ(p->options().gamma, 0.95);
+  EXPECT_EQ(p->options().recommendation, Recommendation::kVisits);
+  PlannerOptions pomcp;
+  pomcp.algorithm = Algorithm::kPomcp;
+  auto q = MakePlanner(std::make_shared<Tiger>(), pomcp);
+  EXPECT_EQ(q->options().e, 0);
+  EXPECT_EQ(q->options().recommendation, Recommendation::kQ);
+}
+
+TEST(Planner, ThesisVariantIsSpecSectionOne) {
+  PlannerOptions o;
+  ASSERT_TRUE(ApplyVariant("thesis", &o).ok());
+  EXPECT_EQ(o.entropy_discount, 1.0);
+  EXPECT_EQ(o.entropy_gate, 0.0);
+  EXPECT_EQ(o.entropy_decay, EntropyDecay::kLog);
+  EXPECT_EQ(o.recommendation, Recommendation::kQ);
+  EXPECT_EQ(ApplyVariant("best", &o).code(), absl::StatusCode::kInvalidArgument);
+}
+
+}  // namespace
+}  // namespace pomcpe

@@ -1,0 +1,50 @@
+// Copyright 2026 The pomcpe Authors.
+//
+// Statistical tests with fixed seeds: margins wide enough for honest noise,
+// narrow enough that a broken planner fails.
+
+#include "experiment/runner.h"
+#include "gtest/gtest.h"
+
+namespace pomcpe {
+namespace {
+
+TEST(Statistical, PomcpOnTigerBeatsListeningForeverAndOpeningAtRandom) {
+  ExperimentConfig c;
+  c.domain = "tiger";
+  c.planner.algorithm = Algorithm::kPomcp;
+  // Tiger's returns span far more than its one-step reward range (random
+  // rollouts to a 90-step horizon), so the default c = 110 explores too
+  // little; 200 is the best of a small grid (docs/pomcpe.md).
+  c.planner.c = 200;
+  c.episodes = 40;
+  c.max_steps = 30;
+  c.sims_per_step = 2000;
+  auto s = RunExperiment(c);
+  ASSERT_TRUE(s.ok()) << s.status();
+  // Baselines over 30 steps at gamma 0.95: always listening earns
+  // -(1 - 0.95^30) / 0.05 = -15.7; opening a random door every step earns
+  // -45 per step, -354 discounted.
+  EXPECT_GT(s->mean_discounted() - 3 * s->se_discounted(), -15.7) << ToJson(*s);
+  EXPECT_GT(s->success_rate(), 0.8) << ToJson(*s);
+}
+
+TEST(Statistical, PomcpeReachesTheStarWherePomcpDoesNot) {
+  ExperimentConfig c;
+  c.domain = "long_hallway";
+  c.params = "k1=1,k2=1";
+  c.episodes = 30;
+  c.max_steps = 60;
+  c.sims_per_step = 3000;
+  auto pomcpe = RunExperiment(c);
+  ASSERT_TRUE(pomcpe.ok()) << pomcpe.status();
+  c.planner.algorithm = Algorithm::kPomcp;
+  auto pomcp = RunExperiment(c);
+  ASSERT_TRUE(pomcp.ok()) << pomcp.status();
+  EXPECT_GE(pomcpe->success_rate(), 0.9) << ToJson(*pomcpe);
+  EXPECT_LE(pomcp->success_rate(), 0.75) << ToJson(*pomcp);
+  EXPECT_GT(pomcpe->mean_discounted(), pomcp->mean_discounted() + 20);
+}
+
+}  // namespace
+}  // namespace pomcpe
