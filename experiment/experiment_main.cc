@@ -40,6 +40,8 @@ ABSL_FLAG(std::optional<std::string>, entropy_decay, std::nullopt,
 ABSL_FLAG(std::optional<bool>, entropy_gamma_discount, std::nullopt,
           "also discount a reduction by gamma^d");
 ABSL_FLAG(std::optional<std::string>, recommendation, std::nullopt, "q or visits");
+ABSL_FLAG(std::optional<double>, shaping, std::nullopt,
+          "weight of potential-based entropy shaping (0 = off)");
 ABSL_FLAG(int, particles, 1000, "root particles");
 ABSL_FLAG(int64_t, sims_per_step, 10000, "simulations per step (0: time only)");
 ABSL_FLAG(double, time_per_step_ms, 0, "planning time per step in ms (0: simulations only)");
@@ -102,6 +104,7 @@ int main(int argc, char** argv) {
   add_number("e", absl::GetFlag(FLAGS_e));
   add_number("entropy_discount", absl::GetFlag(FLAGS_entropy_discount));
   add_number("entropy_gate", absl::GetFlag(FLAGS_entropy_gate));
+  add_number("shaping", absl::GetFlag(FLAGS_shaping));
   if (auto v = absl::GetFlag(FLAGS_entropy_decay)) settings.emplace_back("entropy_decay", *v);
   if (auto v = absl::GetFlag(FLAGS_recommendation)) settings.emplace_back("recommendation", *v);
   if (auto v = absl::GetFlag(FLAGS_entropy_gamma_discount)) {

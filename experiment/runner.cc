@@ -146,12 +146,13 @@ absl::Status SetOption(const std::string& key, const std::string& value,
       return BadValue(key, value, "true or false");
     }
   } else if (key == "c" || key == "e" || key == "entropy_discount" ||
-             key == "entropy_gate") {
+             key == "entropy_gate" || key == "shaping") {
     if (!numeric || std::isnan(number)) return BadValue(key, value, "a number");
     if (key == "c") o.c = number;
     if (key == "e") o.e = number;
     if (key == "entropy_discount") o.entropy_discount = number;
     if (key == "entropy_gate") o.entropy_gate = number;
+    if (key == "shaping") o.shaping = number;
   } else if (key == "k_threshold" || key == "particles") {
     int integer = 0;
     if (!absl::SimpleAtoi(value, &integer)) return BadValue(key, value, "an integer");
@@ -161,7 +162,8 @@ absl::Status SetOption(const std::string& key, const std::string& value,
     return absl::InvalidArgumentError(absl::StrCat(
         "unknown option '", key,
         "'; allowed: algorithm, variant, c, e, k_threshold, entropy_discount, "
-        "entropy_gate, entropy_decay, entropy_gamma_discount, recommendation, particles"));
+        "entropy_gate, entropy_decay, entropy_gamma_discount, recommendation, shaping, "
+        "particles"));
   }
   return absl::OkStatus();
 }
@@ -187,6 +189,7 @@ pomcpe::v1::ExperimentSummary Summarize(const ExperimentConfig& config, const Mo
                          (o.recommendation == Recommendation::kAuto && entropy);
   s.set_recommendation(by_visits ? "visits" : "q");
   s.set_particles(o.particles);
+  s.set_shaping(entropy ? o.shaping : 0);
   s.set_sims_per_step(static_cast<int32_t>(config.sims_per_step));
   s.set_time_per_step_ms(absl::ToDoubleMilliseconds(config.time_per_step));
   s.set_max_steps(config.max_steps);
@@ -325,17 +328,17 @@ absl::StatusOr<std::vector<ExperimentConfig>> ExpandGrid(const ExperimentConfig&
 
 std::string FormatTable(const std::vector<pomcpe::v1::ExperimentSummary>& rows) {
   std::string out = absl::StrFormat(
-      "%-12s %-16s %-7s %-8s %7s %7s %5s %5s %-6s %-6s | %18s %18s %7s %7s %10s %9s\n",
-      "domain", "params", "algo", "variant", "c", "e", "lam", "gate", "decay", "rec",
+      "%-12s %-16s %-7s %-8s %7s %7s %5s %5s %-6s %-6s %6s | %18s %18s %7s %7s %10s %9s\n",
+      "domain", "params", "algo", "variant", "c", "e", "lam", "gate", "decay", "rec", "shape",
       "discounted", "cumulative", "success", "steps", "sims/s", "sims/step");
   for (const auto& r : rows) {
     absl::StrAppendFormat(
         &out,
-        "%-12s %-16s %-7s %-8s %7.1f %7.1f %5.2f %5.1f %-6s %-6s | %9.3f +- %6.3f %9.3f +- "
+        "%-12s %-16s %-7s %-8s %7.1f %7.1f %5.2f %5.1f %-6s %-6s %6.1f | %9.3f +- %6.3f %9.3f +- "
         "%6.3f %6.1f%% %7.1f %10.0f %9.0f\n",
         r.domain(), r.params().empty() ? "-" : r.params(), r.algorithm(),
         r.variant().empty() ? "-" : r.variant(), r.c(), r.e(), r.entropy_discount(),
-        r.entropy_gate(), r.entropy_decay(), r.recommendation(), r.mean_discounted(),
+        r.entropy_gate(), r.entropy_decay(), r.recommendation(), r.shaping(), r.mean_discounted(),
         r.se_discounted(), r.mean_cumulative(), r.se_cumulative(), 100 * r.success_rate(),
         r.mean_steps(), r.sims_per_sec(), r.mean_sims_per_step());
   }

@@ -62,7 +62,7 @@ absl::StatusOr<EpisodeResult> RunEpisode(std::shared_ptr<const Model> model,
 
 // Sets one planner option by name from text, for flags and grid axes:
 // algorithm, variant, c, e, k_threshold, entropy_discount, entropy_gate,
-// entropy_decay, entropy_gamma_discount, recommendation, particles.
+// entropy_decay, entropy_gamma_discount, recommendation, shaping, particles.
 absl::Status SetOption(const std::string& key, const std::string& value,
                        ExperimentConfig* config);
 

@@ -13,6 +13,7 @@ absl::Status ApplyVariant(absl::string_view variant, PlannerOptions* o) {
     o->entropy_discount = 1.0;
     o->entropy_gamma_discount = false;
     o->recommendation = Recommendation::kQ;
+    o->shaping = 0;
     return absl::OkStatus();
   }
   if (variant == "default") {
@@ -23,6 +24,7 @@ absl::Status ApplyVariant(absl::string_view variant, PlannerOptions* o) {
     o->entropy_discount = defaults.entropy_discount;
     o->entropy_gamma_discount = defaults.entropy_gamma_discount;
     o->recommendation = defaults.recommendation;
+    o->shaping = defaults.shaping;
     return absl::OkStatus();
   }
   if (variant == "custom") return absl::OkStatus();

@@ -67,6 +67,12 @@ struct PlannerOptions {
   // belief, n_a the particles in the action's children. 0 = no gate.
   double entropy_gate = 15.0;
   Recommendation recommendation = Recommendation::kAuto;
+  // Weight w of potential-based entropy shaping (Ng, Harada & Russell 1999,
+  // potential -w H(b)): each tree step's return gains w (H(b) - gamma H(b')),
+  // H taken from a node once it holds k_threshold particles. Information
+  // then enters Q itself, discounted by distance, and stops paying once the
+  // belief is certain. 0 = off (the thesis has no shaping).
+  double shaping = 0.0;
 
   // Particles at the root: sampled from the model's initial distribution at
   // creation, and the target of the rejection top-up after Advance.

@@ -28,6 +28,7 @@ absl::Status Validate(const Model& model, const PlannerOptions& o) {
     return Invalid("entropy_discount", "in (0, 1]", o.entropy_discount);
   }
   if (!(o.entropy_gate >= 0)) return Invalid("entropy_gate", ">= 0", o.entropy_gate);
+  if (!(o.shaping >= 0)) return Invalid("shaping", ">= 0", o.shaping);
   if (o.particles < 1 || o.particles > 10'000'000) {
     return Invalid("particles", "in [1, 10^7]", o.particles);
   }
@@ -178,7 +179,8 @@ double Planner::Rollout(State s, uint64_t memory, int depth, double gamma_pow) {
   return total;
 }
 
-Planner::SimResult Planner::Simulate(State s, int32_t b, int depth, double gamma_pow) {
+Planner::SimResult Planner::Simulate(State s, int32_t b, int depth, double gamma_pow,
+                                     double h) {
   if (gamma_pow < options_.epsilon || depth >= options_.max_depth) return {0.0, 0.0};
   max_depth_seen_ = std::max(max_depth_seen_, depth);
   if (beliefs_[b].first_action < 0) {
@@ -223,17 +225,28 @@ Planner::SimResult Planner::Simulate(State s, int32_t b, int depth, double gamma
     }
   }
 
+  // Potential-based shaping with potential -w H: the step earns
+  // w (H(b) - gamma H(child)), which rewards resolving uncertainty sooner and
+  // telescopes along the path to w (H(root) - gamma^L H(leaf)).
+  double h_child = h;
+  if (child >= 0 && beliefs_[child].particles.total() >= options_.k_threshold) {
+    h_child = beliefs_[child].particles.entropy();
+  }
+  const double shaping = entropy_ && options_.shaping > 0
+                             ? options_.shaping * (h - gamma_ * h_child)
+                             : 0.0;
+
   double future = 0.0, below = 0.0;
   if (!step.terminal) {
     if (child >= 0) {
-      const SimResult sub = Simulate(step.next, child, depth + 1, gamma_pow * gamma_);
+      const SimResult sub = Simulate(step.next, child, depth + 1, gamma_pow * gamma_, h_child);
       future = sub.value;
       below = sub.offer;
     } else {
       future = Rollout(step.next, child_memory, depth + 1, gamma_pow * gamma_);
     }
   }
-  const double value = step.reward + gamma_ * future;
+  const double value = step.reward + shaping + gamma_ * future;
 
   BeliefNode& node = beliefs_[b];
   ActionNode& action = actions_[an];
@@ -343,7 +356,7 @@ absl::StatusOr<PlanResult> Planner::Plan(const Budget& budget) {
   int64_t done = 0;
   while (true) {
     const State s = root_samples_[rng_.Uniform(n)];
-    Simulate(s, root_, 0, 1.0);
+    Simulate(s, root_, 0, 1.0, beliefs_[root_].particles.entropy());
     ++done;
     if (budget.simulations > 0 && done >= budget.simulations) break;
     if (budget.cancel != nullptr && budget.cancel->load(std::memory_order_relaxed)) {

@@ -149,7 +149,9 @@ class Planner {
 
   Planner(std::shared_ptr<const Model> model, const PlannerOptions& options);
 
-  SimResult Simulate(State s, int32_t b, int depth, double gamma_pow);
+  // `h` is the entropy estimate of b used by entropy shaping: H(b) once b
+  // holds k_threshold particles, else its parent's estimate.
+  SimResult Simulate(State s, int32_t b, int depth, double gamma_pow, double h);
   double Rollout(State s, uint64_t memory, int depth, double gamma_pow);
   int SelectAction(int32_t b);
   int Recommend(int32_t b) const;
