@@ -34,6 +34,7 @@ target_link_libraries(pomcpe_model INTERFACE absl::status absl::statusor absl::s
 add_subdirectory(domains)
 add_subdirectory(planner)
 add_subdirectory(experiment)
+add_subdirectory(bench)
 
 enable_testing()
 add_subdirectory(tests)

@@ -37,9 +37,11 @@ ABSL_FLAG(std::optional<double>, entropy_gate, std::nullopt,
           "noise gate z on one-step reductions (0 = off)");
 ABSL_FLAG(std::optional<std::string>, entropy_decay, std::nullopt,
           "decay of the entropy term: log, ucb or linear");
+ABSL_FLAG(std::optional<bool>, entropy_gate_hard, std::nullopt,
+          "apply the gate as a hard threshold instead of subtracting it");
 ABSL_FLAG(std::optional<bool>, entropy_gamma_discount, std::nullopt,
           "also discount a reduction by gamma^d");
-ABSL_FLAG(std::optional<std::string>, recommendation, std::nullopt, "q or visits");
+ABSL_FLAG(std::optional<std::string>, recommendation, std::nullopt, "q, visits or q_visited");
 ABSL_FLAG(std::optional<double>, shaping, std::nullopt,
           "weight of potential-based entropy shaping (0 = off)");
 ABSL_FLAG(int, particles, 1000, "root particles");
@@ -107,6 +109,9 @@ int main(int argc, char** argv) {
   add_number("shaping", absl::GetFlag(FLAGS_shaping));
   if (auto v = absl::GetFlag(FLAGS_entropy_decay)) settings.emplace_back("entropy_decay", *v);
   if (auto v = absl::GetFlag(FLAGS_recommendation)) settings.emplace_back("recommendation", *v);
+  if (auto v = absl::GetFlag(FLAGS_entropy_gate_hard)) {
+    settings.emplace_back("entropy_gate_hard", *v ? "true" : "false");
+  }
   if (auto v = absl::GetFlag(FLAGS_entropy_gamma_discount)) {
     settings.emplace_back("entropy_gamma_discount", *v ? "true" : "false");
   }

@@ -134,17 +134,21 @@ absl::Status SetOption(const std::string& key, const std::string& value,
       o.recommendation = Recommendation::kQ;
     } else if (value == "visits") {
       o.recommendation = Recommendation::kVisits;
+    } else if (value == "q_visited") {
+      o.recommendation = Recommendation::kQVisited;
     } else {
-      return BadValue(key, value, "q or visits");
+      return BadValue(key, value, "q, visits or q_visited");
     }
-  } else if (key == "entropy_gamma_discount") {
+  } else if (key == "entropy_gamma_discount" || key == "entropy_gate_hard") {
+    bool flag;
     if (value == "true" || value == "1") {
-      o.entropy_gamma_discount = true;
+      flag = true;
     } else if (value == "false" || value == "0") {
-      o.entropy_gamma_discount = false;
+      flag = false;
     } else {
       return BadValue(key, value, "true or false");
     }
+    (key == "entropy_gamma_discount" ? o.entropy_gamma_discount : o.entropy_gate_hard) = flag;
   } else if (key == "c" || key == "e" || key == "entropy_discount" ||
              key == "entropy_gate" || key == "shaping") {
     if (!numeric || std::isnan(number)) return BadValue(key, value, "a number");
@@ -162,7 +166,8 @@ absl::Status SetOption(const std::string& key, const std::string& value,
     return absl::InvalidArgumentError(absl::StrCat(
         "unknown option '", key,
         "'; allowed: algorithm, variant, c, e, k_threshold, entropy_discount, "
-        "entropy_gate, entropy_decay, entropy_gamma_discount, recommendation, shaping, "
+        "entropy_gate, entropy_gate_hard, entropy_decay, entropy_gamma_discount, "
+        "recommendation, shaping, "
         "particles"));
   }
   return absl::OkStatus();
@@ -185,9 +190,12 @@ pomcpe::v1::ExperimentSummary Summarize(const ExperimentConfig& config, const Mo
   s.set_entropy_gate(o.entropy_gate);
   s.set_entropy_decay(DecayName(o.entropy_decay));
   s.set_entropy_gamma_discount(o.entropy_gamma_discount);
+  s.set_entropy_gate_hard(o.entropy_gate_hard);
   const bool by_visits = o.recommendation == Recommendation::kVisits ||
                          (o.recommendation == Recommendation::kAuto && entropy);
-  s.set_recommendation(by_visits ? "visits" : "q");
+  s.set_recommendation(o.recommendation == Recommendation::kQVisited ? "q_visited"
+                       : by_visits                                   ? "visits"
+                                                                     : "q");
   s.set_particles(o.particles);
   s.set_shaping(entropy ? o.shaping : 0);
   s.set_sims_per_step(static_cast<int32_t>(config.sims_per_step));

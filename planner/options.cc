@@ -10,6 +10,7 @@ absl::Status ApplyVariant(absl::string_view variant, PlannerOptions* o) {
   if (variant == "thesis") {
     o->entropy_decay = EntropyDecay::kLog;
     o->entropy_gate = 0;
+    o->entropy_gate_hard = false;
     o->entropy_discount = 1.0;
     o->entropy_gamma_discount = false;
     o->recommendation = Recommendation::kQ;
@@ -21,6 +22,7 @@ absl::Status ApplyVariant(absl::string_view variant, PlannerOptions* o) {
     const PlannerOptions defaults;
     o->entropy_decay = defaults.entropy_decay;
     o->entropy_gate = defaults.entropy_gate;
+    o->entropy_gate_hard = defaults.entropy_gate_hard;
     o->entropy_discount = defaults.entropy_discount;
     o->entropy_gamma_discount = defaults.entropy_gamma_discount;
     o->recommendation = defaults.recommendation;

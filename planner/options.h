@@ -37,6 +37,9 @@ enum class Recommendation {
   kAuto,
   kQ,       // argmax Q (ties: more visits): the thesis and SPEC section 1.
   kVisits,  // argmax N(b,a) (ties: higher Q).
+  // argmax Q among the actions with at least half the visits of the most
+  // visited one: Q decides, but only between well-estimated actions.
+  kQVisited,
 };
 
 // Field defaults are the "default" variant: the POMCPe form chosen from the
@@ -66,6 +69,11 @@ struct PlannerOptions {
   // only beyond z (m_b - 1) / (2 n_a), m_b the distinct states of the parent
   // belief, n_a the particles in the action's children. 0 = no gate.
   double entropy_gate = 15.0;
+  // How the gate applies. false: DH - margin (soft threshold: the counted
+  // reduction grows with the particle count). true: DH if it exceeds the
+  // margin, else 0 (hard threshold: a reduction found once is worth the same
+  // however many particles confirm it, so only distance tells paths apart).
+  bool entropy_gate_hard = false;
   Recommendation recommendation = Recommendation::kAuto;
   // Weight w of potential-based entropy shaping (Ng, Harada & Russell 1999,
   // potential -w H(b)): each tree step's return gains w (H(b) - gamma H(b')),

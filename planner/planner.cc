@@ -110,7 +110,7 @@ double Planner::Reduction(const BeliefNode& b, const ActionNode& a) const {
   if (options_.entropy_gate > 0) {
     const double bias =
         options_.entropy_gate * static_cast<double>(b.particles.distinct() - 1) / (2.0 * n);
-    dh = std::max(0.0, dh - bias);
+    dh = options_.entropy_gate_hard ? (dh > bias ? dh : 0.0) : std::max(0.0, dh - bias);
   }
   return dh;
 }
@@ -270,10 +270,16 @@ Planner::SimResult Planner::Simulate(State s, int32_t b, int depth, double gamma
 
 int Planner::Recommend(int32_t b) const {
   const BeliefNode& node = beliefs_[b];
+  int64_t min_visits = 1;
+  if (options_.recommendation == Recommendation::kQVisited) {
+    for (int i = 0; i < model_->num_actions(); ++i) {
+      min_visits = std::max(min_visits, (actions_[node.first_action + i].visits + 1) / 2);
+    }
+  }
   int best = -1;
   for (int i = 0; i < model_->num_actions(); ++i) {
     const ActionNode& a = actions_[node.first_action + i];
-    if (a.visits == 0) continue;
+    if (a.visits < min_visits) continue;
     if (best < 0) {
       best = i;
       continue;

@@ -63,8 +63,10 @@ TEST(EntropyUpdate, SkewedSetWithOneRareParticleStaysAccurate) {
     counts.Add(2, true);
   }
   const double total = static_cast<double>(n + 1);
-  const double exact = std::log(total) - static_cast<double>(n) * std::log(static_cast<double>(n)) / total;
-  EXPECT_NEAR(counts.entropy(), exact, 3e-10 * exact);
+  // H = (n/N) log(N/n) + (1/N) log N, written so that it loses no digits.
+  const double exact = (static_cast<double>(n) / total) * std::log1p(1.0 / static_cast<double>(n)) +
+                       std::log(total) / total;
+  EXPECT_NEAR(counts.entropy(), exact, 1e-12 * exact);
   // Not a requirement, a record of why the rearranged form is used.
   EXPECT_GT(std::abs(thesis - exact), std::abs(counts.entropy() - exact));
 }
