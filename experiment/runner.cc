@@ -136,8 +136,10 @@ absl::Status SetOption(const std::string& key, const std::string& value,
       o.recommendation = Recommendation::kVisits;
     } else if (value == "q_visited") {
       o.recommendation = Recommendation::kQVisited;
+    } else if (value == "visits_then_q") {
+      o.recommendation = Recommendation::kVisitsThenQ;
     } else {
-      return BadValue(key, value, "q, visits or q_visited");
+      return BadValue(key, value, "q, visits, q_visited or visits_then_q");
     }
   } else if (key == "entropy_gamma_discount" || key == "entropy_gate_hard") {
     bool flag;
@@ -193,9 +195,10 @@ pomcpe::v1::ExperimentSummary Summarize(const ExperimentConfig& config, const Mo
   s.set_entropy_gate_hard(o.entropy_gate_hard);
   const bool by_visits = o.recommendation == Recommendation::kVisits ||
                          (o.recommendation == Recommendation::kAuto && entropy);
-  s.set_recommendation(o.recommendation == Recommendation::kQVisited ? "q_visited"
-                       : by_visits                                   ? "visits"
-                                                                     : "q");
+  s.set_recommendation(o.recommendation == Recommendation::kQVisited     ? "q_visited"
+                       : o.recommendation == Recommendation::kVisitsThenQ ? "visits_then_q"
+                       : by_visits                                        ? "visits"
+                                                                          : "q");
   s.set_particles(o.particles);
   s.set_shaping(entropy ? o.shaping : 0);
   s.set_sims_per_step(static_cast<int32_t>(config.sims_per_step));

@@ -40,6 +40,10 @@ enum class Recommendation {
   // argmax Q among the actions with at least half the visits of the most
   // visited one: Q decides, but only between well-estimated actions.
   kQVisited,
+  // kVisits while the root belief is uncertain (H > 0), kQ once it is
+  // certain: with nothing left to learn the entropy term is silent and the
+  // search is plain POMCP, whose recommendation is argmax Q.
+  kVisitsThenQ,
 };
 
 // Field defaults are the "default" variant: the POMCPe form chosen from the

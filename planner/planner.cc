@@ -286,7 +286,10 @@ int Planner::Recommend(int32_t b) const {
     }
     const ActionNode& incumbent = actions_[node.first_action + best];
     bool better;
-    if (options_.recommendation == Recommendation::kVisits) {
+    const bool by_visits =
+        options_.recommendation == Recommendation::kVisits ||
+        (options_.recommendation == Recommendation::kVisitsThenQ && node.particles.entropy() > 0);
+    if (by_visits) {
       better = a.visits > incumbent.visits ||
                (a.visits == incumbent.visits && a.q > incumbent.q);
     } else {

@@ -239,6 +239,48 @@ TEST(Planner, NodeLimitStopsTheTreeGrowingButPlanStillAnswers) {
   EXPECT_GE(r->best_action, 0);
 }
 
+// From E facing west, moving backward enters F and reveals the hallway.
+int FLeftObservation(const LongHallway& lh) {
+  return lh.ObservationOf(lh.MakeState(LH::kLeftHallway, 2, 2, LH::kWest));
+}
+
+TEST(Planner, ShapingPaysForResolvingUncertaintyAndNothingOnceCertain) {
+  auto model = Hallway(1, /*at_e=*/true);
+  const auto& lh = static_cast<const LongHallway&>(*model);
+  PlannerOptions plain;
+  plain.seed = 3;
+  PlannerOptions shaped = plain;
+  shaped.shaping = 100;
+  auto p = MakePlanner(model, plain), q = MakePlanner(model, shaped);
+  auto a = p->Plan(Sims(4000)), b = q->Plan(Sims(4000));
+  ASSERT_TRUE(a.ok() && b.ok());
+  // Entering F turns log 2 of entropy into 0: the first step earns
+  // 100 (log 2 - 0.95 * 0) more, later steps nothing.
+  const double gain = b->actions[LH::kBackward].q - a->actions[LH::kBackward].q;
+  EXPECT_NEAR(gain, 100 * std::log(2.0), 15);
+  // Once the hallway is known every entropy is 0 and shaping is silent: the
+  // two planners, advanced alike, must then search identically.
+  auto p2 = MakePlanner(model, plain), q2 = MakePlanner(model, shaped);
+  ASSERT_TRUE(p2->Advance(LH::kBackward, FLeftObservation(lh)).ok());
+  ASSERT_TRUE(q2->Advance(LH::kBackward, FLeftObservation(lh)).ok());
+  EXPECT_EQ(p2->Belief().entropy, 0.0);
+  ExpectSameStats(*p2->Plan(Sims(3000)), *q2->Plan(Sims(3000)));
+}
+
+TEST(Planner, PomcpIgnoresEveryEntropyOption) {
+  PlannerOptions base;
+  base.algorithm = Algorithm::kPomcp;
+  base.seed = 4;
+  PlannerOptions noisy = base;
+  noisy.e = 500;
+  noisy.shaping = 50;
+  noisy.entropy_gate = 3;
+  noisy.entropy_discount = 0.5;
+  noisy.entropy_decay = EntropyDecay::kUcb;
+  auto p = MakePlanner(Hallway(), base), q = MakePlanner(Hallway(), noisy);
+  ExpectSameStats(*p->Plan(Sims(3000)), *q->Plan(Sims(3000)));
+}
+
 TEST(Planner, InvalidOptionsNameTheField) {
   PlannerOptions o;
   o.c = -1;
