@@ -41,7 +41,7 @@ ABSL_FLAG(std::optional<bool>, entropy_gate_hard, std::nullopt,
           "apply the gate as a hard threshold instead of subtracting it");
 ABSL_FLAG(std::optional<bool>, entropy_gamma_discount, std::nullopt,
           "also discount a reduction by gamma^d");
-ABSL_FLAG(std::optional<std::string>, recommendation, std::nullopt, "q, visits, q_visited or visits_then_q");
+ABSL_FLAG(std::optional<std::string>, recommendation, std::nullopt, "q, visits, q_visited, visits_then_q or value_plus_information");
 ABSL_FLAG(std::optional<double>, shaping, std::nullopt,
           "weight of potential-based entropy shaping (0 = off)");
 ABSL_FLAG(int, particles, 1000, "root particles");

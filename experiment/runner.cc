@@ -138,8 +138,11 @@ absl::Status SetOption(const std::string& key, const std::string& value,
       o.recommendation = Recommendation::kQVisited;
     } else if (value == "visits_then_q") {
       o.recommendation = Recommendation::kVisitsThenQ;
+    } else if (value == "value_plus_information") {
+      o.recommendation = Recommendation::kValuePlusInformation;
     } else {
-      return BadValue(key, value, "q, visits, q_visited or visits_then_q");
+      return BadValue(key, value,
+                      "q, visits, q_visited, visits_then_q or value_plus_information");
     }
   } else if (key == "entropy_gamma_discount" || key == "entropy_gate_hard") {
     bool flag;
@@ -185,7 +188,7 @@ pomcpe::v1::ExperimentSummary Summarize(const ExperimentConfig& config, const Mo
   const bool entropy = o.algorithm == Algorithm::kPomcpe;
   s.set_algorithm(entropy ? "pomcpe" : "pomcp");
   s.set_variant(entropy ? config.variant : "");
-  s.set_c(std::isnan(o.c) ? DefaultExploration(model) : o.c);
+  s.set_c(std::isnan(o.c) ? DefaultExploration(model, o.algorithm) : o.c);
   s.set_e(!entropy ? 0 : std::isnan(o.e) ? DefaultEntropyWeight(model) : o.e);
   s.set_k_threshold(o.k_threshold);
   s.set_entropy_discount(o.entropy_discount);
@@ -195,10 +198,19 @@ pomcpe::v1::ExperimentSummary Summarize(const ExperimentConfig& config, const Mo
   s.set_entropy_gate_hard(o.entropy_gate_hard);
   const bool by_visits = o.recommendation == Recommendation::kVisits ||
                          (o.recommendation == Recommendation::kAuto && entropy);
-  s.set_recommendation(o.recommendation == Recommendation::kQVisited     ? "q_visited"
-                       : o.recommendation == Recommendation::kVisitsThenQ ? "visits_then_q"
-                       : by_visits                                        ? "visits"
-                                                                          : "q");
+  switch (o.recommendation) {
+    case Recommendation::kQVisited:
+      s.set_recommendation("q_visited");
+      break;
+    case Recommendation::kVisitsThenQ:
+      s.set_recommendation("visits_then_q");
+      break;
+    case Recommendation::kValuePlusInformation:
+      s.set_recommendation("value_plus_information");
+      break;
+    default:
+      s.set_recommendation(by_visits ? "visits" : "q");
+  }
   s.set_particles(o.particles);
   s.set_shaping(entropy ? o.shaping : 0);
   s.set_sims_per_step(static_cast<int32_t>(config.sims_per_step));

@@ -44,6 +44,9 @@ enum class Recommendation {
   // certain: with nothing left to learn the entropy term is silent and the
   // search is plain POMCP, whose recommendation is argmax Q.
   kVisitsThenQ,
+  // argmax Q + e (DH + maxDH): the value with the information bonus
+  // undecayed and no exploration term.
+  kValuePlusInformation,
 };
 
 // Field defaults are the "default" variant: the POMCPe form chosen from the

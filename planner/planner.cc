@@ -52,19 +52,20 @@ absl::Status Validate(const Model& model, const PlannerOptions& o) {
 
 }  // namespace
 
-double DefaultExploration(const Model& model) {
-  return model.max_reward() - model.min_reward();
+double DefaultExploration(const Model& model, Algorithm algorithm) {
+  const double range = model.max_reward() - model.min_reward();
+  return algorithm == Algorithm::kPomcpe ? range / 2 : range;
 }
 
 double DefaultEntropyWeight(const Model& model) {
-  return model.max_reward() - model.min_reward();
+  return (model.max_reward() - model.min_reward()) / 4;
 }
 
 absl::StatusOr<std::unique_ptr<Planner>> Planner::Create(
     std::shared_ptr<const Model> model, const PlannerOptions& options) {
   if (model == nullptr) return absl::InvalidArgumentError("no model");
   PlannerOptions o = options;
-  if (std::isnan(o.c)) o.c = DefaultExploration(*model);
+  if (std::isnan(o.c)) o.c = DefaultExploration(*model, o.algorithm);
   if (std::isnan(o.e)) o.e = o.algorithm == Algorithm::kPomcpe ? DefaultEntropyWeight(*model) : 0;
   if (std::isnan(o.gamma)) o.gamma = model->discount();
   if (o.min_particles == -1) o.min_particles = o.particles;
@@ -289,7 +290,12 @@ int Planner::Recommend(int32_t b) const {
     const bool by_visits =
         options_.recommendation == Recommendation::kVisits ||
         (options_.recommendation == Recommendation::kVisitsThenQ && node.particles.entropy() > 0);
-    if (by_visits) {
+    if (options_.recommendation == Recommendation::kValuePlusInformation) {
+      auto score = [&](const ActionNode& x) {
+        return x.q + options_.e * (Reduction(node, x) + x.max_dh);
+      };
+      better = score(a) > score(incumbent);
+    } else if (by_visits) {
       better = a.visits > incumbent.visits ||
                (a.visits == incumbent.visits && a.q > incumbent.q);
     } else {

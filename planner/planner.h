@@ -62,9 +62,12 @@
 
 namespace pomcpe {
 
-// c when PlannerOptions::c is NaN: the model's one-step reward range.
-double DefaultExploration(const Model& model);
-// e when PlannerOptions::e is NaN (see docs/pomcpe.md for the rule's data).
+// c when PlannerOptions::c is NaN, from the model's one-step reward range
+// R = max_reward - min_reward: R for POMCP (Silver & Veness), R / 2 for
+// POMCPe, whose entropy term does part of the exploring. The rule and the
+// grid behind it are in docs/pomcpe.md.
+double DefaultExploration(const Model& model, Algorithm algorithm);
+// e when PlannerOptions::e is NaN: R / 4 (docs/pomcpe.md).
 double DefaultEntropyWeight(const Model& model);
 
 class Planner {

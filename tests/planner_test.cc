@@ -54,6 +54,7 @@ TEST(Planner, PomcpeWithZeroEntropyWeightBuildsTheSameTreeAsPomcp) {
     PlannerOptions pomcp;
     pomcp.algorithm = Algorithm::kPomcp;
     pomcp.seed = 7;
+    pomcp.c = 60;  // the default c differs between the two algorithms
     PlannerOptions pomcpe = pomcp;
     pomcpe.algorithm = Algorithm::kPomcpe;
     pomcpe.e = 0;
@@ -296,13 +297,15 @@ TEST(Planner, InvalidOptionsNameTheField) {
 
 TEST(Planner, DefaultsComeFromTheModelsRewardRange) {
   auto p = MakePlanner(std::make_shared<Tiger>(), PlannerOptions{});
-  EXPECT_DOUBLE_EQ(p->options().c, 110);
+  EXPECT_DOUBLE_EQ(p->options().c, 55);    // POMCPe: reward range / 2
+  EXPECT_DOUBLE_EQ(p->options().e, 27.5);  // reward range / 4
   EXPECT_DOUBLE_EQ(p->options().gamma, 0.95);
   EXPECT_EQ(p->options().recommendation, Recommendation::kVisits);
   PlannerOptions pomcp;
   pomcp.algorithm = Algorithm::kPomcp;
   auto q = MakePlanner(std::make_shared<Tiger>(), pomcp);
   EXPECT_EQ(q->options().e, 0);
+  EXPECT_DOUBLE_EQ(q->options().c, 110);  // POMCP: the reward range
   EXPECT_EQ(q->options().recommendation, Recommendation::kQ);
 }
 
