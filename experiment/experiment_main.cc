@@ -30,7 +30,8 @@ ABSL_FLAG(std::optional<double>, c, std::nullopt,
           "UCB1 constant; default: the model's reward range");
 ABSL_FLAG(std::optional<double>, e, std::nullopt,
           "entropy weight; default: the rule in docs/pomcpe.md");
-ABSL_FLAG(int, k_threshold, 10, "particles before a reduction is passed up");
+ABSL_FLAG(std::optional<int>, k_threshold, std::nullopt,
+          "particles in an action's children before its reduction is passed up");
 ABSL_FLAG(std::optional<double>, entropy_discount, std::nullopt,
           "lambda in (0,1]: a reduction d levels below counts lambda^d");
 ABSL_FLAG(std::optional<double>, entropy_gate, std::nullopt,
@@ -94,7 +95,6 @@ int main(int argc, char** argv) {
   base.seed = absl::GetFlag(FLAGS_seed);
   base.threads = absl::GetFlag(FLAGS_threads);
   base.planner.particles = absl::GetFlag(FLAGS_particles);
-  base.planner.k_threshold = absl::GetFlag(FLAGS_k_threshold);
 
   // The variant first, then every flag given explicitly on top of it.
   std::vector<std::pair<std::string, std::string>> settings = {
@@ -102,6 +102,7 @@ int main(int argc, char** argv) {
   auto add_number = [&](const char* key, const std::optional<double>& v) {
     if (v) settings.emplace_back(key, absl::StrCat(*v));
   };
+  if (auto v = absl::GetFlag(FLAGS_k_threshold)) settings.emplace_back("k_threshold", absl::StrCat(*v));
   add_number("c", absl::GetFlag(FLAGS_c));
   add_number("e", absl::GetFlag(FLAGS_e));
   add_number("entropy_discount", absl::GetFlag(FLAGS_entropy_discount));

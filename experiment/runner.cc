@@ -188,7 +188,7 @@ pomcpe::v1::ExperimentSummary Summarize(const ExperimentConfig& config, const Mo
   const bool entropy = o.algorithm == Algorithm::kPomcpe;
   s.set_algorithm(entropy ? "pomcpe" : "pomcp");
   s.set_variant(entropy ? config.variant : "");
-  s.set_c(std::isnan(o.c) ? DefaultExploration(model, o.algorithm) : o.c);
+  s.set_c(std::isnan(o.c) ? DefaultExploration(model) : o.c);
   s.set_e(!entropy ? 0 : std::isnan(o.e) ? DefaultEntropyWeight(model) : o.e);
   s.set_k_threshold(o.k_threshold);
   s.set_entropy_discount(o.entropy_discount);

@@ -8,6 +8,7 @@ namespace pomcpe {
 
 absl::Status ApplyVariant(absl::string_view variant, PlannerOptions* o) {
   if (variant == "thesis") {
+    o->k_threshold = 10;
     o->entropy_decay = EntropyDecay::kLog;
     o->entropy_gate = 0;
     o->entropy_gate_hard = false;
@@ -20,6 +21,7 @@ absl::Status ApplyVariant(absl::string_view variant, PlannerOptions* o) {
   if (variant == "default") {
     // PlannerOptions' field defaults are the default variant.
     const PlannerOptions defaults;
+    o->k_threshold = defaults.k_threshold;
     o->entropy_decay = defaults.entropy_decay;
     o->entropy_gate = defaults.entropy_gate;
     o->entropy_gate_hard = defaults.entropy_gate_hard;

@@ -62,8 +62,8 @@ struct PlannerOptions {
   // e = 0 makes POMCPe select exactly as POMCP.
   double e = std::numeric_limits<double>::quiet_NaN();
   // A one-step reduction is offered upward (to maxDH) only once its action
-  // node's children hold at least this many particles.
-  int k_threshold = 10;
+  // node's children hold at least this many particles. The thesis uses 10.
+  int k_threshold = 20;
   // lambda in (0, 1]: a reduction found d action levels below is multiplied
   // by lambda^d before it competes for maxDH. 1 = the thesis.
   double entropy_discount = 0.7;
@@ -75,7 +75,7 @@ struct PlannerOptions {
   // by about (m - 1) / (2 n) (Miller-Madow), so a one-step reduction counts
   // only beyond z (m_b - 1) / (2 n_a), m_b the distinct states of the parent
   // belief, n_a the particles in the action's children. 0 = no gate.
-  double entropy_gate = 15.0;
+  double entropy_gate = 30.0;
   // How the gate applies. false: DH - margin (soft threshold: the counted
   // reduction grows with the particle count). true: DH if it exceeds the
   // margin, else 0 (hard threshold: a reduction found once is worth the same
@@ -111,7 +111,8 @@ struct PlannerOptions {
 };
 
 // The named parameter sets behind PlannerOptions::variant.
-//   "thesis": SPEC section 1 exactly (log decay, no gate, lambda = 1, argmax Q).
+//   "thesis": SPEC section 1 exactly (K_threshold 10, log decay, no gate,
+//             lambda = 1, argmax Q, no shaping).
 //   "default": the form chosen from this project's measurements (docs/pomcpe.md).
 //   "custom": nothing preset; every field as given.
 absl::Status ApplyVariant(absl::string_view variant, PlannerOptions* options);

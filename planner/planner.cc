@@ -52,9 +52,8 @@ absl::Status Validate(const Model& model, const PlannerOptions& o) {
 
 }  // namespace
 
-double DefaultExploration(const Model& model, Algorithm algorithm) {
-  const double range = model.max_reward() - model.min_reward();
-  return algorithm == Algorithm::kPomcpe ? range / 2 : range;
+double DefaultExploration(const Model& model) {
+  return model.max_reward() - model.min_reward();
 }
 
 double DefaultEntropyWeight(const Model& model) {
@@ -65,7 +64,7 @@ absl::StatusOr<std::unique_ptr<Planner>> Planner::Create(
     std::shared_ptr<const Model> model, const PlannerOptions& options) {
   if (model == nullptr) return absl::InvalidArgumentError("no model");
   PlannerOptions o = options;
-  if (std::isnan(o.c)) o.c = DefaultExploration(*model, o.algorithm);
+  if (std::isnan(o.c)) o.c = DefaultExploration(*model);
   if (std::isnan(o.e)) o.e = o.algorithm == Algorithm::kPomcpe ? DefaultEntropyWeight(*model) : 0;
   if (std::isnan(o.gamma)) o.gamma = model->discount();
   if (o.min_particles == -1) o.min_particles = o.particles;

@@ -62,11 +62,10 @@
 
 namespace pomcpe {
 
-// c when PlannerOptions::c is NaN, from the model's one-step reward range
-// R = max_reward - min_reward: R for POMCP (Silver & Veness), R / 2 for
-// POMCPe, whose entropy term does part of the exploring. The rule and the
-// grid behind it are in docs/pomcpe.md.
-double DefaultExploration(const Model& model, Algorithm algorithm);
+// c when PlannerOptions::c is NaN: the model's one-step reward range
+// R = max_reward - min_reward (Silver & Veness set c from the reward range).
+// The grid behind this and the next rule is in docs/pomcpe.md.
+double DefaultExploration(const Model& model);
 // e when PlannerOptions::e is NaN: R / 4 (docs/pomcpe.md).
 double DefaultEntropyWeight(const Model& model);
 

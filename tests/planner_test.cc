@@ -297,7 +297,7 @@ TEST(Planner, InvalidOptionsNameTheField) {
 
 TEST(Planner, DefaultsComeFromTheModelsRewardRange) {
   auto p = MakePlanner(std::make_shared<Tiger>(), PlannerOptions{});
-  EXPECT_DOUBLE_EQ(p->options().c, 55);    // POMCPe: reward range / 2
+  EXPECT_DOUBLE_EQ(p->options().c, 110);   // the reward range
   EXPECT_DOUBLE_EQ(p->options().e, 27.5);  // reward range / 4
   EXPECT_DOUBLE_EQ(p->options().gamma, 0.95);
   EXPECT_EQ(p->options().recommendation, Recommendation::kVisits);
@@ -305,7 +305,7 @@ TEST(Planner, DefaultsComeFromTheModelsRewardRange) {
   pomcp.algorithm = Algorithm::kPomcp;
   auto q = MakePlanner(std::make_shared<Tiger>(), pomcp);
   EXPECT_EQ(q->options().e, 0);
-  EXPECT_DOUBLE_EQ(q->options().c, 110);  // POMCP: the reward range
+  EXPECT_DOUBLE_EQ(q->options().c, 110);
   EXPECT_EQ(q->options().recommendation, Recommendation::kQ);
 }
 
@@ -316,6 +316,11 @@ TEST(Planner, ThesisVariantIsSpecSectionOne) {
   EXPECT_EQ(o.entropy_gate, 0.0);
   EXPECT_EQ(o.entropy_decay, EntropyDecay::kLog);
   EXPECT_EQ(o.recommendation, Recommendation::kQ);
+  EXPECT_EQ(o.k_threshold, 10);
+  EXPECT_EQ(o.shaping, 0.0);
+  ASSERT_TRUE(ApplyVariant("default", &o).ok());
+  EXPECT_EQ(o.k_threshold, PlannerOptions{}.k_threshold);
+  EXPECT_EQ(o.entropy_gate, PlannerOptions{}.entropy_gate);
   EXPECT_EQ(ApplyVariant("best", &o).code(), absl::StatusCode::kInvalidArgument);
 }
 
