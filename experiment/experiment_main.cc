@@ -53,6 +53,8 @@ ABSL_FLAG(int, max_steps, 200, "step limit per episode");
 ABSL_FLAG(uint64_t, seed, 1, "run seed; episode i derives its seeds from it");
 ABSL_FLAG(int, threads, 2, "episodes played in parallel");
 ABSL_FLAG(bool, json, false, "print JSON (one object per line) instead of a table");
+ABSL_FLAG(std::optional<int>, trace, std::nullopt,
+          "play only episode N (0-based, same seeds as in a full run) and print every step");
 ABSL_FLAG(std::string, grid, "",
           "grid search, e.g. 'c=10,20,50;e=0,100,500': every combination, best first");
 
@@ -118,6 +120,14 @@ int main(int argc, char** argv) {
   }
   for (const auto& [key, value] : settings) {
     if (absl::Status s = pomcpe::SetOption(key, value, &base); !s.ok()) return Fail(s);
+  }
+
+  if (auto episode = absl::GetFlag(FLAGS_trace)) {
+    auto result = pomcpe::TraceEpisode(base, *episode, std::cout);
+    if (!result.ok()) return Fail(result.status());
+    std::cout << absl::StrFormat("discounted %.4f  cumulative %.1f  steps %d\n",
+                                 result->discounted, result->cumulative, result->steps);
+    return 0;
   }
 
   std::vector<pomcpe::ExperimentConfig> configs = {base};

@@ -60,7 +60,7 @@ MeanSe Stats(const std::vector<double>& xs) {
 absl::StatusOr<EpisodeResult> RunEpisode(std::shared_ptr<const Model> model,
                                          const PlannerOptions& options, int64_t sims_per_step,
                                          absl::Duration time_per_step, int max_steps,
-                                         uint64_t world_seed) {
+                                         uint64_t world_seed, const StepObserver& observer) {
   absl::StatusOr<std::unique_ptr<Planner>> planner = Planner::Create(model, options);
   if (!planner.ok()) return planner.status();
   Rng world(world_seed);
@@ -77,6 +77,7 @@ absl::StatusOr<EpisodeResult> RunEpisode(std::shared_ptr<const Model> model,
     out.model_steps += plan->model_steps;
     out.plan_seconds += absl::ToDoubleSeconds(plan->elapsed);
     const StepResult step = model->Step(state, plan->best_action, world);
+    if (observer) observer(*plan, step);
     out.discounted += discount * step.reward;
     out.cumulative += step.reward;
     discount *= model->discount();
@@ -308,6 +309,32 @@ absl::StatusOr<pomcpe::v1::ExperimentSummary> RunExperiment(
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return Summarize(config, *model, results, wall);
+}
+
+absl::StatusOr<EpisodeResult> TraceEpisode(const ExperimentConfig& config, int episode,
+                                           std::ostream& out) {
+  absl::StatusOr<std::unique_ptr<Model>> made = MakeModel(config.domain, config.params);
+  if (!made.ok()) return made.status();
+  std::shared_ptr<const Model> model = *std::move(made);
+  PlannerOptions options = config.planner;
+  options.seed = DeriveSeed(config.seed, 2 * static_cast<uint64_t>(episode) + 1);
+  int t = 0;
+  auto print = [&](const PlanResult& plan, const StepResult& step) {
+    int64_t total = 0;
+    for (const ActionStats& a : plan.actions) total += a.visits;
+    std::string visits;
+    for (const ActionStats& a : plan.actions) {
+      absl::StrAppendFormat(&visits, " %s=%.0f%%", model->ActionName(a.action),
+                            100.0 * a.visits / std::max<int64_t>(total, 1));
+    }
+    out << absl::StrFormat("step %3d  %-12s visits:%s  -> %s  r=%g%s\n", ++t,
+                           model->ActionName(plan.best_action), visits,
+                           model->ObservationName(step.observation), step.reward,
+                           step.terminal ? " (terminal)" : "");
+  };
+  return RunEpisode(model, options, config.sims_per_step, config.time_per_step,
+                    config.max_steps, DeriveSeed(config.seed, 2 * static_cast<uint64_t>(episode)),
+                    print);
 }
 
 absl::StatusOr<std::vector<std::pair<std::string, std::vector<std::string>>>> ParseGrid(

@@ -16,6 +16,7 @@
 #define POMCPE_EXPERIMENT_RUNNER_H_
 
 #include <functional>
+#include <ostream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -24,6 +25,7 @@
 #include "absl/time/time.h"
 #include "domains/model.h"
 #include "planner/options.h"
+#include "planner/planner.h"
 #include "pomcpe/v1/summary.pb.h"
 
 namespace pomcpe {
@@ -54,11 +56,22 @@ struct EpisodeResult {
   double plan_seconds = 0;
 };
 
+// Called after every real step of an episode with the plan that chose the
+// action and what the world did.
+using StepObserver = std::function<void(const PlanResult& plan, const StepResult& step)>;
+
 // One episode of `model` planned with `options` (options.seed is used).
 absl::StatusOr<EpisodeResult> RunEpisode(std::shared_ptr<const Model> model,
                                          const PlannerOptions& options, int64_t sims_per_step,
                                          absl::Duration time_per_step, int max_steps,
-                                         uint64_t world_seed);
+                                         uint64_t world_seed,
+                                         const StepObserver& observer = nullptr);
+
+// Plays episode `episode` of `config` exactly as RunExperiment would, and
+// writes one line per step: the action, the root's visit share per action
+// (percent) and the observation.
+absl::StatusOr<EpisodeResult> TraceEpisode(const ExperimentConfig& config, int episode,
+                                           std::ostream& out);
 
 // Sets one planner option by name from text, for flags and grid axes:
 // algorithm, variant, c, e, k_threshold, entropy_discount, entropy_gate,

@@ -2,6 +2,9 @@
 
 #include "experiment/runner.h"
 
+#include <algorithm>
+#include <sstream>
+
 #include "absl/strings/str_cat.h"
 #include "domains/registry.h"
 
@@ -45,6 +48,23 @@ TEST(Experiment, JsonHasTheDocumentedKeys) {
   }
   EXPECT_EQ(s->episodes(), 6);
   EXPECT_EQ(s->mean_sims_per_step(), 300);
+}
+
+TEST(Experiment, TraceReplaysTheSameEpisodeAsAFullRun) {
+  ExperimentConfig c = Small();
+  c.episodes = 3;
+  std::ostringstream trace;
+  auto traced = TraceEpisode(c, 2, trace);
+  ASSERT_TRUE(traced.ok());
+  EXPECT_EQ(std::count(trace.str().begin(), trace.str().end(), '\n'), traced->steps);
+  EXPECT_THAT(trace.str(), HasSubstr("visits: wait="));
+  c.episodes = 1;
+  c.seed = 1;
+  // Episode 2 alone is not a run of its own; compare against episode 0.
+  auto first = TraceEpisode(c, 0, trace);
+  auto run = RunExperiment(c);
+  ASSERT_TRUE(first.ok() && run.ok());
+  EXPECT_EQ(first->discounted, run->mean_discounted());
 }
 
 TEST(Experiment, GridExpandsEveryCombinationInOrder) {
