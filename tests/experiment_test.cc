@@ -56,8 +56,9 @@ TEST(Experiment, TraceReplaysTheSameEpisodeAsAFullRun) {
   std::ostringstream trace;
   auto traced = TraceEpisode(c, 2, trace);
   ASSERT_TRUE(traced.ok());
-  EXPECT_EQ(std::count(trace.str().begin(), trace.str().end(), '\n'), traced->steps);
-  EXPECT_THAT(trace.str(), HasSubstr("visits: wait="));
+  const std::string text = trace.str();
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), traced->steps);
+  EXPECT_THAT(text, HasSubstr("visits: wait="));
   c.episodes = 1;
   c.seed = 1;
   // Episode 2 alone is not a run of its own; compare against episode 0.
