@@ -57,42 +57,118 @@ MeanSe Stats(const std::vector<double>& xs) {
 
 }  // namespace
 
+namespace {
+
+// The in-process planner behind the EpisodePlanner interface.
+class LocalPlanner final : public EpisodePlanner {
+ public:
+  LocalPlanner(std::unique_ptr<Planner> planner, const Budget& budget)
+      : planner_(std::move(planner)), budget_(budget) {}
+  absl::StatusOr<PlanResult> Plan() override { return planner_->Plan(budget_); }
+  absl::Status Advance(int action, int observation) override {
+    return planner_->Advance(action, observation);
+  }
+
+ private:
+  std::unique_ptr<Planner> planner_;
+  Budget budget_;
+};
+
+}  // namespace
+
+absl::StatusOr<EpisodeResult> PlayEpisode(const Model& model, EpisodePlanner& planner,
+                                          int max_steps, uint64_t world_seed,
+                                          const StepObserver& observer) {
+  Rng world(world_seed);
+  State state = model.SampleInitialState(world);
+  EpisodeResult out;
+  double discount = 1.0;
+  for (int t = 0; t < max_steps; ++t) {
+    absl::StatusOr<PlanResult> plan = planner.Plan();
+    if (!plan.ok()) return plan.status();
+    out.simulations += plan->simulations;
+    out.model_steps += plan->model_steps;
+    out.plan_seconds += absl::ToDoubleSeconds(plan->elapsed);
+    const StepResult step = model.Step(state, plan->best_action, world);
+    if (observer) observer(*plan, step);
+    out.discounted += discount * step.reward;
+    out.cumulative += step.reward;
+    discount *= model.discount();
+    ++out.steps;
+    if (step.outcome == Outcome::kSuccess) ++out.successes;
+    if (step.outcome == Outcome::kFailure) ++out.failures;
+    if (step.terminal) return out;
+    const absl::Status advanced = planner.Advance(plan->best_action, step.observation);
+    if (absl::IsFailedPrecondition(advanced)) {
+      out.advance_failed = true;  // particle depletion: the planner lost the world
+      return out;
+    }
+    if (!advanced.ok()) return advanced;
+    state = step.next;
+  }
+  out.hit_step_limit = true;
+  return out;
+}
+
 absl::StatusOr<EpisodeResult> RunEpisode(std::shared_ptr<const Model> model,
                                          const PlannerOptions& options, int64_t sims_per_step,
                                          absl::Duration time_per_step, int max_steps,
                                          uint64_t world_seed, const StepObserver& observer) {
   absl::StatusOr<std::unique_ptr<Planner>> planner = Planner::Create(model, options);
   if (!planner.ok()) return planner.status();
-  Rng world(world_seed);
-  State state = model->SampleInitialState(world);
   Budget budget;
   budget.simulations = sims_per_step;
   budget.time = time_per_step;
-  EpisodeResult out;
-  double discount = 1.0;
-  for (int t = 0; t < max_steps; ++t) {
-    absl::StatusOr<PlanResult> plan = (*planner)->Plan(budget);
-    if (!plan.ok()) return plan.status();
-    out.simulations += plan->simulations;
-    out.model_steps += plan->model_steps;
-    out.plan_seconds += absl::ToDoubleSeconds(plan->elapsed);
-    const StepResult step = model->Step(state, plan->best_action, world);
-    if (observer) observer(*plan, step);
-    out.discounted += discount * step.reward;
-    out.cumulative += step.reward;
-    discount *= model->discount();
-    ++out.steps;
-    if (step.outcome == Outcome::kSuccess) ++out.successes;
-    if (step.outcome == Outcome::kFailure) ++out.failures;
-    if (step.terminal) return out;
-    if (!(*planner)->Advance(plan->best_action, step.observation).ok()) {
-      out.advance_failed = true;
-      return out;
+  LocalPlanner local(*std::move(planner), budget);
+  return PlayEpisode(*model, local, max_steps, world_seed, observer);
+}
+
+absl::StatusOr<std::vector<EpisodeResult>> RunEpisodesInParallel(
+    int episodes, int threads, const std::function<absl::StatusOr<EpisodeResult>(int)>& play,
+    const std::function<void(int)>& progress) {
+  std::vector<EpisodeResult> results(episodes);
+  std::atomic<int> next{0};
+  std::mutex mu;
+  int finished = 0;
+  absl::Status error;
+  auto worker = [&] {
+    for (int i = next++; i < episodes; i = next++) {
+      absl::StatusOr<EpisodeResult> r = play(i);
+      std::lock_guard<std::mutex> lock(mu);
+      if (!r.ok()) {
+        if (error.ok()) error = r.status();
+        next = episodes;
+        return;
+      }
+      results[i] = *r;
+      ++finished;
+      if (progress) progress(finished);
     }
-    state = step.next;
+  };
+  const int n = std::clamp(threads, 1, std::max(episodes, 1));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < n; ++t) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
+  if (!error.ok()) return error;
+  return results;
+}
+
+absl::Status ValidateRun(const ExperimentConfig& config) {
+  if (config.episodes < 1) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("episodes must be >= 1, got ", config.episodes));
   }
-  out.hit_step_limit = true;
-  return out;
+  if (config.max_steps < 1) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("max_steps must be >= 1, got ", config.max_steps));
+  }
+  if (config.sims_per_step < 0 || config.time_per_step < absl::ZeroDuration() ||
+      (config.sims_per_step == 0 && config.time_per_step == absl::ZeroDuration())) {
+    return absl::InvalidArgumentError(
+        "need sims_per_step > 0 and/or time_per_step > 0 (neither negative)");
+  }
+  return absl::OkStatus();
 }
 
 absl::Status SetOption(const std::string& key, const std::string& value,
@@ -254,19 +330,7 @@ pomcpe::v1::ExperimentSummary Summarize(const ExperimentConfig& config, const Mo
 
 absl::StatusOr<pomcpe::v1::ExperimentSummary> RunExperiment(
     const ExperimentConfig& config, const std::function<void(int)>& progress) {
-  if (config.episodes < 1) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("episodes must be >= 1, got ", config.episodes));
-  }
-  if (config.max_steps < 1) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("max_steps must be >= 1, got ", config.max_steps));
-  }
-  if (config.sims_per_step < 0 || config.time_per_step < absl::ZeroDuration() ||
-      (config.sims_per_step == 0 && config.time_per_step == absl::ZeroDuration())) {
-    return absl::InvalidArgumentError(
-        "need sims_per_step > 0 and/or time_per_step > 0 (neither negative)");
-  }
+  if (absl::Status s = ValidateRun(config); !s.ok()) return s;
   absl::StatusOr<std::unique_ptr<Model>> made = MakeModel(config.domain, config.params);
   if (!made.ok()) return made.status();
   std::shared_ptr<const Model> model = *std::move(made);
@@ -275,40 +339,20 @@ absl::StatusOr<pomcpe::v1::ExperimentSummary> RunExperiment(
       !probe.ok()) {
     return probe.status();
   }
-
-  std::vector<EpisodeResult> results(config.episodes);
-  std::atomic<int> next{0};
-  std::mutex mu;
-  int finished = 0;
-  absl::Status error;
   const auto start = std::chrono::steady_clock::now();
-  auto worker = [&] {
-    for (int i = next++; i < config.episodes; i = next++) {
-      PlannerOptions options = config.planner;
-      options.seed = DeriveSeed(config.seed, 2 * static_cast<uint64_t>(i) + 1);
-      absl::StatusOr<EpisodeResult> r =
-          RunEpisode(model, options, config.sims_per_step, config.time_per_step,
-                     config.max_steps, DeriveSeed(config.seed, 2 * static_cast<uint64_t>(i)));
-      std::lock_guard<std::mutex> lock(mu);
-      if (!r.ok()) {
-        error = r.status();
-        next = config.episodes;
-        return;
-      }
-      results[i] = *r;
-      ++finished;
-      if (progress) progress(finished);
-    }
-  };
-  const int threads = std::clamp(config.threads, 1, config.episodes);
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (std::thread& t : pool) t.join();
-  if (!error.ok()) return error;
+  auto results = RunEpisodesInParallel(
+      config.episodes, config.threads,
+      [&](int i) {
+        PlannerOptions options = config.planner;
+        options.seed = PlannerSeed(config.seed, i);
+        return RunEpisode(model, options, config.sims_per_step, config.time_per_step,
+                          config.max_steps, WorldSeed(config.seed, i));
+      },
+      progress);
+  if (!results.ok()) return results.status();
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return Summarize(config, *model, results, wall);
+  return Summarize(config, *model, *results, wall);
 }
 
 absl::StatusOr<EpisodeResult> TraceEpisode(const ExperimentConfig& config, int episode,
@@ -317,7 +361,7 @@ absl::StatusOr<EpisodeResult> TraceEpisode(const ExperimentConfig& config, int e
   if (!made.ok()) return made.status();
   std::shared_ptr<const Model> model = *std::move(made);
   PlannerOptions options = config.planner;
-  options.seed = DeriveSeed(config.seed, 2 * static_cast<uint64_t>(episode) + 1);
+  options.seed = PlannerSeed(config.seed, episode);
   int t = 0;
   auto print = [&](const PlanResult& plan, const StepResult& step) {
     int64_t total = 0;
@@ -333,8 +377,7 @@ absl::StatusOr<EpisodeResult> TraceEpisode(const ExperimentConfig& config, int e
                            step.terminal ? " (terminal)" : "");
   };
   return RunEpisode(model, options, config.sims_per_step, config.time_per_step,
-                    config.max_steps, DeriveSeed(config.seed, 2 * static_cast<uint64_t>(episode)),
-                    print);
+                    config.max_steps, WorldSeed(config.seed, episode), print);
 }
 
 absl::StatusOr<std::vector<std::pair<std::string, std::vector<std::string>>>> ParseGrid(

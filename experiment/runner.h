@@ -60,7 +60,41 @@ struct EpisodeResult {
 // action and what the world did.
 using StepObserver = std::function<void(const PlanResult& plan, const StepResult& step)>;
 
-// One episode of `model` planned with `options` (options.seed is used).
+// Seeds of episode i of a run with seed S.
+inline uint64_t WorldSeed(uint64_t run_seed, int episode) {
+  return DeriveSeed(run_seed, 2 * static_cast<uint64_t>(episode));
+}
+inline uint64_t PlannerSeed(uint64_t run_seed, int episode) {
+  return DeriveSeed(run_seed, 2 * static_cast<uint64_t>(episode) + 1);
+}
+
+// What an episode needs of a planner, in-process or behind an RPC.
+class EpisodePlanner {
+ public:
+  virtual ~EpisodePlanner() = default;
+  virtual absl::StatusOr<PlanResult> Plan() = 0;
+  // FAILED_PRECONDITION ends the episode as an advance failure (particle
+  // depletion); any other error ends the whole run.
+  virtual absl::Status Advance(int action, int observation) = 0;
+};
+
+// Plays one episode: the world is simulated with `model` from `world_seed`,
+// `planner` chooses every action.
+absl::StatusOr<EpisodeResult> PlayEpisode(const Model& model, EpisodePlanner& planner,
+                                          int max_steps, uint64_t world_seed,
+                                          const StepObserver& observer = nullptr);
+
+// Calls play(i) for i in [0, episodes) on `threads` threads; results by
+// episode index. The first error stops the run and is returned.
+absl::StatusOr<std::vector<EpisodeResult>> RunEpisodesInParallel(
+    int episodes, int threads, const std::function<absl::StatusOr<EpisodeResult>(int)>& play,
+    const std::function<void(int)>& progress = nullptr);
+
+// INVALID_ARGUMENT for a non-positive episode count or step limit, or a
+// budget without a positive limit.
+absl::Status ValidateRun(const ExperimentConfig& config);
+
+// One episode of `model` planned in-process with `options` (options.seed is used).
 absl::StatusOr<EpisodeResult> RunEpisode(std::shared_ptr<const Model> model,
                                          const PlannerOptions& options, int64_t sims_per_step,
                                          absl::Duration time_per_step, int max_steps,
