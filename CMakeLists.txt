@@ -16,6 +16,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 # Everything comes from Debian 12 packages (see scripts/setup). Protobuf has no
 # CMake config on Debian, so this is CMake's FindProtobuf module.
 find_package(Protobuf REQUIRED)
+find_package(gRPC CONFIG REQUIRED)
 find_package(absl CONFIG REQUIRED)
 find_package(GTest CONFIG REQUIRED)
 find_package(benchmark CONFIG REQUIRED)
@@ -23,8 +24,12 @@ find_package(benchmark CONFIG REQUIRED)
 include(cmake/proto_library.cmake)
 
 # All generated code lives in this one library, so it is compiled once.
-proto_library(pomcpe_proto IMPORT_DIR ${CMAKE_CURRENT_SOURCE_DIR}/proto
-  PROTOS pomcpe/v1/summary.proto)
+proto_library(pomcpe_proto GRPC IMPORT_DIR ${CMAKE_CURRENT_SOURCE_DIR}/proto
+  PROTOS pomcpe/v1/summary.proto pomcpe/v1/planner_service.proto)
+# .proto files from Debian's grpc-proto package (health, reflection), for clients.
+set(GRPC_PROTO_DIR /usr/share/grpc-proto CACHE PATH "where grpc-proto installed its .proto files")
+proto_library(grpc_health_proto GRPC IMPORT_DIR ${GRPC_PROTO_DIR}
+  PROTOS grpc/health/v1/health.proto)
 
 # The generative-model interface: the only thing the planner and the domains share.
 add_library(pomcpe_model INTERFACE)
@@ -35,6 +40,8 @@ add_subdirectory(domains)
 add_subdirectory(planner)
 add_subdirectory(experiment)
 add_subdirectory(bench)
+add_subdirectory(server)
+add_subdirectory(client)
 
 enable_testing()
 add_subdirectory(tests)

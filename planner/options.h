@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
@@ -127,6 +128,10 @@ struct Budget {
   absl::Time deadline = absl::InfiniteFuture();
   // Set from another thread to stop the search early.
   const std::atomic<bool>* cancel = nullptr;
+  // Polled every few simulations, at the cadence of the clock checks (about
+  // every 20 us); returning true stops the search early. For callers whose
+  // cancellation is a query, e.g. an RPC's IsCancelled().
+  std::function<bool()> should_stop;
 };
 
 struct ActionStats {

@@ -336,7 +336,8 @@ absl::StatusOr<PlanResult> Planner::Plan(const Budget& budget) {
         "budget time must be >= 0, got ", absl::FormatDuration(budget.time)));
   }
   if (budget.simulations == 0 && budget.time == absl::ZeroDuration() &&
-      budget.deadline == absl::InfiniteFuture() && budget.cancel == nullptr) {
+      budget.deadline == absl::InfiniteFuture() && budget.cancel == nullptr &&
+      !budget.should_stop) {
     return absl::InvalidArgumentError(
         "budget needs a positive simulation count, a time or a deadline");
   }
@@ -377,10 +378,14 @@ absl::StatusOr<PlanResult> Planner::Plan(const Budget& budget) {
       result.stopped_early = true;
       break;
     }
-    if (timed && done >= next_check) {
+    if ((timed || budget.should_stop) && done >= next_check) {
       const Clock::time_point now = Clock::now();
       if (now >= end) {
         result.stopped_early = deadline_first;
+        break;
+      }
+      if (budget.should_stop && budget.should_stop()) {
+        result.stopped_early = true;
         break;
       }
       const auto gap = now - last_check;

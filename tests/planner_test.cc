@@ -228,6 +228,19 @@ TEST(Planner, CancelFlagStopsALongSearch) {
   EXPECT_LT(absl::Now() - start, absl::Seconds(10));
 }
 
+TEST(Planner, ShouldStopHookEndsTheSearch) {
+  auto p = MakePlanner(Hallway(2), PlannerOptions{});
+  Budget b;
+  b.simulations = 100'000'000;
+  int calls = 0;
+  b.should_stop = [&] { return ++calls >= 3; };
+  auto r = p->Plan(b);
+  ASSERT_TRUE(r.ok());
+  EXPECT_TRUE(r->stopped_early);
+  EXPECT_EQ(calls, 3);
+  EXPECT_LT(r->simulations, 100'000);
+}
+
 TEST(Planner, NodeLimitStopsTheTreeGrowingButPlanStillAnswers) {
   PlannerOptions o;
   o.max_nodes = 200;

@@ -1,0 +1,8 @@
+add_library(pomcpe_service service.cc session_manager.cc server.cc)
+target_link_libraries(pomcpe_service PUBLIC pomcpe_proto pomcpe_planner pomcpe_domains
+  gRPC::grpc++ gRPC::grpc++_reflection absl::flat_hash_map absl::status absl::statusor
+  absl::strings absl::str_format absl::time)
+
+add_executable(pomcpe-server server_main.cc)
+target_link_libraries(pomcpe-server PRIVATE pomcpe_service
+  absl::flags absl::flags_parse absl::flags_usage)

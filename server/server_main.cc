@@ -1,0 +1,75 @@
+// Copyright 2026 The pomcpe Authors.
+//
+// pomcpe-server: serves pomcpe.v1.Planner. Prints "listening on HOST:PORT"
+// as its first line on stdout (with --address=...:0 the port is the one
+// picked), and exits 0 after SIGTERM or SIGINT once in-flight calls have
+// finished or been cancelled.
+
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <string>
+
+#include "absl/flags/flag.h"
+#include "absl/flags/parse.h"
+#include "absl/flags/usage.h"
+#include "absl/strings/str_cat.h"
+#include "absl/time/time.h"
+#include "server/server.h"
+
+ABSL_FLAG(std::string, address, "127.0.0.1:50051",
+          "host:port to listen on; port 0 picks a free one");
+ABSL_FLAG(int, max_sessions, 1000, "sessions the server holds at most");
+ABSL_FLAG(int64_t, max_nodes_per_session, 2000000,
+          "belief nodes per session tree; the tree stops growing there (0: unlimited)");
+ABSL_FLAG(absl::Duration, max_budget, absl::Seconds(60), "longest time budget a Plan may ask");
+ABSL_FLAG(absl::Duration, session_idle_timeout, absl::Minutes(30),
+          "sessions idle this long are deleted (0: never)");
+ABSL_FLAG(int, threads, 0, "threads serving RPCs (0: gRPC's default)");
+ABSL_FLAG(int, v, 0, "verbosity: 1 logs one line per RPC on stderr");
+
+namespace {
+
+volatile std::sig_atomic_t g_signal = 0;
+void OnSignal(int sig) { g_signal = sig; }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  absl::SetProgramUsageMessage("serves the pomcpe planning API over gRPC");
+  std::vector<char*> rest = absl::ParseCommandLine(argc, argv);
+  if (rest.size() > 1) {
+    std::cerr << "pomcpe-server: unexpected argument '" << rest[1] << "'\n";
+    return 2;
+  }
+  pomcpe::ServiceLimits limits;
+  limits.sessions.max_sessions = absl::GetFlag(FLAGS_max_sessions);
+  limits.sessions.idle_timeout = absl::GetFlag(FLAGS_session_idle_timeout);
+  limits.max_nodes_per_session = absl::GetFlag(FLAGS_max_nodes_per_session);
+  limits.max_budget = absl::GetFlag(FLAGS_max_budget);
+  limits.verbosity = absl::GetFlag(FLAGS_v);
+  if (limits.sessions.max_sessions < 1 || limits.max_nodes_per_session < 0 ||
+      limits.max_budget <= absl::ZeroDuration()) {
+    std::cerr << "pomcpe-server: --max_sessions must be >= 1, --max_nodes_per_session >= 0 "
+                 "and --max_budget positive\n";
+    return 2;
+  }
+  const std::string address = absl::GetFlag(FLAGS_address);
+  auto running = pomcpe::StartServer(address, limits, absl::GetFlag(FLAGS_threads));
+  if (!running.ok()) {
+    std::cerr << "pomcpe-server: " << running.status() << "\n";
+    return 1;
+  }
+  const std::string host = address.substr(0, address.rfind(':'));
+  std::cout << "listening on " << host << ":" << running->port << std::endl;
+
+  std::signal(SIGTERM, OnSignal);
+  std::signal(SIGINT, OnSignal);
+  while (g_signal == 0) absl::SleepFor(absl::Milliseconds(50));
+  std::cerr << "pomcpe-server: signal " << g_signal << ", shutting down\n";
+  // Give in-flight calls two seconds, then cancel them (a Plan polls its
+  // cancellation every few simulations, so it stops within milliseconds).
+  running->server->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));
+  running->server->Wait();
+  return 0;
+}

@@ -1,0 +1,439 @@
+// Copyright 2026 The pomcpe Authors.
+
+#include "server/service.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
+#include "domains/registry.h"
+#include "google/protobuf/util/time_util.h"
+
+namespace pomcpe {
+namespace {
+
+namespace v1 = ::pomcpe::v1;
+using google::protobuf::util::TimeUtil;
+
+grpc::Status ToGrpc(const absl::Status& s) {
+  if (s.ok()) return grpc::Status::OK;
+  return grpc::Status(static_cast<grpc::StatusCode>(s.code()), std::string(s.message()));
+}
+
+grpc::Status Invalid(const std::string& message) {
+  return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, message);
+}
+
+// One structured line per RPC on stderr when verbosity > 0.
+class RpcLog {
+ public:
+  RpcLog(int verbosity, const char* method, const std::string& session)
+      : verbosity_(verbosity), method_(method), session_(session),
+        start_(std::chrono::steady_clock::now()) {}
+  grpc::Status Done(grpc::Status status) {
+    if (verbosity_ > 0) {
+      const double ms = std::chrono::duration<double, std::milli>(
+                            std::chrono::steady_clock::now() - start_)
+                            .count();
+      std::fprintf(stderr, "rpc method=%s session=%s code=%d duration_ms=%.3f%s%s\n", method_,
+                   session_.empty() ? "-" : session_.c_str(), status.error_code(), ms,
+                   status.ok() ? "" : " error=", status.error_message().c_str());
+    }
+    return status;
+  }
+
+ private:
+  int verbosity_;
+  const char* method_;
+  std::string session_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+std::string NameList(const Model& model, bool actions) {
+  const int n = actions ? model.num_actions() : model.num_observations();
+  std::vector<std::string> names;
+  for (int i = 0; i < n && i < 24; ++i) {
+    names.push_back(actions ? model.ActionName(i) : model.ObservationName(i));
+  }
+  std::string list = absl::StrJoin(names, ", ");
+  if (n > 24) absl::StrAppend(&list, ", ... (", n, " in all)");
+  return list;
+}
+
+void Describe(const Model& model, const std::string& domain, const std::string& params,
+              v1::DomainDescription* out) {
+  out->set_domain(domain);
+  out->set_params(params);
+  out->set_num_states(model.num_states());
+  for (int a = 0; a < model.num_actions(); ++a) out->add_action_names(model.ActionName(a));
+  for (int o = 0; o < model.num_observations(); ++o) {
+    out->add_observation_names(model.ObservationName(o));
+  }
+  out->set_discount(model.discount());
+  out->set_min_reward(model.min_reward());
+  out->set_max_reward(model.max_reward());
+  out->set_episodic(model.episodic());
+}
+
+absl::StatusOr<PlannerOptions> ToOptions(const v1::PlannerConfig& config,
+                                         const ServiceLimits& limits) {
+  PlannerOptions o;
+  if (config.algorithm() == v1::POMCP) {
+    o.algorithm = Algorithm::kPomcp;
+  } else if (config.algorithm() == v1::POMCPE || config.algorithm() == v1::ALGORITHM_UNSPECIFIED) {
+    o.algorithm = Algorithm::kPomcpe;
+  } else {
+    return absl::InvalidArgumentError("planner.algorithm must be POMCP or POMCPE");
+  }
+  if (!config.variant().empty()) {
+    if (absl::Status s = ApplyVariant(config.variant(), &o); !s.ok()) {
+      return absl::InvalidArgumentError(absl::StrCat("planner.variant: ", s.message()));
+    }
+  }
+  auto finite = [](const char* field, double v) -> absl::Status {
+    if (std::isfinite(v)) return absl::OkStatus();
+    return absl::InvalidArgumentError(absl::StrCat("planner.", field, " must be finite"));
+  };
+  if (config.has_c()) {
+    if (absl::Status s = finite("c", config.c()); !s.ok()) return s;
+    o.c = config.c();
+  }
+  if (config.has_e()) {
+    if (absl::Status s = finite("e", config.e()); !s.ok()) return s;
+    o.e = config.e();
+  }
+  if (config.has_k_threshold()) o.k_threshold = config.k_threshold();
+  if (config.has_entropy_discount()) o.entropy_discount = config.entropy_discount();
+  if (config.has_entropy_gate()) o.entropy_gate = config.entropy_gate();
+  if (config.has_epsilon()) o.epsilon = config.epsilon();
+  if (config.has_max_depth()) o.max_depth = config.max_depth();
+  if (config.particles() != 0) {
+    if (config.particles() < 1 || config.particles() > limits.max_particles) {
+      return absl::InvalidArgumentError(absl::StrCat("planner.particles must be in [1, ",
+                                                     limits.max_particles, "], got ",
+                                                     config.particles()));
+    }
+    o.particles = config.particles();
+  }
+  o.seed = config.seed() == 0 ? 1 : config.seed();
+  o.max_nodes = limits.max_nodes_per_session;
+  return o;
+}
+
+void FromOptions(const PlannerOptions& o, const std::string& variant, v1::PlannerConfig* out) {
+  out->set_algorithm(o.algorithm == Algorithm::kPomcp ? v1::POMCP : v1::POMCPE);
+  out->set_variant(o.algorithm == Algorithm::kPomcp ? "" : variant.empty() ? "default" : variant);
+  out->set_c(o.c);
+  out->set_e(o.e);
+  out->set_k_threshold(o.k_threshold);
+  out->set_entropy_discount(o.entropy_discount);
+  out->set_entropy_gate(o.entropy_gate);
+  out->set_particles(o.particles);
+  out->set_epsilon(o.epsilon);
+  out->set_max_depth(o.max_depth);
+  out->set_seed(o.seed);
+}
+
+void FillBelief(const Planner& planner, int top_k, v1::Belief* out) {
+  const BeliefSummary b = planner.Belief(top_k);
+  out->set_entropy(b.entropy);
+  out->set_particles(b.particles);
+  out->set_distinct_states(b.distinct_states);
+  for (const BeliefSummary::Entry& e : b.top) {
+    v1::BeliefState* s = out->add_top();
+    s->set_state(e.state);
+    s->set_name(e.name);
+    s->set_probability(e.probability);
+  }
+}
+
+void FillPlan(const Model& model, const PlanResult& r, v1::PlanResponse* out) {
+  out->set_best_action(r.best_action);
+  out->set_best_action_name(r.best_action >= 0 ? model.ActionName(r.best_action) : "");
+  out->clear_actions();
+  for (const ActionStats& a : r.actions) {
+    v1::ActionStatistics* s = out->add_actions();
+    s->set_action(a.action);
+    s->set_name(model.ActionName(a.action));
+    s->set_visits(a.visits);
+    s->set_q(a.q);
+    s->set_dh(a.dh);
+    s->set_max_dh(a.max_dh);
+  }
+  out->set_simulations(r.simulations);
+  *out->mutable_elapsed() = TimeUtil::NanosecondsToDuration(absl::ToInt64Nanoseconds(r.elapsed));
+  out->set_nodes(r.nodes);
+  out->set_max_depth(r.max_depth);
+  out->set_stopped_early(r.stopped_early);
+}
+
+// Validates a PlanRequest's budget against the limits.
+absl::StatusOr<Budget> ToBudget(const v1::PlanRequest& request, const ServiceLimits& limits) {
+  Budget budget;
+  const google::protobuf::Duration& d = request.time_budget();
+  if (d.seconds() < 0 || d.nanos() < 0) {
+    return absl::InvalidArgumentError("time_budget must not be negative");
+  }
+  budget.time = absl::Seconds(d.seconds()) + absl::Nanoseconds(d.nanos());
+  if (budget.time > limits.max_budget) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "time_budget ", absl::FormatDuration(budget.time), " exceeds the server's --max_budget of ",
+        absl::FormatDuration(limits.max_budget)));
+  }
+  if (request.max_simulations() < 0 || request.max_simulations() > limits.max_simulations) {
+    return absl::InvalidArgumentError(absl::StrCat("max_simulations must be in [0, ",
+                                                   limits.max_simulations, "], got ",
+                                                   request.max_simulations()));
+  }
+  budget.simulations = request.max_simulations();
+  if (budget.simulations == 0 && budget.time == absl::ZeroDuration()) {
+    return absl::InvalidArgumentError(
+        "the budget needs a positive time_budget and/or max_simulations");
+  }
+  return budget;
+}
+
+absl::Time Deadline(const grpc::ServerContext& context) {
+  const auto deadline = context.deadline();
+  if (deadline == std::chrono::system_clock::time_point::max()) return absl::InfiniteFuture();
+  return absl::FromChrono(deadline);
+}
+
+absl::StatusOr<int> Resolve(const Model& model, bool action, bool by_name,
+                            const std::string& name, int index) {
+  const int n = action ? model.num_actions() : model.num_observations();
+  const char* what = action ? "action" : "observation";
+  if (by_name) {
+    for (int i = 0; i < n; ++i) {
+      if ((action ? model.ActionName(i) : model.ObservationName(i)) == name) return i;
+    }
+    return absl::InvalidArgumentError(absl::StrCat("unknown ", what, " '", name,
+                                                   "'; allowed: ", NameList(model, action)));
+  }
+  if (index < 0 || index >= n) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(what, "_index ", index, " out of range [0, ", n, ")"));
+  }
+  return index;
+}
+
+}  // namespace
+
+PlannerService::PlannerService(ServiceLimits limits)
+    : limits_(limits), sessions_(limits.sessions) {}
+
+grpc::Status PlannerService::ListDomains(grpc::ServerContext*, const v1::ListDomainsRequest*,
+                                         v1::ListDomainsResponse* response) {
+  RpcLog log(limits_.verbosity, "ListDomains", "");
+  for (const DomainInfo& info : BuiltinDomains()) {
+    v1::DomainInfo* d = response->add_domains();
+    d->set_name(info.name);
+    d->set_description(info.description);
+    for (const DomainParameter& p : info.parameters) {
+      v1::DomainParameter* q = d->add_parameters();
+      q->set_name(p.name);
+      q->set_default_value(p.default_value);
+      q->set_description(p.description);
+    }
+  }
+  return log.Done(grpc::Status::OK);
+}
+
+grpc::Status PlannerService::DescribeDomain(grpc::ServerContext*,
+                                            const v1::DescribeDomainRequest* request,
+                                            v1::DomainDescription* response) {
+  RpcLog log(limits_.verbosity, "DescribeDomain", "");
+  absl::StatusOr<std::unique_ptr<Model>> model = MakeModel(request->domain(), request->params());
+  if (!model.ok()) return log.Done(ToGrpc(model.status()));
+  Describe(**model, request->domain(), request->params(), response);
+  return log.Done(grpc::Status::OK);
+}
+
+grpc::Status PlannerService::CreateSession(grpc::ServerContext*,
+                                           const v1::CreateSessionRequest* request,
+                                           v1::Session* response) {
+  RpcLog log(limits_.verbosity, "CreateSession", "");
+  absl::StatusOr<std::unique_ptr<Model>> made = MakeModel(request->domain(), request->params());
+  if (!made.ok()) return log.Done(ToGrpc(made.status()));
+  std::shared_ptr<const Model> model = *std::move(made);
+  absl::StatusOr<PlannerOptions> options = ToOptions(request->planner(), limits_);
+  if (!options.ok()) return log.Done(ToGrpc(options.status()));
+  if (sessions_.size() >= static_cast<size_t>(limits_.sessions.max_sessions)) {
+    // Checked again in Add; this spares building a planner that is refused.
+    return log.Done(grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                                 absl::StrCat("the server holds its maximum of ",
+                                              limits_.sessions.max_sessions,
+                                              " sessions (--max_sessions); delete one first")));
+  }
+  absl::StatusOr<std::unique_ptr<Planner>> planner = Planner::Create(model, *options);
+  if (!planner.ok()) return log.Done(ToGrpc(planner.status()));
+  const PlannerOptions resolved = (*planner)->options();
+  absl::StatusOr<std::shared_ptr<Session>> session =
+      sessions_.Add(request->domain(), request->params(), model, *std::move(planner));
+  if (!session.ok()) return log.Done(ToGrpc(session.status()));
+  response->set_session_id((*session)->id);
+  Describe(*model, request->domain(), request->params(), response->mutable_domain());
+  FromOptions(resolved, request->planner().variant(), response->mutable_planner());
+  response->set_steps(0);
+  response->set_terminal((*session)->planner->terminal());
+  response->set_nodes((*session)->planner->node_count());
+  return log.Done(grpc::Status::OK);
+}
+
+grpc::Status PlannerService::Plan(grpc::ServerContext* context, const v1::PlanRequest* request,
+                                  v1::PlanResponse* response) {
+  RpcLog log(limits_.verbosity, "Plan", request->session_id());
+  absl::StatusOr<Budget> budget = ToBudget(*request, limits_);
+  if (!budget.ok()) return log.Done(ToGrpc(budget.status()));
+  absl::StatusOr<std::shared_ptr<Session>> session = sessions_.Find(request->session_id());
+  if (!session.ok()) return log.Done(ToGrpc(session.status()));
+  Session& s = **session;
+  std::lock_guard<std::mutex> lock(s.mu);
+  s.last_used = absl::Now();
+  budget->deadline = Deadline(*context);
+  budget->should_stop = [context] { return context->IsCancelled(); };
+  absl::StatusOr<PlanResult> result = s.planner->Plan(*budget);
+  if (!result.ok()) return log.Done(ToGrpc(result.status()));
+  FillPlan(*s.model, *result, response);
+  response->set_final(true);
+  s.last_used = absl::Now();
+  return log.Done(grpc::Status::OK);
+}
+
+grpc::Status PlannerService::PlanStream(grpc::ServerContext* context,
+                                        const v1::PlanStreamRequest* request,
+                                        grpc::ServerWriter<v1::PlanResponse>* writer) {
+  RpcLog log(limits_.verbosity, "PlanStream", request->plan().session_id());
+  absl::StatusOr<Budget> total = ToBudget(request->plan(), limits_);
+  if (!total.ok()) return log.Done(ToGrpc(total.status()));
+  absl::Duration interval = absl::Milliseconds(100);
+  if (request->has_report_interval()) {
+    const auto& d = request->report_interval();
+    interval = absl::Seconds(d.seconds()) + absl::Nanoseconds(d.nanos());
+    if (interval < absl::Milliseconds(1)) {
+      return log.Done(Invalid("report_interval must be at least 1ms"));
+    }
+  }
+  absl::StatusOr<std::shared_ptr<Session>> session =
+      sessions_.Find(request->plan().session_id());
+  if (!session.ok()) return log.Done(ToGrpc(session.status()));
+  Session& s = **session;
+  std::lock_guard<std::mutex> lock(s.mu);
+  s.last_used = absl::Now();
+  // The search runs in slices of one interval each; the tree persists, so the
+  // slices are one search. Statistics accumulate across slices.
+  const absl::Time start = absl::Now();
+  const absl::Time end = total->time > absl::ZeroDuration() ? start + total->time
+                                                            : absl::InfiniteFuture();
+  const absl::Time deadline = Deadline(*context);
+  int64_t simulations = 0;
+  PlanResult last;
+  bool done = false;
+  while (!done) {
+    Budget slice;
+    slice.time = std::min(interval, end - absl::Now());
+    if (slice.time <= absl::ZeroDuration()) slice.time = absl::Nanoseconds(1);
+    if (total->simulations > 0) slice.simulations = total->simulations - simulations;
+    slice.deadline = deadline;
+    slice.should_stop = [context] { return context->IsCancelled(); };
+    absl::StatusOr<PlanResult> r = s.planner->Plan(slice);
+    if (!r.ok()) return log.Done(ToGrpc(r.status()));
+    simulations += r->simulations;
+    last = *r;
+    done = r->stopped_early || absl::Now() >= end ||
+           (total->simulations > 0 && simulations >= total->simulations);
+    v1::PlanResponse message;
+    FillPlan(*s.model, last, &message);
+    message.set_simulations(simulations);
+    *message.mutable_elapsed() =
+        TimeUtil::NanosecondsToDuration(absl::ToInt64Nanoseconds(absl::Now() - start));
+    message.set_final(done);
+    if (!writer->Write(message)) break;  // the client went away
+  }
+  s.last_used = absl::Now();
+  if (context->IsCancelled()) return log.Done(grpc::Status::CANCELLED);
+  return log.Done(grpc::Status::OK);
+}
+
+grpc::Status PlannerService::Advance(grpc::ServerContext*, const v1::AdvanceRequest* request,
+                                     v1::AdvanceResponse* response) {
+  RpcLog log(limits_.verbosity, "Advance", request->session_id());
+  absl::StatusOr<std::shared_ptr<Session>> session = sessions_.Find(request->session_id());
+  if (!session.ok()) return log.Done(ToGrpc(session.status()));
+  Session& s = **session;
+  if (request->action_case() == v1::AdvanceRequest::ACTION_NOT_SET) {
+    return log.Done(Invalid("give the action as action_index or action_name"));
+  }
+  if (request->observation_case() == v1::AdvanceRequest::OBSERVATION_NOT_SET) {
+    return log.Done(Invalid("give the observation as observation_index or observation_name"));
+  }
+  absl::StatusOr<int> action =
+      Resolve(*s.model, true, request->action_case() == v1::AdvanceRequest::kActionName,
+              request->action_name(), request->action_index());
+  if (!action.ok()) return log.Done(ToGrpc(action.status()));
+  absl::StatusOr<int> observation = Resolve(
+      *s.model, false, request->observation_case() == v1::AdvanceRequest::kObservationName,
+      request->observation_name(), request->observation_index());
+  if (!observation.ok()) return log.Done(ToGrpc(observation.status()));
+  std::lock_guard<std::mutex> lock(s.mu);
+  s.last_used = absl::Now();
+  if (absl::Status st = s.planner->Advance(*action, *observation); !st.ok()) {
+    return log.Done(ToGrpc(st));
+  }
+  ++s.steps;
+  FillBelief(*s.planner, 10, response->mutable_belief());
+  response->set_steps(s.steps);
+  response->set_terminal(s.planner->terminal());
+  return log.Done(grpc::Status::OK);
+}
+
+grpc::Status PlannerService::GetBelief(grpc::ServerContext*, const v1::GetBeliefRequest* request,
+                                       v1::Belief* response) {
+  RpcLog log(limits_.verbosity, "GetBelief", request->session_id());
+  if (request->top_k() < 0 || request->top_k() > 1000) {
+    return log.Done(Invalid(absl::StrCat("top_k must be in [0, 1000], got ", request->top_k())));
+  }
+  absl::StatusOr<std::shared_ptr<Session>> session = sessions_.Find(request->session_id());
+  if (!session.ok()) return log.Done(ToGrpc(session.status()));
+  Session& s = **session;
+  std::lock_guard<std::mutex> lock(s.mu);
+  s.last_used = absl::Now();
+  FillBelief(*s.planner, request->top_k() == 0 ? 10 : request->top_k(), response);
+  return log.Done(grpc::Status::OK);
+}
+
+grpc::Status PlannerService::DeleteSession(grpc::ServerContext*,
+                                           const v1::DeleteSessionRequest* request,
+                                           v1::DeleteSessionResponse*) {
+  RpcLog log(limits_.verbosity, "DeleteSession", request->session_id());
+  return log.Done(ToGrpc(sessions_.Remove(request->session_id())));
+}
+
+grpc::Status PlannerService::ListSessions(grpc::ServerContext*, const v1::ListSessionsRequest*,
+                                          v1::ListSessionsResponse* response) {
+  RpcLog log(limits_.verbosity, "ListSessions", "");
+  const absl::Time now = absl::Now();
+  for (const std::shared_ptr<Session>& s : sessions_.List()) {
+    v1::SessionSummary* out = response->add_sessions();
+    out->set_session_id(s->id);
+    out->set_domain(s->domain);
+    out->set_params(s->params);
+    // A session busy planning is listed without waiting for it.
+    std::unique_lock<std::mutex> lock(s->mu, std::try_to_lock);
+    if (!lock.owns_lock()) continue;
+    out->set_algorithm(s->planner->options().algorithm == Algorithm::kPomcp ? v1::POMCP
+                                                                           : v1::POMCPE);
+    out->set_steps(s->steps);
+    out->set_terminal(s->planner->terminal());
+    out->set_nodes(s->planner->node_count());
+    *out->mutable_idle() =
+        TimeUtil::NanosecondsToDuration(absl::ToInt64Nanoseconds(now - s->last_used));
+  }
+  return log.Done(grpc::Status::OK);
+}
+
+}  // namespace pomcpe

@@ -1,0 +1,68 @@
+// Copyright 2026 The pomcpe Authors.
+//
+// The pomcpe.v1.Planner gRPC service (proto/pomcpe/v1/planner_service.proto):
+// turns requests into calls on domains/ and planner/, and absl::Status into
+// gRPC status codes. Validation happens before anything is changed, so a bad
+// request leaves a session exactly as it was.
+
+#ifndef POMCPE_SERVER_SERVICE_H_
+#define POMCPE_SERVER_SERVICE_H_
+
+#include <memory>
+
+#include "absl/time/time.h"
+#include "pomcpe/v1/planner_service.grpc.pb.h"
+#include "server/session_manager.h"
+
+namespace pomcpe {
+
+struct ServiceLimits {
+  SessionLimits sessions;
+  int64_t max_nodes_per_session = 2'000'000;  // 0: unlimited
+  absl::Duration max_budget = absl::Seconds(60);
+  int64_t max_simulations = 100'000'000;  // per Plan call
+  int max_particles = 1'000'000;
+  // One log line per RPC on stderr when > 0.
+  int verbosity = 0;
+};
+
+class PlannerService final : public pomcpe::v1::Planner::Service {
+ public:
+  explicit PlannerService(ServiceLimits limits);
+
+  grpc::Status ListDomains(grpc::ServerContext* context,
+                           const pomcpe::v1::ListDomainsRequest* request,
+                           pomcpe::v1::ListDomainsResponse* response) override;
+  grpc::Status DescribeDomain(grpc::ServerContext* context,
+                              const pomcpe::v1::DescribeDomainRequest* request,
+                              pomcpe::v1::DomainDescription* response) override;
+  grpc::Status CreateSession(grpc::ServerContext* context,
+                             const pomcpe::v1::CreateSessionRequest* request,
+                             pomcpe::v1::Session* response) override;
+  grpc::Status Plan(grpc::ServerContext* context, const pomcpe::v1::PlanRequest* request,
+                    pomcpe::v1::PlanResponse* response) override;
+  grpc::Status PlanStream(grpc::ServerContext* context,
+                          const pomcpe::v1::PlanStreamRequest* request,
+                          grpc::ServerWriter<pomcpe::v1::PlanResponse>* writer) override;
+  grpc::Status Advance(grpc::ServerContext* context, const pomcpe::v1::AdvanceRequest* request,
+                       pomcpe::v1::AdvanceResponse* response) override;
+  grpc::Status GetBelief(grpc::ServerContext* context,
+                         const pomcpe::v1::GetBeliefRequest* request,
+                         pomcpe::v1::Belief* response) override;
+  grpc::Status DeleteSession(grpc::ServerContext* context,
+                             const pomcpe::v1::DeleteSessionRequest* request,
+                             pomcpe::v1::DeleteSessionResponse* response) override;
+  grpc::Status ListSessions(grpc::ServerContext* context,
+                            const pomcpe::v1::ListSessionsRequest* request,
+                            pomcpe::v1::ListSessionsResponse* response) override;
+
+  SessionManager& sessions() { return sessions_; }
+
+ private:
+  const ServiceLimits limits_;
+  SessionManager sessions_;
+};
+
+}  // namespace pomcpe
+
+#endif  // POMCPE_SERVER_SERVICE_H_

@@ -1,0 +1,110 @@
+// Copyright 2026 The pomcpe Authors.
+
+#include "server/session_manager.h"
+
+#include <random>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+
+namespace pomcpe {
+
+std::string NewSessionId() {
+  static std::mutex mu;
+  static std::random_device device;
+  std::lock_guard<std::mutex> lock(mu);
+  std::string id;
+  for (int i = 0; i < 4; ++i) absl::StrAppendFormat(&id, "%08x", device());
+  return id;
+}
+
+SessionManager::SessionManager(SessionLimits limits) : limits_(limits) {
+  if (limits_.idle_timeout > absl::ZeroDuration()) {
+    expiry_ = std::thread([this] { ExpiryLoop(); });
+  }
+}
+
+SessionManager::~SessionManager() {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    stopping_ = true;
+  }
+  stop_cv_.notify_all();
+  if (expiry_.joinable()) expiry_.join();
+}
+
+void SessionManager::ExpiryLoop() {
+  std::unique_lock<std::mutex> lock(mu_);
+  while (!stopping_) {
+    stop_cv_.wait_for(lock, std::chrono::seconds(1));
+    if (stopping_) break;
+    lock.unlock();
+    ExpireIdle(absl::Now());
+    lock.lock();
+  }
+}
+
+absl::StatusOr<std::shared_ptr<Session>> SessionManager::Add(
+    std::string domain, std::string params, std::shared_ptr<const Model> model,
+    std::unique_ptr<Planner> planner) {
+  auto session = std::make_shared<Session>();
+  session->id = NewSessionId();
+  session->domain = std::move(domain);
+  session->params = std::move(params);
+  session->model = std::move(model);
+  session->planner = std::move(planner);
+  session->last_used = absl::Now();
+  std::lock_guard<std::mutex> lock(mu_);
+  if (static_cast<int>(sessions_.size()) >= limits_.max_sessions) {
+    return absl::ResourceExhaustedError(absl::StrCat(
+        "the server holds its maximum of ", limits_.max_sessions,
+        " sessions (--max_sessions); delete one first"));
+  }
+  sessions_.emplace(session->id, session);
+  return session;
+}
+
+absl::StatusOr<std::shared_ptr<Session>> SessionManager::Find(const std::string& id) const {
+  std::lock_guard<std::mutex> lock(mu_);
+  auto it = sessions_.find(id);
+  if (it == sessions_.end()) {
+    return absl::NotFoundError(absl::StrCat("no session '", id, "'"));
+  }
+  return it->second;
+}
+
+absl::Status SessionManager::Remove(const std::string& id) {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (sessions_.erase(id) == 0) {
+    return absl::NotFoundError(absl::StrCat("no session '", id, "'"));
+  }
+  return absl::OkStatus();
+}
+
+std::vector<std::shared_ptr<Session>> SessionManager::List() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  std::vector<std::shared_ptr<Session>> out;
+  out.reserve(sessions_.size());
+  for (const auto& [id, session] : sessions_) out.push_back(session);
+  return out;
+}
+
+size_t SessionManager::size() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return sessions_.size();
+}
+
+int SessionManager::ExpireIdle(absl::Time now) {
+  if (limits_.idle_timeout <= absl::ZeroDuration()) return 0;
+  std::vector<std::string> idle;
+  for (const std::shared_ptr<Session>& s : List()) {
+    // A session busy in a call holds its lock: it is not idle.
+    std::unique_lock<std::mutex> lock(s->mu, std::try_to_lock);
+    if (lock.owns_lock() && now - s->last_used > limits_.idle_timeout) idle.push_back(s->id);
+  }
+  int removed = 0;
+  for (const std::string& id : idle) removed += Remove(id).ok();
+  return removed;
+}
+
+}  // namespace pomcpe
