@@ -26,17 +26,6 @@ absl::Status BadValue(const std::string& key, const std::string& value,
       absl::StrCat("option ", key, ": bad value '", value, "'; expected ", allowed));
 }
 
-const char* DecayName(EntropyDecay d) {
-  switch (d) {
-    case EntropyDecay::kUcb:
-      return "ucb";
-    case EntropyDecay::kLinear:
-      return "linear";
-    default:
-      return "log";
-  }
-}
-
 struct MeanSe {
   double mean = 0, se = 0;
 };
@@ -197,30 +186,13 @@ absl::Status SetOption(const std::string& key, const std::string& value,
       config->variant = value;
     }
   } else if (key == "entropy_decay") {
-    if (value == "log") {
-      o.entropy_decay = EntropyDecay::kLog;
-    } else if (value == "ucb") {
-      o.entropy_decay = EntropyDecay::kUcb;
-    } else if (value == "linear") {
-      o.entropy_decay = EntropyDecay::kLinear;
-    } else {
-      return BadValue(key, value, "log, ucb or linear");
-    }
+    absl::StatusOr<EntropyDecay> decay = ParseEntropyDecay(value);
+    if (!decay.ok()) return decay.status();
+    o.entropy_decay = *decay;
   } else if (key == "recommendation") {
-    if (value == "q") {
-      o.recommendation = Recommendation::kQ;
-    } else if (value == "visits") {
-      o.recommendation = Recommendation::kVisits;
-    } else if (value == "q_visited") {
-      o.recommendation = Recommendation::kQVisited;
-    } else if (value == "visits_then_q") {
-      o.recommendation = Recommendation::kVisitsThenQ;
-    } else if (value == "value_plus_information") {
-      o.recommendation = Recommendation::kValuePlusInformation;
-    } else {
-      return BadValue(key, value,
-                      "q, visits, q_visited, visits_then_q or value_plus_information");
-    }
+    absl::StatusOr<Recommendation> r = ParseRecommendation(value);
+    if (!r.ok()) return r.status();
+    o.recommendation = *r;
   } else if (key == "entropy_gamma_discount" || key == "entropy_gate_hard") {
     bool flag;
     if (value == "true" || value == "1") {
@@ -270,24 +242,13 @@ pomcpe::v1::ExperimentSummary Summarize(const ExperimentConfig& config, const Mo
   s.set_k_threshold(o.k_threshold);
   s.set_entropy_discount(o.entropy_discount);
   s.set_entropy_gate(o.entropy_gate);
-  s.set_entropy_decay(DecayName(o.entropy_decay));
+  s.set_entropy_decay(EntropyDecayName(o.entropy_decay));
   s.set_entropy_gamma_discount(o.entropy_gamma_discount);
   s.set_entropy_gate_hard(o.entropy_gate_hard);
-  const bool by_visits = o.recommendation == Recommendation::kVisits ||
-                         (o.recommendation == Recommendation::kAuto && entropy);
-  switch (o.recommendation) {
-    case Recommendation::kQVisited:
-      s.set_recommendation("q_visited");
-      break;
-    case Recommendation::kVisitsThenQ:
-      s.set_recommendation("visits_then_q");
-      break;
-    case Recommendation::kValuePlusInformation:
-      s.set_recommendation("value_plus_information");
-      break;
-    default:
-      s.set_recommendation(by_visits ? "visits" : "q");
-  }
+  // kAuto means visits for POMCPe and Q for POMCP (Planner::Create).
+  Recommendation r = o.recommendation;
+  if (r == Recommendation::kAuto) r = entropy ? Recommendation::kVisits : Recommendation::kQ;
+  s.set_recommendation(RecommendationName(r));
   s.set_particles(o.particles);
   s.set_shaping(entropy ? o.shaping : 0);
   s.set_sims_per_step(static_cast<int32_t>(config.sims_per_step));

@@ -2,6 +2,9 @@
 
 #include "planner/options.h"
 
+#include <string>
+#include <utility>
+
 #include "absl/strings/str_cat.h"
 
 namespace pomcpe {
@@ -34,6 +37,49 @@ absl::Status ApplyVariant(absl::string_view variant, PlannerOptions* o) {
   if (variant == "custom") return absl::OkStatus();
   return absl::InvalidArgumentError(absl::StrCat(
       "unknown variant '", variant, "'; allowed: default, thesis, custom"));
+}
+
+namespace {
+
+constexpr std::pair<EntropyDecay, const char*> kDecays[] = {
+    {EntropyDecay::kLog, "log"}, {EntropyDecay::kUcb, "ucb"}, {EntropyDecay::kLinear, "linear"}};
+constexpr std::pair<Recommendation, const char*> kRecommendations[] = {
+    {Recommendation::kAuto, "auto"},
+    {Recommendation::kQ, "q"},
+    {Recommendation::kVisits, "visits"},
+    {Recommendation::kQVisited, "q_visited"},
+    {Recommendation::kVisitsThenQ, "visits_then_q"},
+    {Recommendation::kValuePlusInformation, "value_plus_information"}};
+
+template <typename Enum, size_t N>
+const char* NameOf(const std::pair<Enum, const char*> (&table)[N], Enum value) {
+  for (const auto& [v, name] : table) {
+    if (v == value) return name;
+  }
+  return "?";
+}
+
+template <typename Enum, size_t N>
+absl::StatusOr<Enum> Parse(const std::pair<Enum, const char*> (&table)[N],
+                           absl::string_view what, absl::string_view name) {
+  std::string allowed;
+  for (const auto& [v, n] : table) {
+    if (n == name) return v;
+    absl::StrAppend(&allowed, allowed.empty() ? "" : ", ", n);
+  }
+  return absl::InvalidArgumentError(
+      absl::StrCat("unknown ", what, " '", name, "'; allowed: ", allowed));
+}
+
+}  // namespace
+
+const char* EntropyDecayName(EntropyDecay decay) { return NameOf(kDecays, decay); }
+absl::StatusOr<EntropyDecay> ParseEntropyDecay(absl::string_view name) {
+  return Parse(kDecays, "entropy_decay", name);
+}
+const char* RecommendationName(Recommendation r) { return NameOf(kRecommendations, r); }
+absl::StatusOr<Recommendation> ParseRecommendation(absl::string_view name) {
+  return Parse(kRecommendations, "recommendation", name);
 }
 
 }  // namespace pomcpe

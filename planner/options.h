@@ -118,6 +118,15 @@ struct PlannerOptions {
 //   "custom": nothing preset; every field as given.
 absl::Status ApplyVariant(absl::string_view variant, PlannerOptions* options);
 
+// Names of the enums as flags and the API spell them ("log", "ucb",
+// "linear"; "auto", "q", "visits", "q_visited", "visits_then_q",
+// "value_plus_information"), and their parsers (INVALID_ARGUMENT listing
+// the allowed names).
+const char* EntropyDecayName(EntropyDecay decay);
+absl::StatusOr<EntropyDecay> ParseEntropyDecay(absl::string_view name);
+const char* RecommendationName(Recommendation recommendation);
+absl::StatusOr<Recommendation> ParseRecommendation(absl::string_view name);
+
 
 // When to stop a Plan call; whichever limit is reached first ends it. At
 // least one of `simulations` and `time` must be positive.
@@ -128,9 +137,8 @@ struct Budget {
   absl::Time deadline = absl::InfiniteFuture();
   // Set from another thread to stop the search early.
   const std::atomic<bool>* cancel = nullptr;
-  // Polled every few simulations, at the cadence of the clock checks (about
-  // every 20 us); returning true stops the search early. For callers whose
-  // cancellation is a query, e.g. an RPC's IsCancelled().
+  // Polled about once a millisecond; returning true stops the search early.
+  // For callers whose cancellation is a query, e.g. an RPC's IsCancelled().
   std::function<bool()> should_stop;
 };
 

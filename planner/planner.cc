@@ -366,7 +366,7 @@ absl::StatusOr<PlanResult> Planner::Plan(const Budget& budget) {
   // Reading the clock costs about as much as a short simulation: read it
   // every `interval` simulations, adapted so that checks are ~20 us apart.
   int64_t interval = 1, next_check = 1;
-  Clock::time_point last_check = start;
+  Clock::time_point last_check = start, last_poll = start;
   const uint32_t n = static_cast<uint32_t>(root_samples_.size());
   int64_t done = 0;
   while (true) {
@@ -384,9 +384,14 @@ absl::StatusOr<PlanResult> Planner::Plan(const Budget& budget) {
         result.stopped_early = deadline_first;
         break;
       }
-      if (budget.should_stop && budget.should_stop()) {
-        result.stopped_early = true;
-        break;
+      // The hook may cost far more than a clock read (an RPC's
+      // IsCancelled() takes locks): poll it about once a millisecond.
+      if (budget.should_stop && now - last_poll >= std::chrono::milliseconds(1)) {
+        last_poll = now;
+        if (budget.should_stop()) {
+          result.stopped_early = true;
+          break;
+        }
       }
       const auto gap = now - last_check;
       if (gap < std::chrono::microseconds(10) && interval < 4096) interval *= 2;

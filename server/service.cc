@@ -11,6 +11,7 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "domains/registry.h"
+#include "server/planner_config.h"
 #include "google/protobuf/util/time_util.h"
 
 namespace pomcpe {
@@ -77,65 +78,6 @@ void Describe(const Model& model, const std::string& domain, const std::string& 
   out->set_min_reward(model.min_reward());
   out->set_max_reward(model.max_reward());
   out->set_episodic(model.episodic());
-}
-
-absl::StatusOr<PlannerOptions> ToOptions(const v1::PlannerConfig& config,
-                                         const ServiceLimits& limits) {
-  PlannerOptions o;
-  if (config.algorithm() == v1::POMCP) {
-    o.algorithm = Algorithm::kPomcp;
-  } else if (config.algorithm() == v1::POMCPE || config.algorithm() == v1::ALGORITHM_UNSPECIFIED) {
-    o.algorithm = Algorithm::kPomcpe;
-  } else {
-    return absl::InvalidArgumentError("planner.algorithm must be POMCP or POMCPE");
-  }
-  if (!config.variant().empty()) {
-    if (absl::Status s = ApplyVariant(config.variant(), &o); !s.ok()) {
-      return absl::InvalidArgumentError(absl::StrCat("planner.variant: ", s.message()));
-    }
-  }
-  auto finite = [](const char* field, double v) -> absl::Status {
-    if (std::isfinite(v)) return absl::OkStatus();
-    return absl::InvalidArgumentError(absl::StrCat("planner.", field, " must be finite"));
-  };
-  if (config.has_c()) {
-    if (absl::Status s = finite("c", config.c()); !s.ok()) return s;
-    o.c = config.c();
-  }
-  if (config.has_e()) {
-    if (absl::Status s = finite("e", config.e()); !s.ok()) return s;
-    o.e = config.e();
-  }
-  if (config.has_k_threshold()) o.k_threshold = config.k_threshold();
-  if (config.has_entropy_discount()) o.entropy_discount = config.entropy_discount();
-  if (config.has_entropy_gate()) o.entropy_gate = config.entropy_gate();
-  if (config.has_epsilon()) o.epsilon = config.epsilon();
-  if (config.has_max_depth()) o.max_depth = config.max_depth();
-  if (config.particles() != 0) {
-    if (config.particles() < 1 || config.particles() > limits.max_particles) {
-      return absl::InvalidArgumentError(absl::StrCat("planner.particles must be in [1, ",
-                                                     limits.max_particles, "], got ",
-                                                     config.particles()));
-    }
-    o.particles = config.particles();
-  }
-  o.seed = config.seed() == 0 ? 1 : config.seed();
-  o.max_nodes = limits.max_nodes_per_session;
-  return o;
-}
-
-void FromOptions(const PlannerOptions& o, const std::string& variant, v1::PlannerConfig* out) {
-  out->set_algorithm(o.algorithm == Algorithm::kPomcp ? v1::POMCP : v1::POMCPE);
-  out->set_variant(o.algorithm == Algorithm::kPomcp ? "" : variant.empty() ? "default" : variant);
-  out->set_c(o.c);
-  out->set_e(o.e);
-  out->set_k_threshold(o.k_threshold);
-  out->set_entropy_discount(o.entropy_discount);
-  out->set_entropy_gate(o.entropy_gate);
-  out->set_particles(o.particles);
-  out->set_epsilon(o.epsilon);
-  out->set_max_depth(o.max_depth);
-  out->set_seed(o.seed);
 }
 
 void FillBelief(const Planner& planner, int top_k, v1::Belief* out) {
@@ -260,8 +202,10 @@ grpc::Status PlannerService::CreateSession(grpc::ServerContext*,
   absl::StatusOr<std::unique_ptr<Model>> made = MakeModel(request->domain(), request->params());
   if (!made.ok()) return log.Done(ToGrpc(made.status()));
   std::shared_ptr<const Model> model = *std::move(made);
-  absl::StatusOr<PlannerOptions> options = ToOptions(request->planner(), limits_);
+  absl::StatusOr<PlannerOptions> options =
+      OptionsFromConfig(request->planner(), limits_.max_particles);
   if (!options.ok()) return log.Done(ToGrpc(options.status()));
+  options->max_nodes = limits_.max_nodes_per_session;
   if (sessions_.size() >= static_cast<size_t>(limits_.sessions.max_sessions)) {
     // Checked again in Add; this spares building a planner that is refused.
     return log.Done(grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
@@ -277,7 +221,7 @@ grpc::Status PlannerService::CreateSession(grpc::ServerContext*,
   if (!session.ok()) return log.Done(ToGrpc(session.status()));
   response->set_session_id((*session)->id);
   Describe(*model, request->domain(), request->params(), response->mutable_domain());
-  FromOptions(resolved, request->planner().variant(), response->mutable_planner());
+  *response->mutable_planner() = ConfigFromOptions(resolved, request->planner().variant());
   response->set_steps(0);
   response->set_terminal((*session)->planner->terminal());
   response->set_nodes((*session)->planner->node_count());

@@ -238,7 +238,7 @@ TEST(Planner, ShouldStopHookEndsTheSearch) {
   ASSERT_TRUE(r.ok());
   EXPECT_TRUE(r->stopped_early);
   EXPECT_EQ(calls, 3);
-  EXPECT_LT(r->simulations, 100'000);
+  EXPECT_LT(r->elapsed, absl::Seconds(5));
 }
 
 TEST(Planner, NodeLimitStopsTheTreeGrowingButPlanStillAnswers) {

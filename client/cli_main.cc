@@ -1,0 +1,446 @@
+// Copyright 2026 The pomcpe Authors.
+//
+// pomcpe: the command-line client of pomcpe-server.
+//
+//   pomcpe domains
+//   pomcpe describe DOMAIN [--params=...]
+//   pomcpe create DOMAIN [--params=... --algorithm=... --c=... --seed=...]
+//   pomcpe plan SESSION [--budget=200ms] [--sims=N] [--stream --interval=50ms]
+//   pomcpe advance SESSION ACTION OBSERVATION     (names, or numbers as indices)
+//   pomcpe belief SESSION [--top_k=10]
+//   pomcpe sessions
+//   pomcpe delete SESSION
+//   pomcpe health
+//   pomcpe run --domain=long_hallway --params=k1=1,k2=1 --episodes=100 --parallel=4
+//
+// Output is for people by default and JSON with --json (protobuf's JSON of
+// the response; for `run`, the same keys as pomcpe-experiment --json).
+// Errors print the status code and message and exit 1; usage errors exit 2.
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "absl/flags/flag.h"
+#include "absl/flags/parse.h"
+#include "absl/flags/usage.h"
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
+#include "absl/time/time.h"
+#include "domains/registry.h"
+#include "experiment/run_flags.h"
+#include "experiment/runner.h"
+#include "google/protobuf/util/json_util.h"
+#include "google/protobuf/util/time_util.h"
+#include "grpc/health/v1/health.grpc.pb.h"
+#include "grpcpp/grpcpp.h"
+#include "pomcpe/v1/planner_service.grpc.pb.h"
+#include "server/planner_config.h"
+
+ABSL_FLAG(std::string, server, "127.0.0.1:50051", "host:port of pomcpe-server");
+ABSL_FLAG(bool, json, false, "print JSON instead of text");
+ABSL_FLAG(absl::Duration, budget, absl::Milliseconds(200), "plan: time budget");
+ABSL_FLAG(int64_t, sims, 0, "plan: simulation budget (0: time only)");
+ABSL_FLAG(bool, stream, false, "plan: stream the anytime best action");
+ABSL_FLAG(absl::Duration, interval, absl::Milliseconds(50), "plan --stream: report interval");
+ABSL_FLAG(int, top_k, 10, "belief: states to list");
+ABSL_FLAG(int, parallel, 2, "run: episodes played at once (one session each)");
+ABSL_FLAG(absl::Duration, timeout, absl::Seconds(120), "deadline of each call");
+
+namespace {
+
+namespace v1 = ::pomcpe::v1;
+using google::protobuf::util::TimeUtil;
+
+int Usage(const std::string& message) {
+  std::cerr << "pomcpe: " << message << "\n(see pomcpe --help)\n";
+  return 2;
+}
+
+int Fail(const grpc::Status& status) {
+  std::cerr << "error: " << absl::StatusCodeToString(static_cast<absl::StatusCode>(status.error_code()))
+            << ": " << status.error_message() << "\n";
+  return 1;
+}
+
+int Fail(const absl::Status& status) {
+  std::cerr << "error: " << absl::StatusCodeToString(status.code()) << ": " << status.message()
+            << "\n";
+  return 1;
+}
+
+std::string Json(const google::protobuf::Message& m) {
+  google::protobuf::util::JsonPrintOptions options;
+  options.preserve_proto_field_names = true;
+  options.always_print_primitive_fields = true;
+  std::string out;
+  (void)google::protobuf::util::MessageToJsonString(m, &out, options);
+  return out;
+}
+
+class Client {
+ public:
+  explicit Client(const std::string& address)
+      : channel_(grpc::CreateChannel(address, grpc::InsecureChannelCredentials())),
+        stub_(v1::Planner::NewStub(channel_)) {}
+
+  v1::Planner::Stub& stub() { return *stub_; }
+  std::shared_ptr<grpc::Channel> channel() { return channel_; }
+
+  // A context whose deadline is --timeout from now.
+  static std::unique_ptr<grpc::ClientContext> Context() {
+    auto context = std::make_unique<grpc::ClientContext>();
+    context->set_deadline(std::chrono::system_clock::now() +
+                          absl::ToChronoMilliseconds(absl::GetFlag(FLAGS_timeout)));
+    return context;
+  }
+
+ private:
+  std::shared_ptr<grpc::Channel> channel_;
+  std::unique_ptr<v1::Planner::Stub> stub_;
+};
+
+void PrintPlan(const v1::PlanResponse& r) {
+  std::cout << absl::StrFormat("best action: %s (%d)   %d simulations in %s, %d nodes, depth %d%s\n",
+                               r.best_action_name(), r.best_action(), r.simulations(),
+                               TimeUtil::ToString(r.elapsed()), r.nodes(), r.max_depth(),
+                               r.stopped_early() ? " (stopped early)" : "");
+  std::cout << absl::StrFormat("  %-16s %10s %12s %10s %10s\n", "action", "visits", "Q", "DH",
+                               "maxDH");
+  for (const v1::ActionStatistics& a : r.actions()) {
+    std::cout << absl::StrFormat("  %-16s %10d %12.4f %10.4f %10.4f\n", a.name(), a.visits(),
+                                 a.q(), a.dh(), a.max_dh());
+  }
+}
+
+void PrintBelief(const v1::Belief& b) {
+  std::cout << absl::StrFormat("entropy %.6f nats, %d particles, %d distinct states\n",
+                               b.entropy(), b.particles(), b.distinct_states());
+  for (const v1::BeliefState& s : b.top()) {
+    std::cout << absl::StrFormat("  %8.4f  %s\n", s.probability(), s.name());
+  }
+}
+
+int Domains(Client& client) {
+  v1::ListDomainsResponse r;
+  grpc::Status s = client.stub().ListDomains(Client::Context().get(), {}, &r);
+  if (!s.ok()) return Fail(s);
+  if (absl::GetFlag(FLAGS_json)) {
+    std::cout << Json(r) << "\n";
+    return 0;
+  }
+  for (const v1::DomainInfo& d : r.domains()) {
+    std::cout << d.name() << ": " << d.description() << "\n";
+    for (const v1::DomainParameter& p : d.parameters()) {
+      std::cout << absl::StrFormat("    %-10s default %-6s %s\n", p.name(), p.default_value(),
+                                   p.description());
+    }
+  }
+  return 0;
+}
+
+int Describe(Client& client, const std::string& domain) {
+  v1::DescribeDomainRequest request;
+  request.set_domain(domain);
+  request.set_params(absl::GetFlag(FLAGS_params));
+  v1::DomainDescription r;
+  grpc::Status s = client.stub().DescribeDomain(Client::Context().get(), request, &r);
+  if (!s.ok()) return Fail(s);
+  if (absl::GetFlag(FLAGS_json)) {
+    std::cout << Json(r) << "\n";
+    return 0;
+  }
+  std::cout << absl::StrFormat("%s %s: %d states, discount %g, rewards in [%g, %g]%s\n",
+                               r.domain(), r.params(), r.num_states(), r.discount(),
+                               r.min_reward(), r.max_reward(),
+                               r.episodic() ? ", has terminal states" : "");
+  std::cout << "actions: " << absl::StrJoin(r.action_names(), ", ") << "\n";
+  std::cout << "observations: " << absl::StrJoin(r.observation_names(), ", ") << "\n";
+  return 0;
+}
+
+int Create(Client& client, const std::string& domain) {
+  absl::StatusOr<pomcpe::ExperimentConfig> config = pomcpe::ExperimentConfigFromFlags();
+  if (!config.ok()) return Fail(config.status());
+  v1::CreateSessionRequest request;
+  request.set_domain(domain);
+  request.set_params(absl::GetFlag(FLAGS_params));
+  config->planner.seed = absl::GetFlag(FLAGS_seed);
+  *request.mutable_planner() = pomcpe::ConfigFromOptions(config->planner, config->variant);
+  v1::Session r;
+  grpc::Status s = client.stub().CreateSession(Client::Context().get(), request, &r);
+  if (!s.ok()) return Fail(s);
+  if (absl::GetFlag(FLAGS_json)) {
+    std::cout << Json(r) << "\n";
+  } else {
+    std::cout << r.session_id() << "\n";
+  }
+  return 0;
+}
+
+v1::PlanRequest MakePlanRequest(const std::string& session) {
+  v1::PlanRequest request;
+  request.set_session_id(session);
+  *request.mutable_time_budget() =
+      TimeUtil::NanosecondsToDuration(absl::ToInt64Nanoseconds(absl::GetFlag(FLAGS_budget)));
+  request.set_max_simulations(absl::GetFlag(FLAGS_sims));
+  return request;
+}
+
+int Plan(Client& client, const std::string& session) {
+  const bool json = absl::GetFlag(FLAGS_json);
+  if (absl::GetFlag(FLAGS_stream)) {
+    v1::PlanStreamRequest request;
+    *request.mutable_plan() = MakePlanRequest(session);
+    *request.mutable_report_interval() =
+        TimeUtil::NanosecondsToDuration(absl::ToInt64Nanoseconds(absl::GetFlag(FLAGS_interval)));
+    auto context = Client::Context();
+    auto reader = client.stub().PlanStream(context.get(), request);
+    v1::PlanResponse r;
+    while (reader->Read(&r)) {
+      if (json) {
+        std::cout << Json(r) << "\n";
+      } else if (r.final()) {
+        PrintPlan(r);
+      } else {
+        std::cout << absl::StrFormat("  ... %s after %d simulations\n", r.best_action_name(),
+                                     r.simulations());
+      }
+    }
+    grpc::Status s = reader->Finish();
+    return s.ok() ? 0 : Fail(s);
+  }
+  v1::PlanResponse r;
+  grpc::Status s = client.stub().Plan(Client::Context().get(), MakePlanRequest(session), &r);
+  if (!s.ok()) return Fail(s);
+  if (json) {
+    std::cout << Json(r) << "\n";
+  } else {
+    PrintPlan(r);
+  }
+  return 0;
+}
+
+int Advance(Client& client, const std::string& session, const std::string& action,
+            const std::string& observation) {
+  v1::AdvanceRequest request;
+  request.set_session_id(session);
+  int index = 0;
+  if (absl::SimpleAtoi(action, &index)) {
+    request.set_action_index(index);
+  } else {
+    request.set_action_name(action);
+  }
+  if (absl::SimpleAtoi(observation, &index)) {
+    request.set_observation_index(index);
+  } else {
+    request.set_observation_name(observation);
+  }
+  v1::AdvanceResponse r;
+  grpc::Status s = client.stub().Advance(Client::Context().get(), request, &r);
+  if (!s.ok()) return Fail(s);
+  if (absl::GetFlag(FLAGS_json)) {
+    std::cout << Json(r) << "\n";
+    return 0;
+  }
+  std::cout << "step " << r.steps() << (r.terminal() ? " (episode ended)" : "") << "\n";
+  PrintBelief(r.belief());
+  return 0;
+}
+
+int Belief(Client& client, const std::string& session) {
+  v1::GetBeliefRequest request;
+  request.set_session_id(session);
+  request.set_top_k(absl::GetFlag(FLAGS_top_k));
+  v1::Belief r;
+  grpc::Status s = client.stub().GetBelief(Client::Context().get(), request, &r);
+  if (!s.ok()) return Fail(s);
+  if (absl::GetFlag(FLAGS_json)) {
+    std::cout << Json(r) << "\n";
+  } else {
+    PrintBelief(r);
+  }
+  return 0;
+}
+
+int Sessions(Client& client) {
+  v1::ListSessionsResponse r;
+  grpc::Status s = client.stub().ListSessions(Client::Context().get(), {}, &r);
+  if (!s.ok()) return Fail(s);
+  if (absl::GetFlag(FLAGS_json)) {
+    std::cout << Json(r) << "\n";
+    return 0;
+  }
+  std::cout << absl::StrFormat("%-32s  %-12s %-18s %6s %9s %s\n", "session", "domain", "params",
+                               "steps", "nodes", "idle");
+  for (const v1::SessionSummary& x : r.sessions()) {
+    std::cout << absl::StrFormat("%-32s  %-12s %-18s %6d %9d %s%s\n", x.session_id(), x.domain(),
+                                 x.params().empty() ? "-" : x.params(), x.steps(), x.nodes(),
+                                 TimeUtil::ToString(x.idle()), x.terminal() ? " (ended)" : "");
+  }
+  return 0;
+}
+
+int Delete(Client& client, const std::string& session) {
+  v1::DeleteSessionRequest request;
+  request.set_session_id(session);
+  v1::DeleteSessionResponse r;
+  grpc::Status s = client.stub().DeleteSession(Client::Context().get(), request, &r);
+  if (!s.ok()) return Fail(s);
+  if (!absl::GetFlag(FLAGS_json)) std::cout << "deleted " << session << "\n";
+  return 0;
+}
+
+int Health(Client& client) {
+  auto stub = grpc::health::v1::Health::NewStub(client.channel());
+  grpc::health::v1::HealthCheckRequest request;
+  grpc::health::v1::HealthCheckResponse r;
+  grpc::Status s = stub->Check(Client::Context().get(), request, &r);
+  if (!s.ok()) return Fail(s);
+  const bool serving = r.status() == grpc::health::v1::HealthCheckResponse::SERVING;
+  std::cout << (serving ? "SERVING" : "NOT_SERVING") << "\n";
+  return serving ? 0 : 1;
+}
+
+// One session on the server behind the runner's EpisodePlanner interface.
+class RemotePlanner final : public pomcpe::EpisodePlanner {
+ public:
+  RemotePlanner(Client& client, std::string session, v1::PlanRequest plan)
+      : client_(client), session_(std::move(session)), plan_(std::move(plan)) {
+    plan_.set_session_id(session_);
+  }
+  ~RemotePlanner() override {
+    v1::DeleteSessionRequest request;
+    request.set_session_id(session_);
+    v1::DeleteSessionResponse r;
+    (void)client_.stub().DeleteSession(Client::Context().get(), request, &r);
+  }
+
+  absl::StatusOr<pomcpe::PlanResult> Plan() override {
+    v1::PlanResponse r;
+    grpc::Status s = client_.stub().Plan(Client::Context().get(), plan_, &r);
+    if (!s.ok()) return ToAbsl(s);
+    pomcpe::PlanResult out;
+    out.best_action = r.best_action();
+    out.simulations = r.simulations();
+    out.elapsed = absl::Nanoseconds(TimeUtil::DurationToNanoseconds(r.elapsed()));
+    out.nodes = r.nodes();
+    out.max_depth = r.max_depth();
+    for (const v1::ActionStatistics& a : r.actions()) {
+      out.actions.push_back({a.action(), a.visits(), a.q(), a.dh(), a.max_dh()});
+    }
+    return out;
+  }
+
+  absl::Status Advance(int action, int observation) override {
+    v1::AdvanceRequest request;
+    request.set_session_id(session_);
+    request.set_action_index(action);
+    request.set_observation_index(observation);
+    v1::AdvanceResponse r;
+    return ToAbsl(client_.stub().Advance(Client::Context().get(), request, &r));
+  }
+
+ private:
+  static absl::Status ToAbsl(const grpc::Status& s) {
+    return absl::Status(static_cast<absl::StatusCode>(s.error_code()), s.error_message());
+  }
+  Client& client_;
+  std::string session_;
+  v1::PlanRequest plan_;
+};
+
+int Run(Client& client) {
+  absl::StatusOr<pomcpe::ExperimentConfig> made = pomcpe::ExperimentConfigFromFlags();
+  if (!made.ok()) return Fail(made.status());
+  const pomcpe::ExperimentConfig config = *std::move(made);
+  if (absl::Status s = pomcpe::ValidateRun(config); !s.ok()) return Fail(s);
+  // The client simulates the world with its own copy of the domain.
+  absl::StatusOr<std::unique_ptr<pomcpe::Model>> model =
+      pomcpe::MakeModel(config.domain, config.params);
+  if (!model.ok()) return Fail(model.status());
+  v1::PlanRequest plan;
+  plan.set_max_simulations(config.sims_per_step);
+  *plan.mutable_time_budget() =
+      TimeUtil::NanosecondsToDuration(absl::ToInt64Nanoseconds(config.time_per_step));
+
+  const bool tty = isatty(STDERR_FILENO);
+  const auto start = std::chrono::steady_clock::now();
+  auto results = pomcpe::RunEpisodesInParallel(
+      config.episodes, absl::GetFlag(FLAGS_parallel),
+      [&](int i) -> absl::StatusOr<pomcpe::EpisodeResult> {
+        pomcpe::PlannerOptions options = config.planner;
+        options.seed = pomcpe::PlannerSeed(config.seed, i);
+        v1::CreateSessionRequest request;
+        request.set_domain(config.domain);
+        request.set_params(config.params);
+        *request.mutable_planner() = pomcpe::ConfigFromOptions(options, config.variant);
+        v1::Session session;
+        grpc::Status s = client.stub().CreateSession(Client::Context().get(), request, &session);
+        if (!s.ok()) {
+          return absl::Status(static_cast<absl::StatusCode>(s.error_code()),
+                              absl::StrCat("CreateSession: ", s.error_message()));
+        }
+        RemotePlanner remote(client, session.session_id(), plan);
+        return pomcpe::PlayEpisode(**model, remote, config.max_steps,
+                                   pomcpe::WorldSeed(config.seed, i));
+      },
+      [&](int done) {
+        if (!tty) return;
+        const int width = 30, filled = done * width / config.episodes;
+        std::fprintf(stderr, "\repisodes [%s%s] %d/%d", std::string(filled, '#').c_str(),
+                     std::string(width - filled, '.').c_str(), done, config.episodes);
+        if (done == config.episodes) std::fprintf(stderr, "\n");
+      });
+  if (!results.ok()) return Fail(results.status());
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const v1::ExperimentSummary summary = pomcpe::Summarize(config, **model, *results, wall);
+  if (absl::GetFlag(FLAGS_json)) {
+    std::cout << pomcpe::ToJson(summary) << "\n";
+  } else {
+    std::cout << pomcpe::FormatTable({summary});
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  absl::SetProgramUsageMessage(
+      "command-line client of pomcpe-server.\n"
+      "  pomcpe domains | describe DOMAIN | create DOMAIN | plan SESSION |\n"
+      "  advance SESSION ACTION OBSERVATION | belief SESSION | sessions |\n"
+      "  delete SESSION | health | run\n"
+      "flags go anywhere, e.g. pomcpe plan SESSION --budget=100ms --json");
+  std::vector<char*> args = absl::ParseCommandLine(argc, argv);
+  if (args.size() < 2) return Usage("no command given");
+  const std::string command = args[1];
+  std::vector<std::string> rest(args.begin() + 2, args.end());
+  auto need = [&](size_t n, const char* what) -> bool {
+    if (rest.size() == n) return true;
+    Usage(absl::StrCat(command, " takes ", what));
+    return false;
+  };
+  Client client(absl::GetFlag(FLAGS_server));
+  if (command == "domains") return need(0, "no arguments") ? Domains(client) : 2;
+  if (command == "describe") return need(1, "DOMAIN") ? Describe(client, rest[0]) : 2;
+  if (command == "create") return need(1, "DOMAIN") ? Create(client, rest[0]) : 2;
+  if (command == "plan") return need(1, "SESSION") ? Plan(client, rest[0]) : 2;
+  if (command == "advance") {
+    return need(3, "SESSION ACTION OBSERVATION") ? Advance(client, rest[0], rest[1], rest[2]) : 2;
+  }
+  if (command == "belief") return need(1, "SESSION") ? Belief(client, rest[0]) : 2;
+  if (command == "sessions") return need(0, "no arguments") ? Sessions(client) : 2;
+  if (command == "delete") return need(1, "SESSION") ? Delete(client, rest[0]) : 2;
+  if (command == "health") return need(0, "no arguments") ? Health(client) : 2;
+  if (command == "run") return need(0, "no arguments (flags only)") ? Run(client) : 2;
+  return Usage(absl::StrCat("unknown command '", command, "'"));
+}
