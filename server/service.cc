@@ -139,10 +139,15 @@ absl::StatusOr<Budget> ToBudget(const v1::PlanRequest& request, const ServiceLim
   return budget;
 }
 
+// When the search must end for the answer to reach the caller before its
+// deadline: a little before it (10 % of the time left, at most 5 ms), which
+// leaves room to write the response.
 absl::Time Deadline(const grpc::ServerContext& context) {
   const auto deadline = context.deadline();
   if (deadline == std::chrono::system_clock::time_point::max()) return absl::InfiniteFuture();
-  return absl::FromChrono(deadline);
+  const absl::Time end = absl::FromChrono(deadline);
+  const absl::Duration margin = std::min(absl::Milliseconds(5), (end - absl::Now()) / 10);
+  return end - std::max(margin, absl::ZeroDuration());
 }
 
 absl::StatusOr<int> Resolve(const Model& model, bool action, bool by_name,

@@ -12,3 +12,8 @@ pomcpe_test(domains_test long_hallway_test.cc tiger_test.cc rocksample_test.cc r
 pomcpe_test(planner_test planner_test.cc)
 pomcpe_test(statistical_test statistical_test.cc)
 pomcpe_test(experiment_test experiment_test.cc)
+
+add_executable(service_test service_test.cc)
+target_link_libraries(service_test PRIVATE pomcpe_service pomcpe_experiment grpc_health_proto
+  GTest::gtest_main GTest::gmock)
+gtest_discover_tests(service_test DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,390 @@
+// Copyright 2026 The pomcpe Authors.
+//
+// The real gRPC server on 127.0.0.1 with an ephemeral port, called through the
+// generated stubs: every RPC, every error code, and that a failed call leaves
+// the session exactly as it was.
+
+#include <chrono>
+#include <memory>
+#include <thread>
+
+#include "absl/strings/str_cat.h"
+#include "domains/long_hallway.h"
+#include "domains/registry.h"
+#include "experiment/runner.h"
+#include "gmock/gmock.h"
+#include "google/protobuf/util/message_differencer.h"
+#include "google/protobuf/util/time_util.h"
+#include "grpc/health/v1/health.grpc.pb.h"
+#include "grpcpp/grpcpp.h"
+#include "gtest/gtest.h"
+#include "planner/planner.h"
+#include "server/server.h"
+
+namespace pomcpe {
+namespace {
+
+namespace v1 = ::pomcpe::v1;
+using ::google::protobuf::util::MessageDifferencer;
+using ::google::protobuf::util::TimeUtil;
+using ::testing::HasSubstr;
+
+class ServiceTest : public ::testing::Test {
+ protected:
+  void Start(ServiceLimits limits = {}) {
+    auto running = StartServer("127.0.0.1:0", limits);
+    ASSERT_TRUE(running.ok()) << running.status();
+    server_ = *std::move(running);
+    channel_ = grpc::CreateChannel(absl::StrCat("127.0.0.1:", server_.port),
+                                   grpc::InsecureChannelCredentials());
+    stub_ = v1::Planner::NewStub(channel_);
+  }
+  void SetUp() override { Start(); }
+  void TearDown() override {
+    server_.server->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));
+    server_.server->Wait();
+  }
+
+  static std::unique_ptr<grpc::ClientContext> Context(
+      std::chrono::milliseconds timeout = std::chrono::seconds(30)) {
+    auto c = std::make_unique<grpc::ClientContext>();
+    c->set_deadline(std::chrono::system_clock::now() + timeout);
+    return c;
+  }
+
+  std::string Create(const std::string& params = "", uint64_t seed = 7,
+                     v1::Algorithm algorithm = v1::POMCPE) {
+    v1::CreateSessionRequest request;
+    request.set_domain("long_hallway");
+    request.set_params(params);
+    request.mutable_planner()->set_seed(seed);
+    request.mutable_planner()->set_algorithm(algorithm);
+    v1::Session session;
+    grpc::Status s = stub_->CreateSession(Context().get(), request, &session);
+    EXPECT_TRUE(s.ok()) << s.error_message();
+    return session.session_id();
+  }
+
+  grpc::Status Plan(const std::string& id, int64_t sims, v1::PlanResponse* out,
+                    absl::Duration time = absl::ZeroDuration()) {
+    v1::PlanRequest request;
+    request.set_session_id(id);
+    request.set_max_simulations(sims);
+    *request.mutable_time_budget() =
+        TimeUtil::NanosecondsToDuration(absl::ToInt64Nanoseconds(time));
+    return stub_->Plan(Context().get(), request, out);
+  }
+
+  grpc::Status Advance(const std::string& id, int action, int observation,
+                       v1::AdvanceResponse* out = nullptr) {
+    v1::AdvanceRequest request;
+    request.set_session_id(id);
+    request.set_action_index(action);
+    request.set_observation_index(observation);
+    v1::AdvanceResponse ignored;
+    return stub_->Advance(Context().get(), request, out ? out : &ignored);
+  }
+
+  v1::Belief Belief(const std::string& id) {
+    v1::GetBeliefRequest request;
+    request.set_session_id(id);
+    v1::Belief b;
+    EXPECT_TRUE(stub_->GetBelief(Context().get(), request, &b).ok());
+    return b;
+  }
+
+  // The session behaves exactly as a fresh twin created with the same seed.
+  void ExpectLikeTwin(const std::string& id, uint64_t seed) {
+    const std::string twin = Create("", seed);
+    EXPECT_TRUE(MessageDifferencer::Equals(Belief(id), Belief(twin)));
+    v1::PlanResponse a, b;
+    ASSERT_TRUE(Plan(id, 500, &a).ok());
+    ASSERT_TRUE(Plan(twin, 500, &b).ok());
+    a.clear_elapsed();
+    b.clear_elapsed();
+    EXPECT_TRUE(MessageDifferencer::Equals(a, b)) << a.DebugString() << b.DebugString();
+  }
+
+  RunningServer server_;
+  std::shared_ptr<grpc::Channel> channel_;
+  std::unique_ptr<v1::Planner::Stub> stub_;
+};
+
+TEST_F(ServiceTest, ListsAndDescribesTheBuiltinDomains) {
+  v1::ListDomainsResponse domains;
+  ASSERT_TRUE(stub_->ListDomains(Context().get(), {}, &domains).ok());
+  ASSERT_EQ(domains.domains_size(), 3);
+  EXPECT_EQ(domains.domains(0).name(), "long_hallway");
+  v1::DescribeDomainRequest request;
+  request.set_domain("long_hallway");
+  request.set_params("k1=2,k2=2");
+  v1::DomainDescription d;
+  ASSERT_TRUE(stub_->DescribeDomain(Context().get(), request, &d).ok());
+  EXPECT_EQ(d.num_states(), 104);
+  EXPECT_EQ(d.action_names_size(), 5);
+  EXPECT_EQ(d.observation_names_size(), 48);
+  EXPECT_EQ(d.action_names(1), "forward");
+  EXPECT_TRUE(d.episodic());
+}
+
+TEST_F(ServiceTest, PlanAdvanceBeliefListDeleteRoundTrip) {
+  const std::string id = Create("start=E");
+  EXPECT_EQ(id.size(), 32u);
+  v1::PlanResponse plan;
+  ASSERT_TRUE(Plan(id, 3000, &plan).ok());
+  EXPECT_EQ(plan.simulations(), 3000);
+  EXPECT_EQ(plan.actions_size(), 5);
+  EXPECT_EQ(plan.best_action_name(), "backward");  // into F: the information
+  // Enter F of the left hallway, by names this time.
+  auto model = *MakeModel("long_hallway", "start=E");
+  Rng rng(1);
+  const StepResult step = model->Step(
+      static_cast<const LongHallway&>(*model).MakeState(LongHallway::kLeftHallway, 1, 2,
+                                                        LongHallway::kWest),
+      LongHallway::kBackward, rng);
+  v1::AdvanceRequest request;
+  request.set_session_id(id);
+  request.set_action_name("backward");
+  request.set_observation_name(model->ObservationName(step.observation));
+  v1::AdvanceResponse advanced;
+  ASSERT_TRUE(stub_->Advance(Context().get(), request, &advanced).ok());
+  EXPECT_EQ(advanced.steps(), 1);
+  EXPECT_EQ(advanced.belief().entropy(), 0.0);
+  ASSERT_EQ(advanced.belief().top_size(), 1);
+  EXPECT_EQ(advanced.belief().top(0).name(), "L/F/west");
+  v1::ListSessionsResponse list;
+  ASSERT_TRUE(stub_->ListSessions(Context().get(), {}, &list).ok());
+  ASSERT_EQ(list.sessions_size(), 1);
+  EXPECT_EQ(list.sessions(0).steps(), 1);
+  v1::DeleteSessionRequest del;
+  del.set_session_id(id);
+  v1::DeleteSessionResponse deleted;
+  ASSERT_TRUE(stub_->DeleteSession(Context().get(), del, &deleted).ok());
+  EXPECT_EQ(stub_->DeleteSession(Context().get(), del, &deleted).error_code(),
+            grpc::StatusCode::NOT_FOUND);
+}
+
+TEST_F(ServiceTest, BadRequestsGetTheirCodesAndChangeNothing) {
+  const std::string id = Create("", 11);
+  v1::PlanResponse plan;
+  EXPECT_EQ(Plan("no-such-session", 10, &plan).error_code(), grpc::StatusCode::NOT_FOUND);
+  EXPECT_EQ(Plan(id, 0, &plan).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(Plan(id, -5, &plan).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  grpc::Status too_long = Plan(id, 0, &plan, absl::Hours(5));
+  EXPECT_EQ(too_long.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(too_long.error_message(), HasSubstr("--max_budget"));
+  v1::PlanRequest negative;
+  negative.set_session_id(id);
+  negative.mutable_time_budget()->set_nanos(-1000);
+  EXPECT_EQ(stub_->Plan(Context().get(), negative, &plan).error_code(),
+            grpc::StatusCode::INVALID_ARGUMENT);
+
+  EXPECT_EQ(Advance(id, 9, 0).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(Advance(id, 0, 48).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  v1::AdvanceRequest by_name;
+  by_name.set_session_id(id);
+  by_name.set_action_name("jump");
+  by_name.set_observation_index(0);
+  v1::AdvanceResponse ignored;
+  grpc::Status unknown = stub_->Advance(Context().get(), by_name, &ignored);
+  EXPECT_EQ(unknown.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(unknown.error_message(), HasSubstr("wait, forward, backward"));
+  by_name.clear_action();
+  EXPECT_EQ(stub_->Advance(Context().get(), by_name, &ignored).error_code(),
+            grpc::StatusCode::INVALID_ARGUMENT);
+  // Forward from A cannot show room F's "left" observation.
+  grpc::Status impossible = Advance(id, LongHallway::kForward, 16);
+  EXPECT_EQ(impossible.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+  EXPECT_THAT(impossible.error_message(), HasSubstr("not possible"));
+
+  v1::GetBeliefRequest belief;
+  belief.set_session_id(id);
+  belief.set_top_k(-1);
+  v1::Belief b;
+  EXPECT_EQ(stub_->GetBelief(Context().get(), belief, &b).error_code(),
+            grpc::StatusCode::INVALID_ARGUMENT);
+
+  // None of it touched the session.
+  ExpectLikeTwin(id, 11);
+}
+
+TEST_F(ServiceTest, BadSessionRequestsAreRefusedWithTheFieldNamed) {
+  v1::CreateSessionRequest request;
+  v1::Session session;
+  request.set_domain("chess");
+  EXPECT_EQ(stub_->CreateSession(Context().get(), request, &session).error_code(),
+            grpc::StatusCode::NOT_FOUND);
+  request.set_domain("long_hallway");
+  request.set_params("k9=1");
+  grpc::Status bad_param = stub_->CreateSession(Context().get(), request, &session);
+  EXPECT_EQ(bad_param.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(bad_param.error_message(), HasSubstr("k1, k2, start"));
+  request.clear_params();
+  request.mutable_planner()->set_c(std::nan(""));
+  grpc::Status nan_c = stub_->CreateSession(Context().get(), request, &session);
+  EXPECT_EQ(nan_c.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(nan_c.error_message(), HasSubstr("planner.c"));
+  request.mutable_planner()->clear_c();
+  request.mutable_planner()->set_particles(-3);
+  EXPECT_EQ(stub_->CreateSession(Context().get(), request, &session).error_code(),
+            grpc::StatusCode::INVALID_ARGUMENT);
+  request.mutable_planner()->set_particles(0);
+  request.mutable_planner()->set_variant("best");
+  EXPECT_EQ(stub_->CreateSession(Context().get(), request, &session).error_code(),
+            grpc::StatusCode::INVALID_ARGUMENT);
+  v1::ListSessionsResponse list;
+  ASSERT_TRUE(stub_->ListSessions(Context().get(), {}, &list).ok());
+  EXPECT_EQ(list.sessions_size(), 0);
+}
+
+TEST_F(ServiceTest, EndedEpisodeRefusesPlanAndAdvance) {
+  const std::string id = Create("start=E");
+  auto model = *MakeModel("long_hallway", "start=E");
+  const auto& lh = static_cast<const LongHallway&>(*model);
+  State s = lh.MakeState(LongHallway::kLeftHallway, 1, 2, LongHallway::kWest);
+  Rng rng(1);
+  for (int a : {2, 1, 1, 4, 1, 1, 3, 1, 1}) {  // the optimal run in L
+    const StepResult r = lh.Step(s, a, rng);
+    ASSERT_TRUE(Advance(id, a, r.observation).ok());
+    s = r.next;
+  }
+  v1::PlanResponse plan;
+  EXPECT_EQ(Plan(id, 10, &plan).error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+  EXPECT_EQ(Advance(id, 0, 0).error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+}
+
+TEST_F(ServiceTest, SessionLimitIsResourceExhaustedAndSparesTheOthers) {
+  TearDown();
+  ServiceLimits limits;
+  limits.sessions.max_sessions = 2;
+  Start(limits);
+  const std::string a = Create(), b = Create();
+  v1::CreateSessionRequest request;
+  request.set_domain("tiger");
+  v1::Session session;
+  grpc::Status full = stub_->CreateSession(Context().get(), request, &session);
+  EXPECT_EQ(full.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_THAT(full.error_message(), HasSubstr("--max_sessions"));
+  v1::PlanResponse plan;
+  EXPECT_TRUE(Plan(a, 100, &plan).ok());
+  EXPECT_TRUE(Plan(b, 100, &plan).ok());
+}
+
+TEST_F(ServiceTest, TimeBudgetAndShorterDeadlineAreHonoured) {
+  const std::string id = Create("k1=2,k2=2");
+  v1::PlanResponse plan;
+  const auto start = std::chrono::steady_clock::now();
+  ASSERT_TRUE(Plan(id, 0, &plan, absl::Milliseconds(50)).ok());
+  // Loose on purpose: the benchmark issue measures overshoot precisely.
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::milliseconds(1000));
+  EXPECT_GT(plan.simulations(), 1);
+  // A 5 s budget under a 300 ms deadline: the answer arrives in time, with
+  // the best action found so far.
+  v1::PlanRequest request;
+  request.set_session_id(id);
+  request.mutable_time_budget()->set_seconds(5);
+  auto context = Context(std::chrono::milliseconds(300));
+  grpc::Status s = stub_->Plan(context.get(), request, &plan);
+  ASSERT_TRUE(s.ok()) << s.error_message();
+  EXPECT_TRUE(plan.stopped_early());
+  EXPECT_GE(plan.best_action(), 0);
+  EXPECT_LT(TimeUtil::DurationToMilliseconds(plan.elapsed()), 300);
+}
+
+TEST_F(ServiceTest, PlanStreamReportsTheAnytimeActionAndEndsWithTheFinal) {
+  const std::string id = Create();
+  v1::PlanStreamRequest request;
+  request.mutable_plan()->set_session_id(id);
+  request.mutable_plan()->mutable_time_budget()->set_nanos(200'000'000);
+  request.mutable_report_interval()->set_nanos(40'000'000);
+  auto context = Context();
+  auto reader = stub_->PlanStream(context.get(), request);
+  std::vector<v1::PlanResponse> messages;
+  v1::PlanResponse r;
+  while (reader->Read(&r)) messages.push_back(r);
+  ASSERT_TRUE(reader->Finish().ok());
+  ASSERT_GE(messages.size(), 3u);
+  for (size_t i = 0; i + 1 < messages.size(); ++i) {
+    EXPECT_FALSE(messages[i].final());
+    EXPECT_LT(messages[i].simulations(), messages[i + 1].simulations());
+  }
+  EXPECT_TRUE(messages.back().final());
+  v1::PlanStreamRequest bad = request;
+  bad.mutable_report_interval()->set_nanos(10);
+  auto context2 = Context();
+  auto rejected = stub_->PlanStream(context2.get(), bad);
+  while (rejected->Read(&r)) {
+  }
+  EXPECT_EQ(rejected->Finish().error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+}
+
+TEST_F(ServiceTest, ConcurrentSessionsMatchTheirSerialRuns) {
+  constexpr int kSessions = 16, kRounds = 50;
+  auto model = std::shared_ptr<const Model>(*MakeModel("long_hallway", ""));
+  // Serial reference: the same planners in-process, the same worlds.
+  std::vector<std::vector<int>> expected(kSessions);
+  for (int i = 0; i < kSessions; ++i) {
+    PlannerOptions o;
+    o.seed = 100 + i;
+    auto planner = *Planner::Create(model, o);
+    Rng world(i);
+    State s = model->SampleInitialState(world);
+    Budget budget;
+    budget.simulations = 100;
+    for (int t = 0; t < kRounds && !planner->terminal(); ++t) {
+      const int a = planner->Plan(budget)->best_action;
+      expected[i].push_back(a);
+      const StepResult r = model->Step(s, a, world);
+      if (r.terminal || !planner->Advance(a, r.observation).ok()) break;
+      s = r.next;
+    }
+  }
+  std::vector<std::vector<int>> got(kSessions);
+  std::vector<std::thread> threads;
+  for (int i = 0; i < kSessions; ++i) {
+    threads.emplace_back([&, i] {
+      const std::string id = Create("", 100 + i);
+      Rng world(i);
+      State s = model->SampleInitialState(world);
+      for (int t = 0; t < kRounds; ++t) {
+        v1::PlanResponse plan;
+        if (!Plan(id, 100, &plan).ok()) break;
+        got[i].push_back(plan.best_action());
+        const StepResult r = model->Step(s, plan.best_action(), world);
+        if (r.terminal || !Advance(id, plan.best_action(), r.observation).ok()) break;
+        s = r.next;
+      }
+    });
+  }
+  for (std::thread& t : threads) t.join();
+  for (int i = 0; i < kSessions; ++i) EXPECT_EQ(got[i], expected[i]) << "session " << i;
+}
+
+TEST_F(ServiceTest, HealthServiceReportsServing) {
+  auto health = grpc::health::v1::Health::NewStub(channel_);
+  grpc::health::v1::HealthCheckRequest request;
+  grpc::health::v1::HealthCheckResponse response;
+  ASSERT_TRUE(health->Check(Context().get(), request, &response).ok());
+  EXPECT_EQ(response.status(), grpc::health::v1::HealthCheckResponse::SERVING);
+  request.set_service("pomcpe.v1.Planner");
+  ASSERT_TRUE(health->Check(Context().get(), request, &response).ok());
+  EXPECT_EQ(response.status(), grpc::health::v1::HealthCheckResponse::SERVING);
+}
+
+TEST(SessionManager, IdleSessionsExpireAndBusyOnesDoNot) {
+  SessionLimits limits;
+  limits.idle_timeout = absl::Seconds(10);
+  SessionManager manager(limits);
+  auto model = std::shared_ptr<const Model>(*MakeModel("tiger", ""));
+  auto a = *manager.Add("tiger", "", model, *Planner::Create(model, PlannerOptions{}));
+  auto b = *manager.Add("tiger", "", model, *Planner::Create(model, PlannerOptions{}));
+  EXPECT_EQ(manager.ExpireIdle(absl::Now() + absl::Seconds(5)), 0);
+  std::lock_guard<std::mutex> busy(b->mu);  // b is in a call
+  EXPECT_EQ(manager.ExpireIdle(absl::Now() + absl::Seconds(11)), 1);
+  EXPECT_FALSE(manager.Find(a->id).ok());
+  EXPECT_TRUE(manager.Find(b->id).ok());
+  EXPECT_NE(NewSessionId(), NewSessionId());
+}
+
+}  // namespace
+}  // namespace pomcpe
