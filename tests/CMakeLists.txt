@@ -17,3 +17,7 @@ add_executable(service_test service_test.cc)
 target_link_libraries(service_test PRIVATE pomcpe_service pomcpe_experiment grpc_health_proto
   GTest::gtest_main GTest::gmock)
 gtest_discover_tests(service_test DISCOVERY_TIMEOUT 60)
+
+add_test(NAME CliAndServer.EndToEndThroughTheBinaries
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_server_test.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(CliAndServer.EndToEndThroughTheBinaries PROPERTIES TIMEOUT 300)

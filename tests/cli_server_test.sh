@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# End to end through the binaries: pomcpe-server on a free loopback port, the
+# CLI's subcommands (output, JSON, error codes), `pomcpe run` giving the same
+# numbers as pomcpe-experiment for the same seed, and a clean exit 0 on
+# SIGTERM. Bounded: every step has a timeout.
+set -euo pipefail
+bin=$1
+tmp=$(mktemp -d)
+server_pid=
+cleanup() {
+  [ -n "$server_pid" ] && kill -9 "$server_pid" 2>/dev/null || true
+  rm -rf "$tmp"
+}
+trap cleanup EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+"$bin/pomcpe-server" --address=127.0.0.1:0 --v=1 >"$tmp/out" 2>"$tmp/err" &
+server_pid=$!
+for _ in $(seq 100); do [ -s "$tmp/out" ] && break; sleep 0.05; done
+address=$(head -n1 "$tmp/out" | sed -n 's/^listening on //p')
+[ -n "$address" ] || fail "server printed no address: $(cat "$tmp/out" "$tmp/err")"
+cli() { timeout 60 "$bin/pomcpe" --server="$address" "$@"; }
+
+[ "$(cli health)" = SERVING ] || fail "health"
+cli domains | grep -q '^long_hallway:' || fail "domains"
+cli describe rocksample --params=n=7,k=8 | grep -q 'check_7' || fail "describe"
+session=$(cli create long_hallway --params=start=E --seed=5)
+[ ${#session} -eq 32 ] || fail "create printed '$session'"
+cli plan "$session" --budget=50ms | grep -q '^best action: ' || fail "plan"
+cli plan "$session" --sims=500 --budget=0s --json | grep -q '"best_action_name"' || fail "plan --json"
+cli belief "$session" | grep -q '0.5' || fail "belief"
+cli sessions | grep -q "$session" || fail "sessions"
+
+# Errors: status code and message on stderr, exit 1; the session unchanged.
+set +e
+cli advance "$session" jump walls_none 2>"$tmp/e1"; rc1=$?
+cli plan nosuchsession --budget=10ms 2>"$tmp/e2"; rc2=$?
+cli plan "$session" --budget=-1s 2>"$tmp/e3"; rc3=$?
+cli bogus 2>/dev/null; rc4=$?
+set -e
+[ $rc1 -eq 1 ] && grep -q 'INVALID_ARGUMENT: unknown action' "$tmp/e1" || fail "bad action: $rc1 $(cat "$tmp/e1")"
+[ $rc2 -eq 1 ] && grep -q 'NOT_FOUND' "$tmp/e2" || fail "unknown session: $rc2"
+[ $rc3 -eq 1 ] && grep -q 'INVALID_ARGUMENT' "$tmp/e3" || fail "negative budget: $rc3"
+[ $rc4 -eq 2 ] || fail "unknown command exit $rc4"
+cli delete "$session" >/dev/null || fail "delete"
+
+# The same seed gives the same episodes over gRPC as in-process.
+args=(--domain=long_hallway --params=k1=1,k2=1 --episodes=4 --sims_per_step=500 --seed=3 --json)
+remote=$(cli run "${args[@]}" --parallel=2)
+local=$(timeout 120 "$bin/pomcpe-experiment" "${args[@]}")
+key() { echo "$1" | grep -o "\"$2\":[^,]*"; }
+for k in mean_discounted mean_cumulative success_rate mean_steps; do
+  [ "$(key "$remote" $k)" = "$(key "$local" $k)" ] || fail "run vs experiment differ on $k: $remote / $local"
+done
+
+# One log line per RPC went to stderr.
+grep -q 'rpc method=Plan session=' "$tmp/err" || fail "no RPC log lines"
+
+kill -TERM "$server_pid"
+for _ in $(seq 100); do kill -0 "$server_pid" 2>/dev/null || break; sleep 0.05; done
+rc=0; wait "$server_pid" || rc=$?
+server_pid=
+[ $rc -eq 0 ] || fail "server exit code $rc after SIGTERM"
+echo "cli_server_test: ok"
