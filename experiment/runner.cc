@@ -382,19 +382,25 @@ absl::StatusOr<std::vector<ExperimentConfig>> ExpandGrid(const ExperimentConfig&
 
 std::string FormatTable(const std::vector<pomcpe::v1::ExperimentSummary>& rows) {
   std::string out = absl::StrFormat(
-      "%-12s %-16s %-7s %-8s %7s %7s %5s %5s %-6s %-6s %6s | %18s %18s %7s %7s %10s %9s\n",
-      "domain", "params", "algo", "variant", "c", "e", "lam", "gate", "decay", "rec", "shape",
+      "%-12s %-16s %-7s %-8s %6s %6s %5s %5s %4s %-6s %-6s | %18s %18s %7s %6s %9s %9s\n",
+      "domain", "params", "algo", "variant", "c", "e", "lam", "gate", "K", "decay", "rec",
       "discounted", "cumulative", "success", "steps", "sims/s", "sims/step");
   for (const auto& r : rows) {
+    // The entropy columns mean nothing for POMCP.
+    const bool e = r.algorithm() == "pomcpe";
+    auto num = [e](const char* format, double v) {
+      return e ? absl::StrFormat(format, v) : std::string("-");
+    };
     absl::StrAppendFormat(
         &out,
-        "%-12s %-16s %-7s %-8s %7.1f %7.1f %5.2f %5.1f %-6s %-6s %6.1f | %9.3f +- %6.3f %9.3f +- "
-        "%6.3f %6.1f%% %7.1f %10.0f %9.0f\n",
+        "%-12s %-16s %-7s %-8s %6.1f %6s %5s %5s %4s %-6s %-6s | %9.3f +- %6.3f %9.3f +- "
+        "%6.3f %6.1f%% %6.1f %9.0f %9.0f\n",
         r.domain(), r.params().empty() ? "-" : r.params(), r.algorithm(),
-        r.variant().empty() ? "-" : r.variant(), r.c(), r.e(), r.entropy_discount(),
-        r.entropy_gate(), r.entropy_decay(), r.recommendation(), r.shaping(), r.mean_discounted(),
-        r.se_discounted(), r.mean_cumulative(), r.se_cumulative(), 100 * r.success_rate(),
-        r.mean_steps(), r.sims_per_sec(), r.mean_sims_per_step());
+        r.variant().empty() ? "-" : r.variant(), r.c(), num("%.1f", r.e()),
+        num("%.2f", r.entropy_discount()), num("%.1f", r.entropy_gate()),
+        num("%.0f", r.k_threshold()), e ? r.entropy_decay() : "-", r.recommendation(),
+        r.mean_discounted(), r.se_discounted(), r.mean_cumulative(), r.se_cumulative(),
+        100 * r.success_rate(), r.mean_steps(), r.sims_per_sec(), r.mean_sims_per_step());
   }
   return out;
 }
