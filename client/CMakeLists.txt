@@ -1,3 +1,31 @@
 add_executable(pomcpe cli_main.cc)
 target_link_libraries(pomcpe PRIVATE pomcpe_run_flags pomcpe_planner_config grpc_health_proto
   gRPC::grpc++ absl::flags absl::flags_parse absl::flags_usage)
+
+# Python stubs, generated at build time with Debian's protoc and gRPC Python
+# plugin into build/python (nothing from outside Debian). grpc-proto's
+# health/reflection protos are remapped to grpc_health / grpc_reflection, the
+# module names upstream's packages use, so they do not shadow grpcio's `grpc`.
+find_program(GRPC_PYTHON_PLUGIN grpc_python_plugin REQUIRED)
+set(PY_OUT ${CMAKE_BINARY_DIR}/python)
+set(PY_PROTO_OUTPUTS
+  ${PY_OUT}/pomcpe/v1/planner_service_pb2.py ${PY_OUT}/pomcpe/v1/planner_service_pb2_grpc.py
+  ${PY_OUT}/pomcpe/v1/summary_pb2.py
+  ${PY_OUT}/grpc_health/v1/health_pb2.py ${PY_OUT}/grpc_health/v1/health_pb2_grpc.py
+  ${PY_OUT}/grpc_reflection/v1alpha/reflection_pb2.py
+  ${PY_OUT}/grpc_reflection/v1alpha/reflection_pb2_grpc.py)
+add_custom_command(
+  OUTPUT ${PY_PROTO_OUTPUTS}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${PY_OUT}
+  COMMAND protobuf::protoc -I ${PROJECT_SOURCE_DIR}/proto
+          -Igrpc_health/v1=${GRPC_PROTO_DIR}/grpc/health/v1
+          -Igrpc_reflection/v1alpha=${GRPC_PROTO_DIR}/grpc/reflection/v1alpha
+          --python_out=${PY_OUT} --pyi_out=${PY_OUT} --grpc_out=${PY_OUT}
+          --plugin=protoc-gen-grpc=${GRPC_PYTHON_PLUGIN}
+          pomcpe/v1/planner_service.proto pomcpe/v1/summary.proto
+          grpc_health/v1/health.proto grpc_reflection/v1alpha/reflection.proto
+  DEPENDS ${PROJECT_SOURCE_DIR}/proto/pomcpe/v1/planner_service.proto
+          ${PROJECT_SOURCE_DIR}/proto/pomcpe/v1/summary.proto
+  COMMENT "protoc (python) pomcpe/v1"
+  VERBATIM)
+add_custom_target(pomcpe_python ALL DEPENDS ${PY_PROTO_OUTPUTS})

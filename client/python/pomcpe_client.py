@@ -1,0 +1,81 @@
+"""A small Python client of pomcpe-server.
+
+The generated modules (pomcpe.v1.planner_service_pb2 and _pb2_grpc) are
+built into build/python by scripts/build; put that directory and this one on
+sys.path (examples/agent.py shows how). Use Debian's /usr/bin/python3, which
+sees python3-grpcio.
+
+    client = PomcpeClient("127.0.0.1:50051")
+    session = client.create_session("long_hallway", "k1=1,k2=1", seed=1)
+    plan = client.plan(session.session_id, time_budget_ms=100)
+    client.advance(session.session_id, plan.best_action, observation)
+
+Every method raises grpc.RpcError with the server's status code and message
+on failure (INVALID_ARGUMENT, NOT_FOUND, FAILED_PRECONDITION, ...).
+"""
+
+import grpc
+from google.protobuf import duration_pb2
+
+from pomcpe.v1 import planner_service_pb2 as pb
+from pomcpe.v1 import planner_service_pb2_grpc as pb_grpc
+
+
+class PomcpeClient:
+    def __init__(self, address, timeout_s=60.0, channel=None):
+        self._channel = channel or grpc.insecure_channel(address)
+        self._stub = pb_grpc.PlannerStub(self._channel)
+        self._timeout = timeout_s
+
+    @property
+    def channel(self):
+        return self._channel
+
+    def close(self):
+        self._channel.close()
+
+    def list_domains(self):
+        return self._stub.ListDomains(pb.ListDomainsRequest(), timeout=self._timeout).domains
+
+    def describe_domain(self, domain, params=""):
+        return self._stub.DescribeDomain(
+            pb.DescribeDomainRequest(domain=domain, params=params), timeout=self._timeout)
+
+    def create_session(self, domain, params="", algorithm="POMCPE", seed=1, **planner):
+        """planner: optional PlannerConfig fields (c, e, particles, variant, ...)."""
+        config = pb.PlannerConfig(algorithm=pb.Algorithm.Value(algorithm), seed=seed, **planner)
+        return self._stub.CreateSession(
+            pb.CreateSessionRequest(domain=domain, params=params, planner=config),
+            timeout=self._timeout)
+
+    def plan(self, session_id, time_budget_ms=0, max_simulations=0):
+        budget = duration_pb2.Duration()
+        budget.FromMilliseconds(int(time_budget_ms))
+        return self._stub.Plan(
+            pb.PlanRequest(session_id=session_id, time_budget=budget,
+                           max_simulations=max_simulations),
+            timeout=self._timeout)
+
+    def advance(self, session_id, action, observation):
+        """action / observation: an index (int) or a name (str)."""
+        request = pb.AdvanceRequest(session_id=session_id)
+        if isinstance(action, str):
+            request.action_name = action
+        else:
+            request.action_index = action
+        if isinstance(observation, str):
+            request.observation_name = observation
+        else:
+            request.observation_index = observation
+        return self._stub.Advance(request, timeout=self._timeout)
+
+    def belief(self, session_id, top_k=10):
+        return self._stub.GetBelief(
+            pb.GetBeliefRequest(session_id=session_id, top_k=top_k), timeout=self._timeout)
+
+    def delete_session(self, session_id):
+        self._stub.DeleteSession(pb.DeleteSessionRequest(session_id=session_id),
+                                 timeout=self._timeout)
+
+    def list_sessions(self):
+        return self._stub.ListSessions(pb.ListSessionsRequest(), timeout=self._timeout).sessions

@@ -1,0 +1,75 @@
+#!/usr/bin/python3
+"""The Python client against a real pomcpe-server on a free loopback port:
+health and reflection answer (reflection lists pomcpe.v1.Planner), errors
+arrive as grpc.RpcError with the right code, and examples/agent.py plays
+episodes. Bounded: every call has a timeout and the server is stopped."""
+
+import os
+import subprocess
+import sys
+import unittest
+
+BIN, SOURCE = sys.argv[1], sys.argv[2]
+sys.argv = sys.argv[:1]
+sys.path.insert(0, os.path.join(BIN, "..", "python"))
+sys.path.insert(0, os.path.join(SOURCE, "client", "python"))
+
+import grpc  # noqa: E402
+from grpc_health.v1 import health_pb2, health_pb2_grpc  # noqa: E402
+from grpc_reflection.v1alpha import reflection_pb2, reflection_pb2_grpc  # noqa: E402
+from pomcpe_client import PomcpeClient  # noqa: E402
+
+
+class PythonClientTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.server = subprocess.Popen([os.path.join(BIN, "pomcpe-server"), "--address=127.0.0.1:0"],
+                                      stdout=subprocess.PIPE, text=True)
+        line = cls.server.stdout.readline()
+        assert line.startswith("listening on "), line
+        cls.address = line.split()[-1]
+        cls.client = PomcpeClient(cls.address, timeout_s=30)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.client.close()
+        cls.server.terminate()
+        assert cls.server.wait(timeout=20) == 0
+
+    def test_health_reports_serving(self):
+        stub = health_pb2_grpc.HealthStub(self.client.channel)
+        reply = stub.Check(health_pb2.HealthCheckRequest(), timeout=10)
+        self.assertEqual(reply.status, health_pb2.HealthCheckResponse.SERVING)
+
+    def test_reflection_lists_the_planner_service(self):
+        stub = reflection_pb2_grpc.ServerReflectionStub(self.client.channel)
+        replies = stub.ServerReflectionInfo(
+            iter([reflection_pb2.ServerReflectionRequest(list_services="")]), timeout=10)
+        names = [s.name for r in replies for s in r.list_services_response.service]
+        self.assertIn("pomcpe.v1.Planner", names)
+        self.assertIn("grpc.health.v1.Health", names)
+
+    def test_errors_carry_codes(self):
+        with self.assertRaises(grpc.RpcError) as caught:
+            self.client.plan("no-such-session", time_budget_ms=10)
+        self.assertEqual(caught.exception.code(), grpc.StatusCode.NOT_FOUND)
+        session = self.client.create_session("tiger", seed=3)
+        with self.assertRaises(grpc.RpcError) as caught:
+            self.client.advance(session.session_id, "dance", "tiger_left")
+        self.assertEqual(caught.exception.code(), grpc.StatusCode.INVALID_ARGUMENT)
+        self.assertIn("listen, open_left, open_right", caught.exception.details())
+        self.client.delete_session(session.session_id)
+
+    def test_agent_plays_long_hallway_episodes(self):
+        out = subprocess.run(
+            [sys.executable, os.path.join(SOURCE, "client", "python", "examples", "agent.py"),
+             "--server=" + self.address, "--episodes=2", "--sims=3000", "--start=E"],
+            capture_output=True, text=True, timeout=120,
+            env=dict(os.environ, POMCPE_PYTHON_GEN=os.path.join(BIN, "..", "python")))
+        self.assertEqual(out.returncode, 0, out.stderr)
+        self.assertIn("star in 2/2", out.stdout)
+        self.assertEqual(len(self.client.list_sessions()), 0)  # the agent cleaned up
+
+
+if __name__ == "__main__":
+    unittest.main()
