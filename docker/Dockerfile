@@ -1,0 +1,25 @@
+# pomcpe-server in a container. Build from the repository root:
+#   podman build --pull=never --format docker -f docker/Dockerfile -t pomcpe .
+#   docker build -f docker/Dockerfile -t pomcpe .
+# Run: podman run -d --init -p 127.0.0.1:50051:50051 --name pomcpe pomcpe
+# The build stage uses the project's own scripts; the runtime stage holds the
+# two binaries and the shared libraries they need, and runs as a non-root user.
+
+FROM debian:12 AS build
+WORKDIR /src
+COPY . .
+RUN scripts/setup && BUILD_DIR=/build scripts/build
+
+FROM debian:12
+RUN apt-get update \
+ && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
+      libgrpc++1.51 libgrpc29 libprotobuf32 libabsl20220623 \
+ && rm -rf /var/lib/apt/lists/* \
+ && useradd --system --uid 10001 --no-create-home --shell /usr/sbin/nologin pomcpe
+COPY --from=build /build/bin/pomcpe-server /build/bin/pomcpe /usr/local/bin/
+USER pomcpe
+EXPOSE 50051
+# Asks the gRPC health service (grpc.health.v1) on the port the server binds.
+HEALTHCHECK --interval=10s --timeout=5s --start-period=5s --retries=3 \
+  CMD ["pomcpe", "health", "--server=127.0.0.1:50051", "--timeout=3s"]
+ENTRYPOINT ["pomcpe-server", "--address=0.0.0.0:50051"]
