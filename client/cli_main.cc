@@ -12,6 +12,7 @@
 //   pomcpe delete SESSION
 //   pomcpe health
 //   pomcpe run --domain=long_hallway --params=k1=1,k2=1 --episodes=100 --parallel=4
+//   pomcpe load --sessions=8 --rounds=20 --budget=50ms   (Plan latency under load)
 //
 // Output is for people by default and JSON with --json (protobuf's JSON of
 // the response; for `run`, the same keys as pomcpe-experiment --json).
@@ -22,7 +23,9 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <algorithm>
 #include <memory>
+#include <thread>
 #include <string>
 #include <vector>
 
@@ -53,6 +56,8 @@ ABSL_FLAG(absl::Duration, interval, absl::Milliseconds(50), "plan --stream: repo
 ABSL_FLAG(int, top_k, 10, "belief: states to list");
 ABSL_FLAG(int, parallel, 2, "run: episodes played at once (one session each)");
 ABSL_FLAG(absl::Duration, timeout, absl::Seconds(120), "deadline of each call");
+ABSL_FLAG(int, sessions, 8, "load: concurrent sessions, one client thread each");
+ABSL_FLAG(int, rounds, 20, "load: Plan/Advance rounds per session");
 
 namespace {
 
@@ -411,6 +416,98 @@ int Run(Client& client) {
   return 0;
 }
 
+// Concurrent sessions, each looping Plan(--budget) / Advance against the
+// server, with a world simulated here; prints the distribution of how much
+// each Plan's wall time (as the client sees it) exceeded the budget.
+int Load(Client& client) {
+  const int sessions = absl::GetFlag(FLAGS_sessions), rounds = absl::GetFlag(FLAGS_rounds);
+  const absl::Duration budget = absl::GetFlag(FLAGS_budget);
+  if (sessions < 1 || sessions > 1000 || rounds < 1 || rounds > 100000 ||
+      budget <= absl::ZeroDuration()) {
+    return Usage("load needs --sessions in [1, 1000], --rounds in [1, 100000], --budget > 0");
+  }
+  const std::string domain = absl::GetFlag(FLAGS_domain), params = absl::GetFlag(FLAGS_params);
+  absl::StatusOr<std::unique_ptr<pomcpe::Model>> model = pomcpe::MakeModel(domain, params);
+  if (!model.ok()) return Fail(model.status());
+  std::vector<std::vector<double>> overshoot_ms(sessions);
+  std::vector<grpc::Status> errors(sessions);
+  std::vector<std::thread> threads;
+  for (int i = 0; i < sessions; ++i) {
+    threads.emplace_back([&, i] {
+      v1::CreateSessionRequest request;
+      request.set_domain(domain);
+      request.set_params(params);
+      request.mutable_planner()->set_seed(i + 1);
+      v1::Session session;
+      errors[i] = client.stub().CreateSession(Client::Context().get(), request, &session);
+      if (!errors[i].ok()) return;
+      pomcpe::Rng world(i + 1);
+      pomcpe::State state = (*model)->SampleInitialState(world);
+      v1::PlanRequest plan;
+      plan.set_session_id(session.session_id());
+      *plan.mutable_time_budget() =
+          TimeUtil::NanosecondsToDuration(absl::ToInt64Nanoseconds(budget));
+      for (int r = 0; r < rounds; ++r) {
+        v1::PlanResponse response;
+        const auto start = std::chrono::steady_clock::now();
+        errors[i] = client.stub().Plan(Client::Context().get(), plan, &response);
+        const double ms = std::chrono::duration<double, std::milli>(
+                              std::chrono::steady_clock::now() - start)
+                              .count();
+        if (!errors[i].ok()) break;
+        overshoot_ms[i].push_back(ms - absl::ToDoubleMilliseconds(budget));
+        const pomcpe::StepResult step =
+            (*model)->Step(state, response.best_action(), world);
+        v1::AdvanceRequest advance;
+        advance.set_session_id(session.session_id());
+        advance.set_action_index(response.best_action());
+        advance.set_observation_index(step.observation);
+        v1::AdvanceResponse ignored;
+        if (step.terminal ||
+            !client.stub().Advance(Client::Context().get(), advance, &ignored).ok()) {
+          // The episode ended: start the world and the session's belief over.
+          v1::DeleteSessionRequest del;
+          del.set_session_id(plan.session_id());
+          v1::DeleteSessionResponse deleted;
+          (void)client.stub().DeleteSession(Client::Context().get(), del, &deleted);
+          errors[i] = client.stub().CreateSession(Client::Context().get(), request, &session);
+          if (!errors[i].ok()) break;
+          plan.set_session_id(session.session_id());
+          state = (*model)->SampleInitialState(world);
+        } else {
+          state = step.next;
+        }
+      }
+      v1::DeleteSessionRequest del;
+      del.set_session_id(plan.session_id());
+      v1::DeleteSessionResponse deleted;
+      (void)client.stub().DeleteSession(Client::Context().get(), del, &deleted);
+    });
+  }
+  for (std::thread& t : threads) t.join();
+  for (const grpc::Status& e : errors) {
+    if (!e.ok()) return Fail(e);
+  }
+  std::vector<double> all;
+  for (const auto& v : overshoot_ms) all.insert(all.end(), v.begin(), v.end());
+  std::sort(all.begin(), all.end());
+  auto pct = [&](double p) { return all[std::min(all.size() - 1, static_cast<size_t>(p * all.size()))]; };
+  if (absl::GetFlag(FLAGS_json)) {
+    std::cout << absl::StrFormat(
+        "{\"sessions\":%d,\"rounds\":%d,\"budget_ms\":%g,\"calls\":%d,"
+        "\"overshoot_p50_ms\":%.3f,\"overshoot_p99_ms\":%.3f,\"overshoot_max_ms\":%.3f}\n",
+        sessions, rounds, absl::ToDoubleMilliseconds(budget), all.size(), pct(0.5), pct(0.99),
+        all.back());
+  } else {
+    std::cout << absl::StrFormat(
+        "%d sessions x %d rounds, budget %s: Plan wall time minus budget p50 %.3f ms, p99 %.3f "
+        "ms, max %.3f ms (%d calls)\n",
+        sessions, rounds, absl::FormatDuration(budget), pct(0.5), pct(0.99), all.back(),
+        all.size());
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -418,7 +515,7 @@ int main(int argc, char** argv) {
       "command-line client of pomcpe-server.\n"
       "  pomcpe domains | describe DOMAIN | create DOMAIN | plan SESSION |\n"
       "  advance SESSION ACTION OBSERVATION | belief SESSION | sessions |\n"
-      "  delete SESSION | health | run\n"
+      "  delete SESSION | health | run | load\n"
       "flags go anywhere, e.g. pomcpe plan SESSION --budget=100ms --json");
   std::vector<char*> args = absl::ParseCommandLine(argc, argv);
   if (args.size() < 2) return Usage("no command given");
@@ -442,5 +539,6 @@ int main(int argc, char** argv) {
   if (command == "delete") return need(1, "SESSION") ? Delete(client, rest[0]) : 2;
   if (command == "health") return need(0, "no arguments") ? Health(client) : 2;
   if (command == "run") return need(0, "no arguments (flags only)") ? Run(client) : 2;
+  if (command == "load") return need(0, "no arguments (flags only)") ? Load(client) : 2;
   return Usage(absl::StrCat("unknown command '", command, "'"));
 }

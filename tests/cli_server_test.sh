@@ -53,6 +53,9 @@ for k in mean_discounted mean_cumulative success_rate mean_steps; do
   [ "$(key "$remote" $k)" = "$(key "$local" $k)" ] || fail "run vs experiment differ on $k: $remote / $local"
 done
 
+# A small bounded load: every Plan answers, the overshoot is reported.
+cli load --sessions=3 --rounds=4 --budget=10ms | grep -q 'p99' || fail "load"
+
 # One log line per RPC went to stderr.
 grep -q 'rpc method=Plan session=' "$tmp/err" || fail "no RPC log lines"
 
