@@ -81,14 +81,7 @@ int Fail(const absl::Status& status) {
   return 1;
 }
 
-std::string Json(const google::protobuf::Message& m) {
-  google::protobuf::util::JsonPrintOptions options;
-  options.preserve_proto_field_names = true;
-  options.always_print_primitive_fields = true;
-  std::string out;
-  (void)google::protobuf::util::MessageToJsonString(m, &out, options);
-  return out;
-}
+std::string Json(const google::protobuf::Message& m) { return pomcpe::ToJson(m); }
 
 class Client {
  public:

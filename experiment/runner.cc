@@ -405,12 +405,12 @@ std::string FormatTable(const std::vector<pomcpe::v1::ExperimentSummary>& rows) 
   return out;
 }
 
-std::string ToJson(const pomcpe::v1::ExperimentSummary& summary) {
+std::string ToJson(const google::protobuf::Message& message) {
   google::protobuf::util::JsonPrintOptions options;
   options.always_print_primitive_fields = true;
   options.preserve_proto_field_names = true;
   std::string json;
-  (void)google::protobuf::util::MessageToJsonString(summary, &json, options);
+  (void)google::protobuf::util::MessageToJsonString(message, &json, options);
   return json;
 }
 

@@ -135,9 +135,9 @@ absl::StatusOr<std::vector<ExperimentConfig>> ExpandGrid(const ExperimentConfig&
 // Human-readable table of summaries, one row each.
 std::string FormatTable(const std::vector<pomcpe::v1::ExperimentSummary>& rows);
 
-// One JSON object per summary (protobuf's JSON printer, field names as in
-// summary.proto).
-std::string ToJson(const pomcpe::v1::ExperimentSummary& summary);
+// One line of JSON (protobuf's JSON printer, field names as in the .proto,
+// every field printed).
+std::string ToJson(const google::protobuf::Message& message);
 
 }  // namespace pomcpe
 
