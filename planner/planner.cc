@@ -81,6 +81,7 @@ Planner::Planner(std::shared_ptr<const Model> model, const PlannerOptions& optio
     : model_(std::move(model)),
       options_(options),
       entropy_(options.algorithm == Algorithm::kPomcpe),
+      rollout_knowledge_(model_->has_rollout_policy()),
       gamma_(options.gamma),
       rng_(options.seed) {
   ParticleCounts initial;
@@ -160,7 +161,7 @@ int Planner::SelectAction(int32_t b) {
 
 double Planner::Rollout(State s, uint64_t memory, int depth, double gamma_pow) {
   const Model& model = *model_;
-  const bool knowledge = model.has_rollout_policy();
+  const bool knowledge = rollout_knowledge_;
   const uint32_t num_actions = static_cast<uint32_t>(model.num_actions());
   double total = 0.0, discount = 1.0;
   while (gamma_pow >= options_.epsilon && depth < options_.max_depth) {
@@ -194,7 +195,7 @@ Planner::SimResult Planner::Simulate(State s, int32_t b, int depth, double gamma
   const StepResult step = model_->Step(s, a, rng_);
   ++steps_;
   const uint64_t child_memory =
-      model_->has_rollout_policy()
+      rollout_knowledge_
           ? model_->UpdateMemory(beliefs_[b].memory, a, step.observation)
           : 0;
 

@@ -166,6 +166,7 @@ class Planner {
   std::shared_ptr<const Model> model_;
   PlannerOptions options_;
   bool entropy_ = false;  // POMCPe bookkeeping on
+  bool rollout_knowledge_ = false;  // the model keeps rollout memory
   double gamma_;
   Rng rng_;
   std::vector<BeliefNode> beliefs_;
