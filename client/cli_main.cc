@@ -56,6 +56,9 @@ ABSL_FLAG(absl::Duration, interval, absl::Milliseconds(50), "plan --stream: repo
 ABSL_FLAG(int, top_k, 10, "belief: states to list");
 ABSL_FLAG(int, parallel, 2, "run: episodes played at once (one session each)");
 ABSL_FLAG(absl::Duration, timeout, absl::Seconds(120), "deadline of each call");
+ABSL_FLAG(bool, wait_for_server, false,
+          "wait (up to --timeout) for an unreachable server instead of failing at once, "
+          "e.g. when started beside it by compose");
 ABSL_FLAG(int, sessions, 8, "load: concurrent sessions, one client thread each");
 ABSL_FLAG(int, rounds, 20, "load: Plan/Advance rounds per session");
 
@@ -97,6 +100,7 @@ class Client {
     auto context = std::make_unique<grpc::ClientContext>();
     context->set_deadline(std::chrono::system_clock::now() +
                           absl::ToChronoMilliseconds(absl::GetFlag(FLAGS_timeout)));
+    context->set_wait_for_ready(absl::GetFlag(FLAGS_wait_for_server));
     return context;
   }
 

@@ -15,7 +15,7 @@ services:
     image: pomcpe:latest
     depends_on:
       - server
-    entrypoint: ["pomcpe", "--server=server:50051", "run",
+    entrypoint: ["pomcpe", "--server=server:50051", "--wait_for_server", "--timeout=60s", "run",
                  "--domain=long_hallway", "--params=k1=1,k2=1",
                  "--episodes=10", "--sims_per_step=10000", "--parallel=2"]
     restart: "no"
