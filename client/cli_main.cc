@@ -90,9 +90,9 @@ class Client {
  public:
   explicit Client(const std::string& address)
       : channel_(grpc::CreateChannel(address, grpc::InsecureChannelCredentials())),
-        stub_(v1::Planner::NewStub(channel_)) {}
+        api_(v1::Planner::NewStub(channel_)) {}
 
-  v1::Planner::Stub& stub() { return *stub_; }
+  v1::Planner::StubInterface& api() { return *api_; }
   std::shared_ptr<grpc::Channel> channel() { return channel_; }
 
   // A context whose deadline is --timeout from now.
@@ -106,8 +106,16 @@ class Client {
 
  private:
   std::shared_ptr<grpc::Channel> channel_;
-  std::unique_ptr<v1::Planner::Stub> stub_;
+  std::unique_ptr<v1::Planner::StubInterface> api_;
 };
+
+// Best effort: a session left behind expires after the server's idle timeout.
+void DeleteQuietly(Client& client, const std::string& session) {
+  v1::DeleteSessionRequest request;
+  request.set_session_id(session);
+  v1::DeleteSessionResponse r;
+  (void)client.api().DeleteSession(Client::Context().get(), request, &r);
+}
 
 void PrintPlan(const v1::PlanResponse& r) {
   std::cout << absl::StrFormat("best action: %s (%d)   %d simulations in %s, %d nodes, depth %d%s\n",
@@ -132,7 +140,7 @@ void PrintBelief(const v1::Belief& b) {
 
 int Domains(Client& client) {
   v1::ListDomainsResponse r;
-  grpc::Status s = client.stub().ListDomains(Client::Context().get(), {}, &r);
+  grpc::Status s = client.api().ListDomains(Client::Context().get(), {}, &r);
   if (!s.ok()) return Fail(s);
   if (absl::GetFlag(FLAGS_json)) {
     std::cout << Json(r) << "\n";
@@ -153,7 +161,7 @@ int Describe(Client& client, const std::string& domain) {
   request.set_domain(domain);
   request.set_params(absl::GetFlag(FLAGS_params));
   v1::DomainDescription r;
-  grpc::Status s = client.stub().DescribeDomain(Client::Context().get(), request, &r);
+  grpc::Status s = client.api().DescribeDomain(Client::Context().get(), request, &r);
   if (!s.ok()) return Fail(s);
   if (absl::GetFlag(FLAGS_json)) {
     std::cout << Json(r) << "\n";
@@ -177,7 +185,7 @@ int Create(Client& client, const std::string& domain) {
   config->planner.seed = absl::GetFlag(FLAGS_seed);
   *request.mutable_planner() = pomcpe::ConfigFromOptions(config->planner, config->variant);
   v1::Session r;
-  grpc::Status s = client.stub().CreateSession(Client::Context().get(), request, &r);
+  grpc::Status s = client.api().CreateSession(Client::Context().get(), request, &r);
   if (!s.ok()) return Fail(s);
   if (absl::GetFlag(FLAGS_json)) {
     std::cout << Json(r) << "\n";
@@ -204,7 +212,7 @@ int Plan(Client& client, const std::string& session) {
     *request.mutable_report_interval() =
         TimeUtil::NanosecondsToDuration(absl::ToInt64Nanoseconds(absl::GetFlag(FLAGS_interval)));
     auto context = Client::Context();
-    auto reader = client.stub().PlanStream(context.get(), request);
+    auto reader = client.api().PlanStream(context.get(), request);
     v1::PlanResponse r;
     while (reader->Read(&r)) {
       if (json) {
@@ -220,7 +228,7 @@ int Plan(Client& client, const std::string& session) {
     return s.ok() ? 0 : Fail(s);
   }
   v1::PlanResponse r;
-  grpc::Status s = client.stub().Plan(Client::Context().get(), MakePlanRequest(session), &r);
+  grpc::Status s = client.api().Plan(Client::Context().get(), MakePlanRequest(session), &r);
   if (!s.ok()) return Fail(s);
   if (json) {
     std::cout << Json(r) << "\n";
@@ -246,7 +254,7 @@ int Advance(Client& client, const std::string& session, const std::string& actio
     request.set_observation_name(observation);
   }
   v1::AdvanceResponse r;
-  grpc::Status s = client.stub().Advance(Client::Context().get(), request, &r);
+  grpc::Status s = client.api().Advance(Client::Context().get(), request, &r);
   if (!s.ok()) return Fail(s);
   if (absl::GetFlag(FLAGS_json)) {
     std::cout << Json(r) << "\n";
@@ -262,7 +270,7 @@ int Belief(Client& client, const std::string& session) {
   request.set_session_id(session);
   request.set_top_k(absl::GetFlag(FLAGS_top_k));
   v1::Belief r;
-  grpc::Status s = client.stub().GetBelief(Client::Context().get(), request, &r);
+  grpc::Status s = client.api().GetBelief(Client::Context().get(), request, &r);
   if (!s.ok()) return Fail(s);
   if (absl::GetFlag(FLAGS_json)) {
     std::cout << Json(r) << "\n";
@@ -274,7 +282,7 @@ int Belief(Client& client, const std::string& session) {
 
 int Sessions(Client& client) {
   v1::ListSessionsResponse r;
-  grpc::Status s = client.stub().ListSessions(Client::Context().get(), {}, &r);
+  grpc::Status s = client.api().ListSessions(Client::Context().get(), {}, &r);
   if (!s.ok()) return Fail(s);
   if (absl::GetFlag(FLAGS_json)) {
     std::cout << Json(r) << "\n";
@@ -294,17 +302,17 @@ int Delete(Client& client, const std::string& session) {
   v1::DeleteSessionRequest request;
   request.set_session_id(session);
   v1::DeleteSessionResponse r;
-  grpc::Status s = client.stub().DeleteSession(Client::Context().get(), request, &r);
+  grpc::Status s = client.api().DeleteSession(Client::Context().get(), request, &r);
   if (!s.ok()) return Fail(s);
   if (!absl::GetFlag(FLAGS_json)) std::cout << "deleted " << session << "\n";
   return 0;
 }
 
 int Health(Client& client) {
-  auto stub = grpc::health::v1::Health::NewStub(client.channel());
+  auto health = grpc::health::v1::Health::NewStub(client.channel());
   grpc::health::v1::HealthCheckRequest request;
   grpc::health::v1::HealthCheckResponse r;
-  grpc::Status s = stub->Check(Client::Context().get(), request, &r);
+  grpc::Status s = health->Check(Client::Context().get(), request, &r);
   if (!s.ok()) return Fail(s);
   const bool serving = r.status() == grpc::health::v1::HealthCheckResponse::SERVING;
   std::cout << (serving ? "SERVING" : "NOT_SERVING") << "\n";
@@ -318,16 +326,11 @@ class RemotePlanner final : public pomcpe::EpisodePlanner {
       : client_(client), session_(std::move(session)), plan_(std::move(plan)) {
     plan_.set_session_id(session_);
   }
-  ~RemotePlanner() override {
-    v1::DeleteSessionRequest request;
-    request.set_session_id(session_);
-    v1::DeleteSessionResponse r;
-    (void)client_.stub().DeleteSession(Client::Context().get(), request, &r);
-  }
+  ~RemotePlanner() override { DeleteQuietly(client_, session_); }
 
   absl::StatusOr<pomcpe::PlanResult> Plan() override {
     v1::PlanResponse r;
-    grpc::Status s = client_.stub().Plan(Client::Context().get(), plan_, &r);
+    grpc::Status s = client_.api().Plan(Client::Context().get(), plan_, &r);
     if (!s.ok()) return ToAbsl(s);
     pomcpe::PlanResult out;
     out.best_action = r.best_action();
@@ -347,7 +350,7 @@ class RemotePlanner final : public pomcpe::EpisodePlanner {
     request.set_action_index(action);
     request.set_observation_index(observation);
     v1::AdvanceResponse r;
-    return ToAbsl(client_.stub().Advance(Client::Context().get(), request, &r));
+    return ToAbsl(client_.api().Advance(Client::Context().get(), request, &r));
   }
 
  private:
@@ -385,7 +388,7 @@ int Run(Client& client) {
         request.set_params(config.params);
         *request.mutable_planner() = pomcpe::ConfigFromOptions(options, config.variant);
         v1::Session session;
-        grpc::Status s = client.stub().CreateSession(Client::Context().get(), request, &session);
+        grpc::Status s = client.api().CreateSession(Client::Context().get(), request, &session);
         if (!s.ok()) {
           return absl::Status(static_cast<absl::StatusCode>(s.error_code()),
                               absl::StrCat("CreateSession: ", s.error_message()));
@@ -436,7 +439,7 @@ int Load(Client& client) {
       request.set_params(params);
       request.mutable_planner()->set_seed(i + 1);
       v1::Session session;
-      errors[i] = client.stub().CreateSession(Client::Context().get(), request, &session);
+      errors[i] = client.api().CreateSession(Client::Context().get(), request, &session);
       if (!errors[i].ok()) return;
       pomcpe::Rng world(i + 1);
       pomcpe::State state = (*model)->SampleInitialState(world);
@@ -447,7 +450,7 @@ int Load(Client& client) {
       for (int r = 0; r < rounds; ++r) {
         v1::PlanResponse response;
         const auto start = std::chrono::steady_clock::now();
-        errors[i] = client.stub().Plan(Client::Context().get(), plan, &response);
+        errors[i] = client.api().Plan(Client::Context().get(), plan, &response);
         const double ms = std::chrono::duration<double, std::milli>(
                               std::chrono::steady_clock::now() - start)
                               .count();
@@ -461,13 +464,10 @@ int Load(Client& client) {
         advance.set_observation_index(step.observation);
         v1::AdvanceResponse ignored;
         if (step.terminal ||
-            !client.stub().Advance(Client::Context().get(), advance, &ignored).ok()) {
+            !client.api().Advance(Client::Context().get(), advance, &ignored).ok()) {
           // The episode ended: start the world and the session's belief over.
-          v1::DeleteSessionRequest del;
-          del.set_session_id(plan.session_id());
-          v1::DeleteSessionResponse deleted;
-          (void)client.stub().DeleteSession(Client::Context().get(), del, &deleted);
-          errors[i] = client.stub().CreateSession(Client::Context().get(), request, &session);
+          DeleteQuietly(client, plan.session_id());
+          errors[i] = client.api().CreateSession(Client::Context().get(), request, &session);
           if (!errors[i].ok()) break;
           plan.set_session_id(session.session_id());
           state = (*model)->SampleInitialState(world);
@@ -475,10 +475,7 @@ int Load(Client& client) {
           state = step.next;
         }
       }
-      v1::DeleteSessionRequest del;
-      del.set_session_id(plan.session_id());
-      v1::DeleteSessionResponse deleted;
-      (void)client.stub().DeleteSession(Client::Context().get(), del, &deleted);
+      DeleteQuietly(client, plan.session_id());
     });
   }
   for (std::thread& t : threads) t.join();

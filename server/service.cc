@@ -211,13 +211,8 @@ grpc::Status PlannerService::CreateSession(grpc::ServerContext*,
       OptionsFromConfig(request->planner(), limits_.max_particles);
   if (!options.ok()) return log.Done(ToGrpc(options.status()));
   options->max_nodes = limits_.max_nodes_per_session;
-  if (sessions_.size() >= static_cast<size_t>(limits_.sessions.max_sessions)) {
-    // Checked again in Add; this spares building a planner that is refused.
-    return log.Done(grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
-                                 absl::StrCat("the server holds its maximum of ",
-                                              limits_.sessions.max_sessions,
-                                              " sessions (--max_sessions); delete one first")));
-  }
+  // Refuse before building a planner (its particles cost time); Add checks again.
+  if (absl::Status full = sessions_.CheckCapacity(); !full.ok()) return log.Done(ToGrpc(full));
   absl::StatusOr<std::unique_ptr<Planner>> planner = Planner::Create(model, *options);
   if (!planner.ok()) return log.Done(ToGrpc(planner.status()));
   const PlannerOptions resolved = (*planner)->options();

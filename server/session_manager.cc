@@ -44,6 +44,20 @@ void SessionManager::ExpiryLoop() {
   }
 }
 
+namespace {
+absl::Status Full(int max_sessions) {
+  return absl::ResourceExhaustedError(absl::StrCat("the server holds its maximum of ",
+                                                   max_sessions,
+                                                   " sessions (--max_sessions); delete one first"));
+}
+}  // namespace
+
+absl::Status SessionManager::CheckCapacity() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (static_cast<int>(sessions_.size()) >= limits_.max_sessions) return Full(limits_.max_sessions);
+  return absl::OkStatus();
+}
+
 absl::StatusOr<std::shared_ptr<Session>> SessionManager::Add(
     std::string domain, std::string params, std::shared_ptr<const Model> model,
     std::unique_ptr<Planner> planner) {
@@ -55,11 +69,7 @@ absl::StatusOr<std::shared_ptr<Session>> SessionManager::Add(
   session->planner = std::move(planner);
   session->last_used = absl::Now();
   std::lock_guard<std::mutex> lock(mu_);
-  if (static_cast<int>(sessions_.size()) >= limits_.max_sessions) {
-    return absl::ResourceExhaustedError(absl::StrCat(
-        "the server holds its maximum of ", limits_.max_sessions,
-        " sessions (--max_sessions); delete one first"));
-  }
+  if (static_cast<int>(sessions_.size()) >= limits_.max_sessions) return Full(limits_.max_sessions);
   sessions_.emplace(session->id, session);
   return session;
 }

@@ -48,6 +48,10 @@ class SessionManager {
   SessionManager(const SessionManager&) = delete;
   SessionManager& operator=(const SessionManager&) = delete;
 
+  // RESOURCE_EXHAUSTED when max_sessions sessions exist (a hint for callers
+  // that want to refuse before building a planner; Add checks again).
+  absl::Status CheckCapacity() const;
+
   // Adds a session around `planner`; RESOURCE_EXHAUSTED at max_sessions.
   absl::StatusOr<std::shared_ptr<Session>> Add(std::string domain, std::string params,
                                                std::shared_ptr<const Model> model,

@@ -37,13 +37,13 @@ class PythonClientTest(unittest.TestCase):
         assert cls.server.wait(timeout=20) == 0
 
     def test_health_reports_serving(self):
-        stub = health_pb2_grpc.HealthStub(self.client.channel)
-        reply = stub.Check(health_pb2.HealthCheckRequest(), timeout=10)
+        health = health_pb2_grpc.HealthStub(self.client.channel)
+        reply = health.Check(health_pb2.HealthCheckRequest(), timeout=10)
         self.assertEqual(reply.status, health_pb2.HealthCheckResponse.SERVING)
 
     def test_reflection_lists_the_planner_service(self):
-        stub = reflection_pb2_grpc.ServerReflectionStub(self.client.channel)
-        replies = stub.ServerReflectionInfo(
+        reflection = reflection_pb2_grpc.ServerReflectionStub(self.client.channel)
+        replies = reflection.ServerReflectionInfo(
             iter([reflection_pb2.ServerReflectionRequest(list_services="")]), timeout=10)
         names = [s.name for r in replies for s in r.list_services_response.service]
         self.assertIn("pomcpe.v1.Planner", names)
