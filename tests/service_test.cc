@@ -107,7 +107,7 @@ class ServiceTest : public ::testing::Test {
 
   RunningServer server_;
   std::shared_ptr<grpc::Channel> channel_;
-  std::unique_ptr<v1::Planner::Stub> stub_;
+  std::unique_ptr<v1::Planner::StubInterface> stub_;
 };
 
 TEST_F(ServiceTest, ListsAndDescribesTheBuiltinDomains) {
