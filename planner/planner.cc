@@ -88,13 +88,13 @@ Planner::Planner(std::shared_ptr<const Model> model, const PlannerOptions& optio
   for (int i = 0; i < options_.particles; ++i) {
     initial.Add(model_->SampleInitialState(rng_), /*track_entropy=*/false);
   }
-  beliefs_.emplace_back();
+  beliefs_.push_back();
   SetRoot(0, std::move(initial), model_->InitialMemory());
 }
 
 void Planner::Expand(int32_t b) {
   beliefs_[b].first_action = static_cast<int32_t>(actions_.size());
-  actions_.resize(actions_.size() + model_->num_actions());
+  actions_.append(model_->num_actions());
 }
 
 int32_t Planner::FindChild(const ActionNode& a, int observation) const {
@@ -205,7 +205,7 @@ Planner::SimResult Planner::Simulate(State s, int32_t b, int depth, double gamma
     tree_full_ = true;
   } else if (child < 0) {
     child = static_cast<int32_t>(beliefs_.size());
-    beliefs_.emplace_back();
+    beliefs_.push_back();
     BeliefNode& node = beliefs_.back();
     node.observation = step.observation;
     node.memory = child_memory;
@@ -411,14 +411,13 @@ absl::StatusOr<PlanResult> Planner::Plan(const Budget& budget) {
 }
 
 void Planner::SetRoot(int32_t child, ParticleCounts particles, uint64_t memory) {
-  // Copy the kept subtree into fresh arrays, so the discarded part is freed
-  // and the tree stays compact.
-  std::vector<BeliefNode> beliefs;
-  std::vector<ActionNode> actions;
-  if (child == 0 && beliefs_.size() == 1 && actions_.empty()) {
-    beliefs.swap(beliefs_);
-  } else {
-    beliefs.reserve(64);
+  // Copy the kept subtree into the spare arrays, so the discarded part is
+  // freed and the tree stays compact.
+  if (!(child == 0 && beliefs_.size() == 1 && actions_.empty())) {
+    NodeArena<BeliefNode>& beliefs = spare_beliefs_;
+    NodeArena<ActionNode>& actions = spare_actions_;
+    beliefs.clear();
+    actions.clear();
     beliefs.push_back(std::move(beliefs_[child]));
     for (size_t next = 0; next < beliefs.size(); ++next) {
       BeliefNode& b = beliefs[next];
@@ -440,9 +439,13 @@ void Planner::SetRoot(int32_t child, ParticleCounts particles, uint64_t memory) 
         actions.push_back(a);
       }
     }
+    beliefs_.swap(beliefs);
+    actions_.swap(actions);
+    // The discarded part of the old tree is freed here; its blocks stay for
+    // the next Advance.
+    spare_beliefs_.clear();
+    spare_actions_.clear();
   }
-  beliefs_ = std::move(beliefs);
-  actions_ = std::move(actions);
   root_ = 0;
   BeliefNode& root = beliefs_[0];
   root.particles = std::move(particles);
@@ -512,7 +515,7 @@ absl::Status Planner::Advance(int action, int observation) {
   if (child >= 0) {
     SetRoot(child, std::move(particles), memory);
   } else {
-    beliefs_.emplace_back();
+    beliefs_.push_back();
     beliefs_.back().observation = observation;
     SetRoot(static_cast<int32_t>(beliefs_.size() - 1), std::move(particles), memory);
   }
@@ -557,10 +560,10 @@ double Planner::RootReductionByDefinition(int action) const {
 }
 
 size_t Planner::MemoryBytes() const {
-  size_t bytes = beliefs_.capacity() * sizeof(BeliefNode) +
-                 actions_.capacity() * sizeof(ActionNode) +
+  size_t bytes = (beliefs_.capacity() + spare_beliefs_.capacity()) * sizeof(BeliefNode) +
+                 (actions_.capacity() + spare_actions_.capacity()) * sizeof(ActionNode) +
                  root_samples_.capacity() * sizeof(State);
-  for (const BeliefNode& b : beliefs_) bytes += b.particles.HeapBytes();
+  for (size_t i = 0; i < beliefs_.size(); ++i) bytes += beliefs_[i].particles.HeapBytes();
   return bytes;
 }
 

@@ -57,6 +57,7 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "domains/model.h"
+#include "planner/node_arena.h"
 #include "planner/options.h"
 #include "planner/particle_counts.h"
 
@@ -169,8 +170,12 @@ class Planner {
   bool rollout_knowledge_ = false;  // the model keeps rollout memory
   double gamma_;
   Rng rng_;
-  std::vector<BeliefNode> beliefs_;
-  std::vector<ActionNode> actions_;
+  NodeArena<BeliefNode> beliefs_;
+  NodeArena<ActionNode> actions_;
+  // The arrays SetRoot compacts the kept subtree into; swapped with the live
+  // ones, so their blocks are reused from one Advance to the next.
+  NodeArena<BeliefNode> spare_beliefs_;
+  NodeArena<ActionNode> spare_actions_;
   int32_t root_ = 0;
   std::vector<State> root_samples_;  // the root's non-terminal particles, flat
   bool terminal_ = false;
