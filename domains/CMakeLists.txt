@@ -1,3 +1,5 @@
+add_subdirectory(pomdp_file)
+
 add_library(pomcpe_domains
   long_hallway.cc
   registry.cc
