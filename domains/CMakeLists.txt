@@ -5,4 +5,4 @@ add_library(pomcpe_domains
   registry.cc
   rocksample.cc
   tiger.cc)
-target_link_libraries(pomcpe_domains PUBLIC pomcpe_model absl::status absl::statusor absl::strings)
+target_link_libraries(pomcpe_domains PUBLIC pomcpe_model pomcpe_pomdp_file absl::status absl::statusor absl::strings)

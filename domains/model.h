@@ -21,6 +21,8 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "domains/random.h"
 
@@ -43,6 +45,14 @@ struct StepResult {
   // True when `next` is terminal; must equal IsTerminal(next).
   bool terminal;
   Outcome outcome;
+};
+
+// One outcome of a step and its probability, for models that can list them.
+struct Transition {
+  State next;
+  int observation;
+  double reward;
+  double probability;
 };
 
 class Model {
@@ -94,6 +104,20 @@ class Model {
   }
   virtual int RolloutAction(State /*s*/, uint64_t /*memory*/, Rng& rng) const {
     return static_cast<int>(rng.Uniform(num_actions()));
+  }
+
+  // Exact distributions, optional: what export to a .pomdp file and the tests
+  // that hold Step() to its distribution need. A model that has them returns
+  // true from enumerable(); the other three are then defined:
+  //  - States(): every state, each once, in a fixed order (terminal ones too);
+  //  - InitialDistribution(): the initial states with probability > 0;
+  //  - Transitions(s, a): every outcome of Step(s, a) with probability > 0,
+  //    each (next, observation) pair once; `s` must not be terminal.
+  virtual bool enumerable() const { return false; }
+  virtual std::vector<State> States() const { return {}; }
+  virtual std::vector<std::pair<State, double>> InitialDistribution() const { return {}; }
+  virtual std::vector<Transition> Transitions(State /*s*/, int /*action*/) const {
+    return {};
   }
 };
 

@@ -10,6 +10,8 @@
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "domains/long_hallway.h"
+#include "domains/pomdp_file/file_model.h"
+#include "domains/pomdp_file/pomdp.h"
 #include "domains/rocksample.h"
 #include "domains/tiger.h"
 
@@ -91,7 +93,39 @@ absl::StatusOr<std::unique_ptr<Model>> MakeRockSample(const DomainInfo& info,
   return std::make_unique<RockSample>(std::move(*model));
 }
 
+absl::StatusOr<std::unique_ptr<Model>> MakePomdpFile(const DomainInfo& info,
+                                                     const Params& p) {
+  const std::string& path = p.at("path");
+  if (path.empty()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(info.name, ": parameter path is required (path=FILE.pomdp)"));
+  }
+  absl::StatusOr<RowSampling> sampling = ParseRowSampling(p.at("sampler"));
+  if (!sampling.ok()) return sampling.status();
+  absl::StatusOr<Pomdp> pomdp = ReadPomdpFile(path);
+  if (!pomdp.ok()) return pomdp.status();
+  FileModelOptions options;
+  options.sampling = *sampling;
+  const std::string& rollout = p.at("rollout");
+  if (rollout != "random" && rollout != "mdp") {
+    return absl::InvalidArgumentError(absl::StrCat(
+        info.name, ": parameter rollout must be random or mdp, got '", rollout, "'"));
+  }
+  options.mdp_rollout = rollout == "mdp";
+  absl::StatusOr<std::unique_ptr<FileModel>> model =
+      FileModel::Create(*std::move(pomdp), options);
+  if (!model.ok()) return model.status();
+  return std::unique_ptr<Model>(*std::move(model));
+}
+
 }  // namespace
+
+absl::StatusOr<RowSampling> ParseRowSampling(absl::string_view name) {
+  if (name == "alias") return RowSampling::kAlias;
+  if (name == "cumulative") return RowSampling::kCumulative;
+  return absl::InvalidArgumentError(absl::StrCat(
+      "pomdp_file: parameter sampler must be alias or cumulative, got '", name, "'"));
+}
 
 const std::vector<DomainInfo>& BuiltinDomains() {
   static const auto* domains = new std::vector<DomainInfo>{
@@ -106,6 +140,13 @@ const std::vector<DomainInfo>& BuiltinDomains() {
       {"rocksample",
        "RockSample(n, k) (Smith & Simmons 2004), published layouts for (7,8) and (11,11)",
        {{"n", "7", "grid size"}, {"k", "8", "number of rocks"}}},
+      {"pomdp_file",
+       "any finite POMDP in Cassandra's .pomdp format; no terminal states, episodes "
+       "end at the step limit",
+       {{"path", "", "the .pomdp file (required; on a server, relative to --models_dir)"},
+        {"sampler", "alias", "row sampling: alias (O(1) tables) or cumulative (binary search)"},
+        {"rollout", "mdp", "rollout policy: random, or mdp (the greedy policy of the "
+                              "fully observable MDP, by value iteration at load)"}}},
   };
   return *domains;
 }
@@ -148,6 +189,7 @@ absl::StatusOr<std::unique_ptr<Model>> MakeModel(absl::string_view name,
   if (!params.ok()) return params.status();
   if (info->name == "long_hallway") return MakeLongHallway(*info, *params);
   if (info->name == "tiger") return MakeTiger(*info, *params);
+  if (info->name == "pomdp_file") return MakePomdpFile(*info, *params);
   return MakeRockSample(*info, *params);
 }
 

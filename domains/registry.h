@@ -17,6 +17,7 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "domains/model.h"
+#include "domains/pomdp_file/row_sampler.h"
 
 namespace pomcpe {
 
@@ -46,6 +47,9 @@ absl::StatusOr<std::map<std::string, std::string>> ParseDomainParams(
 // parameter or a bad value.
 absl::StatusOr<std::unique_ptr<Model>> MakeModel(absl::string_view name,
                                                  absl::string_view params);
+
+// "alias" or "cumulative" (the pomdp_file domain's sampler parameter).
+absl::StatusOr<RowSampling> ParseRowSampling(absl::string_view name);
 
 }  // namespace pomcpe
 

@@ -55,7 +55,7 @@ TEST(PomdpModels, EveryClassicFileParsesWithTheCountsAndDiscountOfSources) {
       // Not valid in Cassandra's grammar: 'start:' takes one name (SOURCES.md §3).
       ASSERT_FALSE(pomdp.ok());
       EXPECT_EQ(pomdp.status().code(), absl::StatusCode::kInvalidArgument);
-      EXPECT_THAT(pomdp.status().message(), HasSubstr("light_maze.pomdp:10:"));
+      EXPECT_THAT(std::string(pomdp.status().message()), HasSubstr("light_maze.pomdp:10:"));
       continue;
     }
     ASSERT_TRUE(pomdp.ok()) << pomdp.status();
@@ -72,8 +72,9 @@ TEST(PomdpModels, EveryClassicFileParsesWithTheCountsAndDiscountOfSources) {
 TEST(PomdpModels, LightMazeIsRefusedAtItsSecondStartName) {
   absl::StatusOr<Pomdp> pomdp = ReadPomdpFile(ModelPath("light_maze.pomdp"));
   ASSERT_FALSE(pomdp.ok());
-  EXPECT_THAT(pomdp.status().message(), HasSubstr("light_maze.pomdp:10:"));
-  EXPECT_THAT(pomdp.status().message(), HasSubstr("start-rewardleft"));
+  // "start: start-rewardright start-rewardleft": the second name, column 26.
+  EXPECT_THAT(std::string(pomdp.status().message()), HasSubstr("light_maze.pomdp:10:26: "));
+  EXPECT_THAT(std::string(pomdp.status().message()), HasSubstr("takes one state name"));
 }
 
 TEST(PomdpModels, Tiger95HasTheListenAccuracyRewardsAndStartOfThePaper) {

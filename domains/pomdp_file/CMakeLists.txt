@@ -4,6 +4,8 @@ add_library(pomcpe_pomdp_file
   lexer.cc
   parser.cc
   pomdp.cc
-  row_store.cc)
+  row_store.cc
+  row_sampler.cc
+  file_model.cc)
 target_link_libraries(pomcpe_pomdp_file PUBLIC pomcpe_model absl::status absl::statusor
   absl::strings absl::str_format absl::flat_hash_map absl::node_hash_map absl::span)

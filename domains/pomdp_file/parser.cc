@@ -151,6 +151,9 @@ absl::StatusOr<Pomdp> Parser::Parse() {
         return Error(tok_, absl::StrCat(Describe(tok_),
                                         " belongs in the preamble, before 'start' and "
                                         "any T, O or R"));
+      case TokenKind::kIdentifier:
+        return Error(tok_, absl::StrCat("unknown keyword '", tok_.text,
+                                        "' (expected 'T', 'O', 'R' or end of file)"));
       default:
         return Error(tok_, absl::StrCat("expected 'T', 'O', 'R' or end of file, found ",
                                         Describe(tok_)));
@@ -205,6 +208,10 @@ absl::Status Parser::ParsePreamble() {
         POMCPE_RETURN_IF_ERROR(ParseDeclaration(Space::kObservation));
         have_observations_ = true;
         break;
+      case TokenKind::kIdentifier:
+        return Error(tok_, absl::StrCat("unknown keyword '", tok_.text,
+                                        "' (the preamble declares discount, values, states, "
+                                        "actions and observations)"));
       default:
         return absl::OkStatus();
     }
@@ -328,6 +335,11 @@ absl::Status Parser::ParseStart() {
   if (tok_.kind == TokenKind::kIdentifier) {
     int s = 0;
     POMCPE_RETURN_IF_ERROR(ParseIndex(Space::kState, &s));
+    if (s == kAny) return absl::OkStatus();
+    if (tok_.kind == TokenKind::kIdentifier || tok_.kind == TokenKind::kInteger) {
+      return Error(tok_, "'start:' takes one state name; for several, write "
+                         "'start include: NAME NAME ...'");
+    }
     std::fill(pomdp_.start.begin(), pomdp_.start.end(), 0.0);
     pomdp_.start[s] = 1.0;
     return absl::OkStatus();
