@@ -27,8 +27,9 @@ add_test(NAME PythonClient.AgainstARealServer
           ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
 set_tests_properties(PythonClient.AgainstARealServer PROPERTIES TIMEOUT 300)
 
-add_executable(pomdp_file_test pomdp_models_test.cc pomdp_grammar_test.cc pomdp_errors_test.cc)
-target_link_libraries(pomdp_file_test PRIVATE pomcpe_pomdp_file GTest::gtest_main GTest::gmock)
+add_executable(pomdp_file_test pomdp_models_test.cc pomdp_grammar_test.cc pomdp_errors_test.cc
+  pomdp_model_test.cc)
+target_link_libraries(pomdp_file_test PRIVATE pomcpe_domains GTest::gtest_main GTest::gmock)
 target_compile_definitions(pomdp_file_test PRIVATE POMCPE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models"
   POMCPE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/pomdp")
 gtest_discover_tests(pomdp_file_test DISCOVERY_TIMEOUT 60)
