@@ -3,6 +3,8 @@
 // Statistical tests with fixed seeds: margins wide enough for honest noise,
 // narrow enough that a broken planner fails.
 
+#include <string>
+
 #include "experiment/runner.h"
 #include "gtest/gtest.h"
 
@@ -44,6 +46,25 @@ TEST(Statistical, PomcpeReachesTheStarWherePomcpDoesNot) {
   EXPECT_GE(pomcpe->success_rate(), 0.9) << ToJson(*pomcpe);
   EXPECT_LE(pomcp->success_rate(), 0.75) << ToJson(*pomcp);
   EXPECT_GT(pomcpe->mean_discounted(), pomcp->mean_discounted() + 20);
+}
+
+TEST(Statistical, PomcpOnTheTiger95FileComesWithinTwelveOfItsReferenceValue) {
+  // models/SOURCES.md: SARSOP bounds 19.3711 / 19.3721 on the discounted
+  // return from the start belief. 90 steps leave 0.95^90 < 1 % of it out.
+  ExperimentConfig c;
+  c.domain = "pomdp_file";
+  c.params = std::string("path=") + POMCPE_MODELS_DIR + "/tiger.95.pomdp";  // rollout=mdp
+  c.planner.algorithm = Algorithm::kPomcp;
+  c.episodes = 40;
+  c.max_steps = 90;
+  c.sims_per_step = 2000;
+  auto s = RunExperiment(c);
+  ASSERT_TRUE(s.ok()) << s.status();
+  // Margin 12: the MDP rollout's optimism (it sees the tiger) makes POMCP
+  // listen longer than it should (docs/pomdp-files.md). Random rollouts score
+  // about -42 here and listening forever -19.9, so both fail this test.
+  EXPECT_GT(s->mean_discounted() + 3 * s->se_discounted(), 19.3711 - 12) << ToJson(*s);
+  EXPECT_LT(s->mean_discounted() - 3 * s->se_discounted(), 19.3721) << ToJson(*s);
 }
 
 }  // namespace
