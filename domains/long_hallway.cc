@@ -117,6 +117,28 @@ int LongHallway::ObservationOf(State s) const {
   return kind * 16 + bits;
 }
 
+std::vector<State> LongHallway::States() const {
+  std::vector<State> states(static_cast<size_t>(num_states()));
+  for (size_t i = 0; i < states.size(); ++i) states[i] = static_cast<State>(i);
+  return states;
+}
+
+std::vector<std::pair<State, double>> LongHallway::InitialDistribution() const {
+  std::vector<std::pair<State, double>> out;
+  for (Hallway h : {kLeftHallway, kRightHallway}) {
+    out.emplace_back(start_at_e_ ? MakeState(h, 1, k2_ + 1, kWest) : MakeState(h, 0, 0, kNorth),
+                     0.5);
+  }
+  return out;
+}
+
+// Deterministic: the one outcome Step() produces.
+std::vector<Transition> LongHallway::Transitions(State s, int action) const {
+  Rng unused(0);
+  const StepResult r = Step(s, action, unused);
+  return {{r.next, r.observation, r.reward, 1.0}};
+}
+
 StepResult LongHallway::Step(State s, int action, Rng& /*rng*/) const {
   Decoded d = Decode(s, num_rooms());
   switch (action) {

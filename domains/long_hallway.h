@@ -58,6 +58,11 @@ class LongHallway final : public Model {
   StepResult Step(State s, int action, Rng& rng) const override;
   bool IsTerminal(State s) const override;
 
+  bool enumerable() const override { return true; }
+  std::vector<State> States() const override;
+  std::vector<std::pair<State, double>> InitialDistribution() const override;
+  std::vector<Transition> Transitions(State s, int action) const override;
+
   int num_rooms() const { return static_cast<int>(rooms_.size()); }
   int k1() const { return k1_; }
   int k2() const { return k2_; }

@@ -146,6 +146,42 @@ StepResult RockSample::Step(State s, int action, Rng& rng) const {
   return result;
 }
 
+std::vector<State> RockSample::States() const {
+  std::vector<State> states;
+  const uint32_t masks = 1u << k_;
+  for (uint32_t mask = 0; mask < masks; ++mask) {
+    for (int y = 0; y < n_; ++y) {
+      for (int x = 0; x <= n_; ++x) states.push_back(MakeState(x, y, mask));  // x == n: exited
+    }
+  }
+  return states;
+}
+
+std::vector<std::pair<State, double>> RockSample::InitialDistribution() const {
+  std::vector<std::pair<State, double>> out;
+  const uint32_t masks = 1u << k_;
+  for (uint32_t mask = 0; mask < masks; ++mask) {
+    out.emplace_back(MakeState(start_.x, start_.y, mask), 1.0 / masks);
+  }
+  return out;
+}
+
+std::vector<Transition> RockSample::Transitions(State s, int action) const {
+  if (action < kCheckFirst) {  // moves and sampling are deterministic
+    Rng unused(0);
+    const StepResult r = Step(s, action, unused);
+    return {{r.next, r.observation, r.reward, 1.0}};
+  }
+  const int rock = action - kCheckFirst;
+  const double accuracy = CheckAccuracy(X(s), Y(s), rock);
+  const bool is_good = (GoodMask(s) >> rock) & 1;
+  const double p_good = is_good ? accuracy : 1 - accuracy;
+  std::vector<Transition> out;
+  if (p_good > 0) out.push_back({s, kGood, 0.0, p_good});
+  if (p_good < 1) out.push_back({s, kBad, 0.0, 1 - p_good});
+  return out;
+}
+
 uint64_t RockSample::InitialMemory() const {
   uint64_t m = SetPosition(0, start_.x, start_.y);
   for (int i = 0; i < k_; ++i) m = SetCount(m, i, 0);

@@ -52,7 +52,7 @@ class RockSample final : public Model {
   int num_actions() const override { return kCheckFirst + k_; }
   int num_observations() const override { return 3; }
   int64_t num_states() const override {
-    return (static_cast<int64_t>(n_) * n_ + 1) << k_;
+    return (static_cast<int64_t>(n_) * n_ + n_) << k_;  // exit cells (n, y) too
   }
   std::string ActionName(int a) const override;
   std::string ObservationName(int o) const override;
@@ -64,6 +64,11 @@ class RockSample final : public Model {
   State SampleInitialState(Rng& rng) const override;
   StepResult Step(State s, int action, Rng& rng) const override;
   bool IsTerminal(State s) const override { return X(s) >= n_; }
+
+  bool enumerable() const override { return true; }
+  std::vector<State> States() const override;
+  std::vector<std::pair<State, double>> InitialDistribution() const override;
+  std::vector<Transition> Transitions(State s, int action) const override;
 
   bool has_rollout_policy() const override { return true; }
   uint64_t InitialMemory() const override;

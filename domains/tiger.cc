@@ -36,4 +36,26 @@ StepResult Tiger::Step(State s, int action, Rng& rng) const {
   return result;
 }
 
+std::vector<State> Tiger::States() const { return {kTigerLeft, kTigerRight}; }
+
+std::vector<std::pair<State, double>> Tiger::InitialDistribution() const {
+  return {{kTigerLeft, 0.5}, {kTigerRight, 0.5}};
+}
+
+std::vector<Transition> Tiger::Transitions(State s, int action) const {
+  if (action == kListen) {
+    std::vector<Transition> out;
+    if (listen_accuracy_ > 0) out.push_back({s, static_cast<int>(s), -1, listen_accuracy_});
+    if (listen_accuracy_ < 1) out.push_back({s, static_cast<int>(1 - s), -1, 1 - listen_accuracy_});
+    return out;
+  }
+  const State opened = action == kOpenLeft ? kTigerLeft : kTigerRight;
+  const double reward = opened == s ? -100 : 10;
+  std::vector<Transition> out;
+  for (State next : {kTigerLeft, kTigerRight}) {
+    for (int o : {0, 1}) out.push_back({next, o, reward, 0.25});
+  }
+  return out;
+}
+
 }  // namespace pomcpe

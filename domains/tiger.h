@@ -42,6 +42,11 @@ class Tiger final : public Model {
   StepResult Step(State s, int action, Rng& rng) const override;
   bool IsTerminal(State) const override { return false; }
 
+  bool enumerable() const override { return true; }
+  std::vector<State> States() const override;
+  std::vector<std::pair<State, double>> InitialDistribution() const override;
+  std::vector<Transition> Transitions(State s, int action) const override;
+
   double listen_accuracy() const { return listen_accuracy_; }
 
  private:

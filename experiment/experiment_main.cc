@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -18,6 +19,8 @@
 #include "absl/flags/usage.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "domains/pomdp_file/writer.h"
+#include "domains/registry.h"
 #include "experiment/run_flags.h"
 #include "experiment/runner.h"
 
@@ -25,6 +28,9 @@ ABSL_FLAG(int, threads, 2, "episodes played in parallel");
 ABSL_FLAG(bool, json, false, "print JSON (one object per line) instead of a table");
 ABSL_FLAG(std::optional<int>, trace, std::nullopt,
           "play only episode N (0-based, same seeds as in a full run) and print every step");
+ABSL_FLAG(std::string, export_pomdp, "",
+          "write the --domain / --params model as a .pomdp file to this path and exit "
+          "(domains that can list their states: tiger, long_hallway, rocksample, pomdp_file)");
 ABSL_FLAG(std::string, grid, "",
           "grid search, e.g. 'c=10,20,50;e=0,100,500': every combination, best first");
 
@@ -45,6 +51,24 @@ void ShowProgress(const std::string& label, int done, int total) {
   std::fflush(stderr);
 }
 
+// Writes the configured domain as a .pomdp file.
+int Export(const pomcpe::ExperimentConfig& config, const std::string& path) {
+  absl::StatusOr<std::unique_ptr<pomcpe::Model>> model =
+      pomcpe::MakeModel(config.domain, config.params);
+  if (!model.ok()) return Fail(model.status());
+  absl::StatusOr<std::string> text = pomcpe::WritePomdp(
+      **model, absl::StrCat("Exported by pomcpe-experiment from --domain=", config.domain,
+                            " --params=", config.params));
+  if (!text.ok()) return Fail(text.status());
+  std::ofstream out(path, std::ios::binary);
+  out << *text;
+  out.close();
+  if (!out) return Fail(absl::PermissionDeniedError(absl::StrCat("cannot write ", path)));
+  std::cerr << "wrote " << path << " (" << (*model)->num_states() << " states, "
+            << text->size() << " bytes)\n";
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -61,6 +85,9 @@ int main(int argc, char** argv) {
   if (!config.ok()) return Fail(config.status());
   pomcpe::ExperimentConfig base = *std::move(config);
   base.threads = absl::GetFlag(FLAGS_threads);
+  if (const std::string path = absl::GetFlag(FLAGS_export_pomdp); !path.empty()) {
+    return Export(base, path);
+  }
 
   if (auto episode = absl::GetFlag(FLAGS_trace)) {
     auto result = pomcpe::TraceEpisode(base, *episode, std::cout);

@@ -16,6 +16,7 @@
 #include "domains/registry.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "tests/transition_check.h"
 
 namespace pomcpe {
 namespace {
@@ -67,26 +68,6 @@ TEST(FileModel, CompiledRewardsEqualTheFilesRulesOnEveryTransitionOfEveryFile) {
     EXPECT_DOUBLE_EQ(model->min_reward(), lo);
     EXPECT_DOUBLE_EQ(model->max_reward(), hi);
   }
-}
-
-// Frequencies of (s', o) over many steps from one (s, a) against the exact
-// probabilities: within 5 standard errors for every outcome.
-void ExpectStepFollowsTransitions(const FileModel& model, State s, int a) {
-  constexpr int kDraws = 200000;
-  std::map<std::pair<State, int>, int> seen;
-  Rng rng(123);
-  for (int i = 0; i < kDraws; ++i) {
-    const StepResult r = model.Step(s, a, rng);
-    ++seen[{r.next, r.observation}];
-  }
-  for (const Transition& t : model.Transitions(s, a)) {
-    const double freq = seen[{t.next, t.observation}] / static_cast<double>(kDraws);
-    const double se = std::sqrt(t.probability * (1 - t.probability) / kDraws);
-    EXPECT_NEAR(freq, t.probability, 5 * se + 1e-12)
-        << "s'=" << t.next << " o=" << t.observation;
-    seen.erase({t.next, t.observation});
-  }
-  EXPECT_TRUE(seen.empty()) << "Step() produced an outcome Transitions() does not list";
 }
 
 TEST(FileModel, StepDrawsTheFilesProbabilitiesWithBothSamplers) {

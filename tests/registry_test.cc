@@ -12,6 +12,7 @@ using ::testing::HasSubstr;
 
 TEST(Registry, MakesEveryBuiltinDomainByNameWithDefaults) {
   for (const DomainInfo& info : BuiltinDomains()) {
+    if (info.name == "pomdp_file") continue;  // needs path=; tests/pomdp_model_test.cc
     auto model = MakeModel(info.name, "");
     ASSERT_TRUE(model.ok()) << model.status();
     EXPECT_EQ((*model)->name(), info.name);

@@ -21,7 +21,7 @@ TEST(RockSample, UsesThePublishedLayoutFor7x8) {
   EXPECT_EQ(model.start().x, 0);
   EXPECT_EQ(model.start().y, 3);
   EXPECT_EQ(model.num_actions(), 13);
-  EXPECT_EQ(model.num_states(), (49 + 1) * 256);
+  EXPECT_EQ(model.num_states(), (49 + 7) * 256);  // the exit keeps its row: 7 exit cells
   const RS big = *RS::Create(11, 11);
   EXPECT_EQ(big.start().y, 5);
   EXPECT_EQ(big.rocks()[10].x, 9);

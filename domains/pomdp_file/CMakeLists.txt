@@ -6,6 +6,7 @@ add_library(pomcpe_pomdp_file
   pomdp.cc
   row_store.cc
   row_sampler.cc
-  file_model.cc)
+  file_model.cc
+  writer.cc)
 target_link_libraries(pomcpe_pomdp_file PUBLIC pomcpe_model absl::status absl::statusor
-  absl::strings absl::str_format absl::flat_hash_map absl::node_hash_map absl::span)
+  absl::strings absl::str_format absl::flat_hash_map absl::node_hash_map absl::flat_hash_set absl::span)
