@@ -93,17 +93,13 @@ absl::StatusOr<std::unique_ptr<Model>> MakeRockSample(const DomainInfo& info,
   return std::make_unique<RockSample>(std::move(*model));
 }
 
-absl::StatusOr<std::unique_ptr<Model>> MakePomdpFile(const DomainInfo& info,
-                                                     const Params& p) {
-  const std::string& path = p.at("path");
-  if (path.empty()) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(info.name, ": parameter path is required (path=FILE.pomdp)"));
-  }
+// The model from a parsed (or failed) file, with the sampler and rollout
+// parameters.
+absl::StatusOr<std::unique_ptr<Model>> MakeFileModel(const DomainInfo& info, const Params& p,
+                                                     absl::StatusOr<Pomdp> pomdp) {
+  if (!pomdp.ok()) return pomdp.status();
   absl::StatusOr<RowSampling> sampling = ParseRowSampling(p.at("sampler"));
   if (!sampling.ok()) return sampling.status();
-  absl::StatusOr<Pomdp> pomdp = ReadPomdpFile(path);
-  if (!pomdp.ok()) return pomdp.status();
   FileModelOptions options;
   options.sampling = *sampling;
   const std::string& rollout = p.at("rollout");
@@ -116,6 +112,16 @@ absl::StatusOr<std::unique_ptr<Model>> MakePomdpFile(const DomainInfo& info,
       FileModel::Create(*std::move(pomdp), options);
   if (!model.ok()) return model.status();
   return std::unique_ptr<Model>(*std::move(model));
+}
+
+absl::StatusOr<std::unique_ptr<Model>> MakePomdpFile(const DomainInfo& info, const Params& p,
+                                                     const PomdpLimits& limits) {
+  const std::string& path = p.at("path");
+  if (path.empty()) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        info.name, ": parameter path is required (path=FILE.pomdp), or send the file's text"));
+  }
+  return MakeFileModel(info, p, ReadPomdpFile(path, limits));
 }
 
 }  // namespace
@@ -175,7 +181,8 @@ absl::StatusOr<std::map<std::string, std::string>> ParseDomainParams(
 }
 
 absl::StatusOr<std::unique_ptr<Model>> MakeModel(absl::string_view name,
-                                                 absl::string_view params_text) {
+                                                 absl::string_view params_text,
+                                                 const PomdpLimits& limits) {
   const DomainInfo* info = FindDomain(name);
   if (info == nullptr) {
     std::vector<std::string> names;
@@ -189,8 +196,24 @@ absl::StatusOr<std::unique_ptr<Model>> MakeModel(absl::string_view name,
   if (!params.ok()) return params.status();
   if (info->name == "long_hallway") return MakeLongHallway(*info, *params);
   if (info->name == "tiger") return MakeTiger(*info, *params);
-  if (info->name == "pomdp_file") return MakePomdpFile(*info, *params);
+  if (info->name == "pomdp_file") return MakePomdpFile(*info, *params, limits);
   return MakeRockSample(*info, *params);
+}
+
+absl::StatusOr<std::unique_ptr<Model>> MakePomdpModelFromText(absl::string_view params_text,
+                                                              absl::string_view text,
+                                                              absl::string_view name,
+                                                              const PomdpLimits& limits) {
+  const DomainInfo* info = FindDomain("pomdp_file");
+  absl::StatusOr<Params> given = ParseDomainParams(params_text);
+  if (!given.ok()) return given.status();
+  if (given->count("path") > 0) {
+    return absl::InvalidArgumentError(
+        "pomdp_file: give either path= or the file's text, not both");
+  }
+  absl::StatusOr<Params> params = Complete(*info, *std::move(given));
+  if (!params.ok()) return params.status();
+  return MakeFileModel(*info, *params, ParsePomdp(text, name, limits));
 }
 
 }  // namespace pomcpe

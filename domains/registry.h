@@ -17,6 +17,7 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "domains/model.h"
+#include "domains/pomdp_file/pomdp.h"
 #include "domains/pomdp_file/row_sampler.h"
 
 namespace pomcpe {
@@ -44,9 +45,17 @@ absl::StatusOr<std::map<std::string, std::string>> ParseDomainParams(
 
 // Creates domain `name` with `params`; parameters not given take their
 // defaults. NOT_FOUND for an unknown name, INVALID_ARGUMENT for an unknown
-// parameter or a bad value.
+// parameter or a bad value. A pomdp_file's path is opened as given, and
+// parsed within `limits`.
 absl::StatusOr<std::unique_ptr<Model>> MakeModel(absl::string_view name,
-                                                 absl::string_view params);
+                                                 absl::string_view params,
+                                                 const PomdpLimits& limits = PomdpLimits());
+
+// The pomdp_file domain from a file's text (`name` prefixes parse errors);
+// `params` may set every pomdp_file parameter except path.
+absl::StatusOr<std::unique_ptr<Model>> MakePomdpModelFromText(
+    absl::string_view params, absl::string_view text, absl::string_view name,
+    const PomdpLimits& limits = PomdpLimits());
 
 // "alias" or "cumulative" (the pomdp_file domain's sampler parameter).
 absl::StatusOr<RowSampling> ParseRowSampling(absl::string_view name);

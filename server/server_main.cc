@@ -7,6 +7,7 @@
 
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <string>
 
@@ -25,6 +26,11 @@ ABSL_FLAG(int64_t, max_nodes_per_session, 2000000,
 ABSL_FLAG(absl::Duration, max_budget, absl::Seconds(60), "longest time budget a Plan may ask");
 ABSL_FLAG(absl::Duration, session_idle_timeout, absl::Minutes(30),
           "sessions idle this long are deleted (0: never)");
+ABSL_FLAG(std::string, models_dir, "",
+          "directory of .pomdp files that sessions may name (domain pomdp_file, "
+          "params path=RELATIVE); empty: model files only inline");
+ABSL_FLAG(int64_t, max_model_bytes, int64_t{8} << 20,
+          "largest .pomdp model accepted, inline or from --models_dir");
 ABSL_FLAG(int, threads, 0, "threads serving RPCs (0: gRPC's default)");
 ABSL_FLAG(int, v, 0, "verbosity: 1 logs one line per RPC on stderr");
 
@@ -48,6 +54,18 @@ int main(int argc, char** argv) {
   limits.max_nodes_per_session = absl::GetFlag(FLAGS_max_nodes_per_session);
   limits.max_budget = absl::GetFlag(FLAGS_max_budget);
   limits.verbosity = absl::GetFlag(FLAGS_v);
+  limits.models.models_dir = absl::GetFlag(FLAGS_models_dir);
+  limits.models.max_model_bytes = absl::GetFlag(FLAGS_max_model_bytes);
+  if (!limits.models.models_dir.empty() &&
+      !std::filesystem::is_directory(limits.models.models_dir)) {
+    std::cerr << "pomcpe-server: --models_dir " << limits.models.models_dir
+              << " is not a directory\n";
+    return 2;
+  }
+  if (limits.models.max_model_bytes < 1) {
+    std::cerr << "pomcpe-server: --max_model_bytes must be positive\n";
+    return 2;
+  }
   if (limits.sessions.max_sessions < 1 || limits.max_nodes_per_session < 0 ||
       limits.max_budget <= absl::ZeroDuration()) {
     std::cerr << "pomcpe-server: --max_sessions must be >= 1, --max_nodes_per_session >= 0 "

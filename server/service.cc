@@ -78,6 +78,10 @@ void Describe(const Model& model, const std::string& domain, const std::string& 
   out->set_min_reward(model.min_reward());
   out->set_max_reward(model.max_reward());
   out->set_episodic(model.episodic());
+  constexpr int64_t kMaxStateNames = 10000;
+  if (model.enumerable() && model.num_states() <= kMaxStateNames) {
+    for (State s : model.States()) out->add_state_names(model.StateToString(s));
+  }
 }
 
 void FillBelief(const Planner& planner, int top_k, v1::Belief* out) {
@@ -194,7 +198,8 @@ grpc::Status PlannerService::DescribeDomain(grpc::ServerContext*,
                                             const v1::DescribeDomainRequest* request,
                                             v1::DomainDescription* response) {
   RpcLog log(limits_.verbosity, "DescribeDomain", "");
-  absl::StatusOr<std::unique_ptr<Model>> model = MakeModel(request->domain(), request->params());
+  absl::StatusOr<std::unique_ptr<Model>> model =
+      LoadModel(request->domain(), request->params(), request->model_text(), limits_.models);
   if (!model.ok()) return log.Done(ToGrpc(model.status()));
   Describe(**model, request->domain(), request->params(), response);
   return log.Done(grpc::Status::OK);
@@ -204,7 +209,8 @@ grpc::Status PlannerService::CreateSession(grpc::ServerContext*,
                                            const v1::CreateSessionRequest* request,
                                            v1::Session* response) {
   RpcLog log(limits_.verbosity, "CreateSession", "");
-  absl::StatusOr<std::unique_ptr<Model>> made = MakeModel(request->domain(), request->params());
+  absl::StatusOr<std::unique_ptr<Model>> made =
+      LoadModel(request->domain(), request->params(), request->model_text(), limits_.models);
   if (!made.ok()) return log.Done(ToGrpc(made.status()));
   std::shared_ptr<const Model> model = *std::move(made);
   absl::StatusOr<PlannerOptions> options =

@@ -12,6 +12,7 @@
 
 #include "absl/time/time.h"
 #include "pomcpe/v1/planner_service.grpc.pb.h"
+#include "server/model_source.h"
 #include "server/session_manager.h"
 
 namespace pomcpe {
@@ -22,6 +23,7 @@ struct ServiceLimits {
   absl::Duration max_budget = absl::Seconds(60);
   int64_t max_simulations = 100'000'000;  // per Plan call
   int max_particles = 1'000'000;
+  ModelSourceOptions models;
   // One log line per RPC on stderr when > 0.
   int verbosity = 0;
 };

@@ -19,6 +19,11 @@ target_link_libraries(service_test PRIVATE pomcpe_service pomcpe_experiment grpc
   GTest::gtest_main GTest::gmock)
 gtest_discover_tests(service_test DISCOVERY_TIMEOUT 60)
 
+add_executable(service_models_test service_models_test.cc)
+target_link_libraries(service_models_test PRIVATE pomcpe_service GTest::gtest_main GTest::gmock)
+target_compile_definitions(service_models_test PRIVATE POMCPE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+gtest_discover_tests(service_models_test DISCOVERY_TIMEOUT 60)
+
 add_test(NAME CliAndServer.EndToEndThroughTheBinaries
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_server_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(CliAndServer.EndToEndThroughTheBinaries PROPERTIES TIMEOUT 300)

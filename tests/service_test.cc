@@ -20,6 +20,7 @@
 #include "gtest/gtest.h"
 #include "planner/planner.h"
 #include "server/server.h"
+#include "tests/service_fixture.h"
 
 namespace pomcpe {
 namespace {
@@ -29,28 +30,8 @@ using ::google::protobuf::util::MessageDifferencer;
 using ::google::protobuf::util::TimeUtil;
 using ::testing::HasSubstr;
 
-class ServiceTest : public ::testing::Test {
+class ServiceTest : public ServerFixture {
  protected:
-  void Start(ServiceLimits limits = {}) {
-    auto running = StartServer("127.0.0.1:0", limits);
-    ASSERT_TRUE(running.ok()) << running.status();
-    server_ = *std::move(running);
-    channel_ = grpc::CreateChannel(absl::StrCat("127.0.0.1:", server_.port),
-                                   grpc::InsecureChannelCredentials());
-    stub_ = v1::Planner::NewStub(channel_);
-  }
-  void SetUp() override { Start(); }
-  void TearDown() override {
-    server_.server->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));
-    server_.server->Wait();
-  }
-
-  static std::unique_ptr<grpc::ClientContext> Context(
-      std::chrono::milliseconds timeout = std::chrono::seconds(30)) {
-    auto c = std::make_unique<grpc::ClientContext>();
-    c->set_deadline(std::chrono::system_clock::now() + timeout);
-    return c;
-  }
 
   std::string Create(const std::string& params = "", uint64_t seed = 7,
                      v1::Algorithm algorithm = v1::POMCPE) {
@@ -104,17 +85,15 @@ class ServiceTest : public ::testing::Test {
     b.clear_elapsed();
     EXPECT_TRUE(MessageDifferencer::Equals(a, b)) << a.DebugString() << b.DebugString();
   }
-
-  RunningServer server_;
-  std::shared_ptr<grpc::Channel> channel_;
-  std::unique_ptr<v1::Planner::StubInterface> stub_;
 };
 
 TEST_F(ServiceTest, ListsAndDescribesTheBuiltinDomains) {
   v1::ListDomainsResponse domains;
   ASSERT_TRUE(stub_->ListDomains(Context().get(), {}, &domains).ok());
-  ASSERT_EQ(domains.domains_size(), 3);
+  ASSERT_EQ(domains.domains_size(), 4);
   EXPECT_EQ(domains.domains(0).name(), "long_hallway");
+  EXPECT_EQ(domains.domains(3).name(), "pomdp_file");
+  EXPECT_EQ(domains.domains(3).parameters(0).name(), "path");
   v1::DescribeDomainRequest request;
   request.set_domain("long_hallway");
   request.set_params("k1=2,k2=2");
@@ -125,6 +104,8 @@ TEST_F(ServiceTest, ListsAndDescribesTheBuiltinDomains) {
   EXPECT_EQ(d.observation_names_size(), 48);
   EXPECT_EQ(d.action_names(1), "forward");
   EXPECT_TRUE(d.episodic());
+  ASSERT_EQ(d.state_names_size(), 104);
+  EXPECT_EQ(d.state_names(0), "L/A/north");
 }
 
 TEST_F(ServiceTest, PlanAdvanceBeliefListDeleteRoundTrip) {

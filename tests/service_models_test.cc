@@ -1,0 +1,159 @@
+// Copyright 2026 The pomcpe Authors.
+//
+// .pomdp models through the real server: inline text, files under
+// --models_dir, and every way a request may try to leave that directory or
+// pass the size limit.
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "tests/service_fixture.h"
+
+namespace pomcpe {
+namespace {
+
+namespace v1 = ::pomcpe::v1;
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+class ServiceModelsTest : public ServerFixture {
+ protected:
+  void SetUp() override {
+    // A models directory of our own: one real file, a symlink that stays
+    // inside, and one that leads out.
+    dir_ = fs::temp_directory_path() / ("pomcpe-models-" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_ / "sub");
+    outside_ = fs::temp_directory_path() / ("pomcpe-outside-" + std::to_string(::getpid()));
+    fs::create_directories(outside_);
+    fs::copy_file(std::string(POMCPE_MODELS_DIR) + "/tiger.95.pomdp", dir_ / "sub" / "tiger.pomdp");
+    fs::copy_file(std::string(POMCPE_MODELS_DIR) + "/tiger.95.pomdp", outside_ / "secret.pomdp");
+    fs::create_symlink(dir_ / "sub" / "tiger.pomdp", dir_ / "inside.pomdp");
+    fs::create_symlink(outside_ / "secret.pomdp", dir_ / "escape.pomdp");
+    ServiceLimits limits;
+    limits.models.models_dir = dir_.string();
+    limits.models.max_model_bytes = 64 << 10;
+    Start(limits);
+  }
+  void TearDown() override {
+    ServerFixture::TearDown();
+    fs::remove_all(dir_);
+    fs::remove_all(outside_);
+  }
+
+  grpc::Status Create(const std::string& params, const std::string& text, v1::Session* out) {
+    v1::CreateSessionRequest request;
+    request.set_domain("pomdp_file");
+    request.set_params(params);
+    request.set_model_text(text);
+    request.mutable_planner()->set_seed(3);
+    return stub_->CreateSession(Context().get(), request, out);
+  }
+
+  fs::path dir_, outside_;
+};
+
+TEST_F(ServiceModelsTest, InlineModelPlansAdvancesByNameAndDescribesItsNames) {
+  v1::Session session;
+  grpc::Status s = Create("", ReadText(std::string(POMCPE_MODELS_DIR) + "/tiger.95.pomdp"),
+                          &session);
+  ASSERT_TRUE(s.ok()) << s.error_message();
+  EXPECT_EQ(session.domain().num_states(), 2);
+  EXPECT_THAT(session.domain().state_names(), ::testing::ElementsAre("tiger-left", "tiger-right"));
+  EXPECT_THAT(session.domain().action_names(),
+              ::testing::ElementsAre("listen", "open-left", "open-right"));
+  EXPECT_DOUBLE_EQ(session.domain().discount(), 0.95);
+  EXPECT_FALSE(session.domain().episodic());
+
+  v1::PlanRequest plan;
+  plan.set_session_id(session.session_id());
+  plan.set_max_simulations(2000);
+  v1::PlanResponse planned;
+  ASSERT_TRUE(stub_->Plan(Context().get(), plan, &planned).ok());
+  EXPECT_EQ(planned.best_action_name(), "listen");  // at 50/50 opening loses 45 on average
+
+  v1::AdvanceRequest advance;
+  advance.set_session_id(session.session_id());
+  advance.set_action_name("listen");
+  advance.set_observation_name("tiger-left");
+  v1::AdvanceResponse advanced;
+  s = stub_->Advance(Context().get(), advance, &advanced);
+  EXPECT_TRUE(s.ok()) << s.error_message();
+}
+
+TEST_F(ServiceModelsTest, FileUnderModelsDirAndASymlinkThatStaysInsideLoad) {
+  v1::Session session;
+  grpc::Status s = Create("path=sub/tiger.pomdp", "", &session);
+  EXPECT_TRUE(s.ok()) << s.error_message();
+  EXPECT_EQ(session.domain().params(), "path=sub/tiger.pomdp");  // no server paths echoed
+  s = Create("path=inside.pomdp,rollout=random,sampler=cumulative", "", &session);
+  EXPECT_TRUE(s.ok()) << s.error_message();
+  v1::DescribeDomainRequest describe;
+  describe.set_domain("pomdp_file");
+  describe.set_params("path=sub/tiger.pomdp");
+  v1::DomainDescription description;
+  s = stub_->DescribeDomain(Context().get(), describe, &description);
+  ASSERT_TRUE(s.ok()) << s.error_message();
+  EXPECT_EQ(description.observation_names(1), "tiger-right");
+}
+
+TEST_F(ServiceModelsTest, PathsOutsideModelsDirAreRefused) {
+  v1::Session session;
+  for (const std::string params :
+       {"path=../pomcpe-outside-" + std::to_string(::getpid()) + "/secret.pomdp",
+        "path=" + (outside_ / "secret.pomdp").string(), std::string("path=escape.pomdp"),
+        std::string("path=sub/../../x.pomdp")}) {
+    SCOPED_TRACE(params);
+    grpc::Status s = Create(params, "", &session);
+    EXPECT_EQ(s.error_code(), grpc::StatusCode::PERMISSION_DENIED) << s.error_message();
+  }
+  grpc::Status missing = Create("path=nothing.pomdp", "", &session);
+  EXPECT_EQ(missing.error_code(), grpc::StatusCode::NOT_FOUND);
+  EXPECT_EQ(server_.service->sessions().size(), 0u);
+}
+
+TEST_F(ServiceModelsTest, WithoutModelsDirNoFileIsOpened) {
+  Start(ServiceLimits());
+  v1::Session session;
+  grpc::Status s = Create("path=sub/tiger.pomdp", "", &session);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+  EXPECT_THAT(s.error_message(), HasSubstr("--models_dir"));
+}
+
+TEST_F(ServiceModelsTest, OversizedMalformedOrMisdirectedInlineModelsAreRefused) {
+  v1::Session session;
+  grpc::Status s = Create("", std::string(65 << 10, '#'), &session);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_THAT(s.error_message(), HasSubstr("--max_model_bytes"));
+
+  s = Create("", "discount: 0.9\nvalues: reward\nstates: 2\nactions: 1\nobservations: 1\n"
+                 "T: 0 : 0 : 1 2.0\n",
+             &session);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(s.error_message(), HasSubstr("<model_text>:6:14: probability 2.0 is greater than 1"));
+
+  s = Create("path=sub/tiger.pomdp", "discount: 0.9", &session);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(s.error_message(), HasSubstr("not both"));
+
+  v1::CreateSessionRequest request;
+  request.set_domain("tiger");
+  request.set_model_text("discount: 0.9");
+  s = stub_->CreateSession(Context().get(), request, &session);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(server_.service->sessions().size(), 0u);
+}
+
+}  // namespace
+}  // namespace pomcpe
