@@ -5,6 +5,8 @@
 //   pomcpe domains
 //   pomcpe describe DOMAIN [--params=...]
 //   pomcpe create DOMAIN [--params=... --algorithm=... --c=... --seed=...]
+//   pomcpe create pomdp_file --model_file=tiger.95.pomdp   (the file sent inline)
+//   pomcpe create pomdp_file --params=path=tiger.95.pomdp  (under the server's --models_dir)
 //   pomcpe plan SESSION [--budget=200ms] [--sims=N] [--stream --interval=50ms]
 //   pomcpe advance SESSION ACTION OBSERVATION     (names, or numbers as indices)
 //   pomcpe belief SESSION [--top_k=10]
@@ -12,6 +14,7 @@
 //   pomcpe delete SESSION
 //   pomcpe health
 //   pomcpe run --domain=long_hallway --params=k1=1,k2=1 --episodes=100 --parallel=4
+//   pomcpe run --model_file=models/tiger.95.pomdp --max_steps=90
 //   pomcpe load --sessions=8 --rounds=20 --budget=50ms   (Plan latency under load)
 //
 // Output is for people by default and JSON with --json (protobuf's JSON of
@@ -22,7 +25,9 @@
 
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 #include <algorithm>
 #include <memory>
 #include <thread>
@@ -54,6 +59,9 @@ ABSL_FLAG(int64_t, sims, 0, "plan: simulation budget (0: time only)");
 ABSL_FLAG(bool, stream, false, "plan: stream the anytime best action");
 ABSL_FLAG(absl::Duration, interval, absl::Milliseconds(50), "plan --stream: report interval");
 ABSL_FLAG(int, top_k, 10, "belief: states to list");
+ABSL_FLAG(std::string, model_file, "",
+          "describe/create/run: a local .pomdp file, sent to the server inline (domain "
+          "pomdp_file); run also simulates the world with it");
 ABSL_FLAG(int, parallel, 2, "run: episodes played at once (one session each)");
 ABSL_FLAG(absl::Duration, timeout, absl::Seconds(120), "deadline of each call");
 ABSL_FLAG(bool, wait_for_server, false,
@@ -156,10 +164,29 @@ int Domains(Client& client) {
   return 0;
 }
 
-int Describe(Client& client, const std::string& domain) {
+// The --model_file's text ("" without the flag), and the domain it implies.
+absl::StatusOr<std::string> ModelText(std::string* domain) {
+  const std::string path = absl::GetFlag(FLAGS_model_file);
+  if (path.empty()) return std::string();
+  if (!domain->empty() && *domain != "pomdp_file") {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--model_file is a .pomdp file, for domain pomdp_file, not '", *domain, "'"));
+  }
+  *domain = "pomdp_file";
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return absl::NotFoundError(absl::StrCat("cannot read --model_file ", path));
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+int Describe(Client& client, std::string domain) {
+  absl::StatusOr<std::string> text = ModelText(&domain);
+  if (!text.ok()) return Fail(text.status());
   v1::DescribeDomainRequest request;
   request.set_domain(domain);
   request.set_params(absl::GetFlag(FLAGS_params));
+  request.set_model_text(*text);
   v1::DomainDescription r;
   grpc::Status s = client.api().DescribeDomain(Client::Context().get(), request, &r);
   if (!s.ok()) return Fail(s);
@@ -173,15 +200,21 @@ int Describe(Client& client, const std::string& domain) {
                                r.episodic() ? ", has terminal states" : "");
   std::cout << "actions: " << absl::StrJoin(r.action_names(), ", ") << "\n";
   std::cout << "observations: " << absl::StrJoin(r.observation_names(), ", ") << "\n";
+  if (r.state_names_size() > 0 && r.state_names_size() <= 100) {
+    std::cout << "states: " << absl::StrJoin(r.state_names(), ", ") << "\n";
+  }
   return 0;
 }
 
-int Create(Client& client, const std::string& domain) {
+int Create(Client& client, std::string domain) {
   absl::StatusOr<pomcpe::ExperimentConfig> config = pomcpe::ExperimentConfigFromFlags();
   if (!config.ok()) return Fail(config.status());
+  absl::StatusOr<std::string> text = ModelText(&domain);
+  if (!text.ok()) return Fail(text.status());
   v1::CreateSessionRequest request;
   request.set_domain(domain);
   request.set_params(absl::GetFlag(FLAGS_params));
+  request.set_model_text(*text);
   config->planner.seed = absl::GetFlag(FLAGS_seed);
   *request.mutable_planner() = pomcpe::ConfigFromOptions(config->planner, config->variant);
   v1::Session r;
@@ -365,11 +398,24 @@ class RemotePlanner final : public pomcpe::EpisodePlanner {
 int Run(Client& client) {
   absl::StatusOr<pomcpe::ExperimentConfig> made = pomcpe::ExperimentConfigFromFlags();
   if (!made.ok()) return Fail(made.status());
-  const pomcpe::ExperimentConfig config = *std::move(made);
+  pomcpe::ExperimentConfig config = *std::move(made);
   if (absl::Status s = pomcpe::ValidateRun(config); !s.ok()) return Fail(s);
+  std::string text;
+  if (!absl::GetFlag(FLAGS_model_file).empty()) {
+    config.domain = "pomdp_file";
+    absl::StatusOr<std::string> read = ModelText(&config.domain);
+    if (!read.ok()) return Fail(read.status());
+    text = *std::move(read);
+  } else if (config.domain == "pomdp_file") {
+    return Fail(absl::InvalidArgumentError(
+        "run plays a .pomdp model given by --model_file=FILE: the client simulates the world "
+        "with it and sends its text to the server"));
+  }
   // The client simulates the world with its own copy of the domain.
   absl::StatusOr<std::unique_ptr<pomcpe::Model>> model =
-      pomcpe::MakeModel(config.domain, config.params);
+      text.empty() ? pomcpe::MakeModel(config.domain, config.params)
+                   : pomcpe::MakePomdpModelFromText(config.params, text,
+                                                    absl::GetFlag(FLAGS_model_file));
   if (!model.ok()) return Fail(model.status());
   v1::PlanRequest plan;
   plan.set_max_simulations(config.sims_per_step);
@@ -386,6 +432,7 @@ int Run(Client& client) {
         v1::CreateSessionRequest request;
         request.set_domain(config.domain);
         request.set_params(config.params);
+        request.set_model_text(text);
         *request.mutable_planner() = pomcpe::ConfigFromOptions(options, config.variant);
         v1::Session session;
         grpc::Status s = client.api().CreateSession(Client::Context().get(), request, &session);

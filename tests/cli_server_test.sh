@@ -5,6 +5,7 @@
 # SIGTERM. Bounded: every step has a timeout.
 set -euo pipefail
 bin=$1
+models=$(cd "$(dirname "$0")/../models" && pwd)
 tmp=$(mktemp -d)
 server_pid=
 cleanup() {
@@ -14,7 +15,7 @@ cleanup() {
 trap cleanup EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
-"$bin/pomcpe-server" --address=127.0.0.1:0 --v=1 >"$tmp/out" 2>"$tmp/err" &
+"$bin/pomcpe-server" --address=127.0.0.1:0 --v=1 --models_dir="$models" >"$tmp/out" 2>"$tmp/err" &
 server_pid=$!
 for _ in $(seq 100); do [ -s "$tmp/out" ] && break; sleep 0.05; done
 address=$(head -n1 "$tmp/out" | sed -n 's/^listening on //p')
@@ -52,6 +53,23 @@ key() { echo "$1" | grep -o "\"$2\":[^,]*"; }
 for k in mean_discounted mean_cumulative success_rate mean_steps; do
   [ "$(key "$remote" $k)" = "$(key "$local" $k)" ] || fail "run vs experiment differ on $k: $remote / $local"
 done
+
+# .pomdp models: inline from the client, by path under --models_dir, and a
+# built-in exported by pomcpe-experiment; run plays the same episodes as the
+# in-process runner.
+cli describe pomdp_file --model_file="$models/tiger.95.pomdp" | grep -q '^states: tiger-left, tiger-right' \
+  || fail "describe --model_file"
+session=$(cli create pomdp_file --params=path=shuttle.95.pomdp)
+[ ${#session} -eq 32 ] || fail "create by path printed '$session'"
+cli delete "$session" >/dev/null
+args=(--episodes=3 --sims_per_step=300 --max_steps=30 --seed=4 --json)
+remote=$(cli run --model_file="$models/tiger.95.pomdp" "${args[@]}")
+local=$(timeout 120 "$bin/pomcpe-experiment" --domain=pomdp_file --params=path="$models/tiger.95.pomdp" "${args[@]}")
+for k in mean_discounted mean_cumulative; do
+  [ "$(key "$remote" $k)" = "$(key "$local" $k)" ] || fail "file run vs experiment differ on $k: $remote / $local"
+done
+timeout 60 "$bin/pomcpe-experiment" --domain=long_hallway --export_pomdp="$tmp/lh.pomdp" 2>/dev/null
+cli run --model_file="$tmp/lh.pomdp" --episodes=1 --sims_per_step=200 --max_steps=5 >/dev/null || fail "run exported"
 
 # A small bounded load: every Plan answers, the overshoot is reported.
 cli load --sessions=3 --rounds=4 --budget=10ms | grep -q 'p99' || fail "load"

@@ -23,7 +23,8 @@ from pomcpe_client import PomcpeClient  # noqa: E402
 class PythonClientTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
-        cls.server = subprocess.Popen([os.path.join(BIN, "pomcpe-server"), "--address=127.0.0.1:0"],
+        cls.server = subprocess.Popen([os.path.join(BIN, "pomcpe-server"), "--address=127.0.0.1:0",
+                                       "--models_dir=" + os.path.join(SOURCE, "models")],
                                       stdout=subprocess.PIPE, text=True)
         line = cls.server.stdout.readline()
         assert line.startswith("listening on "), line
@@ -59,6 +60,22 @@ class PythonClientTest(unittest.TestCase):
         self.assertEqual(caught.exception.code(), grpc.StatusCode.INVALID_ARGUMENT)
         self.assertIn("listen, open_left, open_right", caught.exception.details())
         self.client.delete_session(session.session_id)
+
+    def test_pomdp_models_inline_and_by_path(self):
+        with open(os.path.join(SOURCE, "models", "tiger.95.pomdp")) as f:
+            text = f.read()
+        inline = self.client.create_session("pomdp_file", model_text=text, seed=2)
+        self.assertEqual(list(inline.domain.state_names), ["tiger-left", "tiger-right"])
+        by_path = self.client.create_session("pomdp_file", params="path=tiger.95.pomdp", seed=2)
+        self.assertEqual(list(by_path.domain.action_names), ["listen", "open-left", "open-right"])
+        planned = [self.client.plan(s.session_id, max_simulations=500).best_action_name
+                   for s in (inline, by_path)]
+        self.assertEqual(planned[0], planned[1])  # same file, same seed
+        with self.assertRaises(grpc.RpcError) as caught:
+            self.client.create_session("pomdp_file", params="path=../README.md")
+        self.assertEqual(caught.exception.code(), grpc.StatusCode.PERMISSION_DENIED)
+        for s in (inline, by_path):
+            self.client.delete_session(s.session_id)
 
     def test_agent_plays_long_hallway_episodes(self):
         out = subprocess.run(

@@ -37,15 +37,23 @@ class PomcpeClient:
     def list_domains(self):
         return self._stub.ListDomains(pb.ListDomainsRequest(), timeout=self._timeout).domains
 
-    def describe_domain(self, domain, params=""):
+    def describe_domain(self, domain, params="", model_text=""):
+        """model_text: a .pomdp file's text, for domain "pomdp_file"."""
         return self._stub.DescribeDomain(
-            pb.DescribeDomainRequest(domain=domain, params=params), timeout=self._timeout)
+            pb.DescribeDomainRequest(domain=domain, params=params, model_text=model_text),
+            timeout=self._timeout)
 
-    def create_session(self, domain, params="", algorithm="POMCPE", seed=1, **planner):
-        """planner: optional PlannerConfig fields (c, e, particles, variant, ...)."""
+    def create_session(self, domain, params="", algorithm="POMCPE", seed=1, model_text="",
+                       **planner):
+        """planner: optional PlannerConfig fields (c, e, particles, variant, ...).
+
+        For a .pomdp model: domain="pomdp_file" and either model_text (the
+        file's text) or params="path=NAME" (a file under the server's
+        --models_dir)."""
         config = pb.PlannerConfig(algorithm=pb.Algorithm.Value(algorithm), seed=seed, **planner)
         return self._stub.CreateSession(
-            pb.CreateSessionRequest(domain=domain, params=params, planner=config),
+            pb.CreateSessionRequest(domain=domain, params=params, planner=config,
+                                    model_text=model_text),
             timeout=self._timeout)
 
     def plan(self, session_id, time_budget_ms=0, max_simulations=0):
