@@ -13,6 +13,26 @@ add_compile_options(-Wall -Wextra)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
+# Fuzzing build (scripts/fuzz): clang, every library instrumented for coverage
+# and ASan/UBSan, and only what the fuzz targets need (no gRPC, no tests).
+option(POMCPE_FUZZ "build the libFuzzer targets only (needs clang)" OFF)
+if(POMCPE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "POMCPE_FUZZ needs clang: CXX=clang++ cmake -DPOMCPE_FUZZ=ON ...")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  find_package(absl CONFIG REQUIRED)
+  add_library(pomcpe_model INTERFACE)
+  target_include_directories(pomcpe_model INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(pomcpe_model INTERFACE absl::status absl::statusor absl::strings)
+  add_subdirectory(domains/pomdp_file)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
+
 # Everything comes from Debian 12 packages (see scripts/setup). Protobuf has no
 # CMake config on Debian, so this is CMake's FindProtobuf module.
 find_package(Protobuf REQUIRED)

@@ -105,6 +105,40 @@ TEST(PomdpExport, ExportingTheParsedFileAgainGivesTheSameText) {
   }
 }
 
+// Found by the fuzzer's seeds: renormalised rows once held 1.0000000000000002,
+// which the writer wrote and the parser (rightly) refused.
+TEST(PomdpExport, EveryClassicFileExportsAndReadsBackToTheSameModel) {
+  for (const char* file : {"tiger.95.pomdp", "4x3.95.pomdp", "cheese.95.pomdp", "hallway.pomdp",
+                           "hallway2.pomdp", "mit.pomdp", "1d.noisy.pomdp", "web-ad.pomdp",
+                           "tagavoid.pomdp"}) {
+    SCOPED_TRACE(file);
+    absl::StatusOr<Pomdp> original =
+        ReadPomdpFile(std::string(POMCPE_MODELS_DIR) + "/" + file);
+    ASSERT_TRUE(original.ok()) << original.status();
+    absl::StatusOr<std::unique_ptr<FileModel>> model = FileModel::Create(*original);
+    ASSERT_TRUE(model.ok());
+    absl::StatusOr<std::string> text = WritePomdp(**model, file);
+    ASSERT_TRUE(text.ok()) << text.status();
+    absl::StatusOr<Pomdp> again = ParsePomdp(*text, "export");
+    ASSERT_TRUE(again.ok()) << again.status();
+    absl::StatusOr<std::unique_ptr<FileModel>> reread = FileModel::Create(*again);
+    ASSERT_TRUE(reread.ok());
+    for (int s = 0; s < original->num_states; ++s) {
+      for (int a = 0; a < original->num_actions; ++a) {
+        const std::vector<Transition> want = (*model)->Transitions(s, a);
+        const std::vector<Transition> got = (*reread)->Transitions(s, a);
+        ASSERT_EQ(want.size(), got.size());
+        for (size_t i = 0; i < want.size(); ++i) {
+          ASSERT_EQ(want[i].next, got[i].next);
+          ASSERT_EQ(want[i].observation, got[i].observation);
+          ASSERT_NEAR(want[i].probability, got[i].probability, 1e-12);
+          ASSERT_EQ(want[i].reward, got[i].reward);
+        }
+      }
+    }
+  }
+}
+
 TEST(PomdpExport, BuiltinTransitionsAreWhatStepDraws) {
   for (const Case& c : kCases) {
     SCOPED_TRACE(std::string(c.domain) + " " + c.params);

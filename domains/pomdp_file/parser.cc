@@ -680,7 +680,7 @@ absl::Status Parser::Finish() {
     const RowStore& store = which == 0 ? *transitions_ : *observations_;
     const char* matrix = which == 0 ? "T" : "O";
     const char* state_role = which == 0 ? "state" : "next state";
-    std::vector<double> scale(rows, 1.0);
+    std::vector<double> scale(rows, 1.0);  // each row's sum
     for (int64_t r = 0; r < rows; ++r) {
       const int a = static_cast<int>(r / n);
       const int s = static_cast<int>(r % n);
@@ -690,7 +690,7 @@ absl::Status Parser::Finish() {
         for (const auto& [c, v] : row->entries) total += v;
       }
       if (std::abs(total - 1) <= limits_.sum_tolerance) {
-        scale[r] = 1 / total;
+        scale[r] = total;
         continue;
       }
       const std::string where =

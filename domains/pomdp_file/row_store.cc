@@ -86,7 +86,7 @@ const RowStore::Row* RowStore::Find(int64_t row) const {
   return it == rows_.end() ? nullptr : &it->second;
 }
 
-SparseRows RowStore::ToSparseRows(const std::vector<double>& scale) const {
+SparseRows RowStore::ToSparseRows(const std::vector<double>& total) const {
   SparseRows out;
   out.num_rows = num_rows_;
   out.num_cols = num_cols_;
@@ -102,7 +102,7 @@ SparseRows RowStore::ToSparseRows(const std::vector<double>& scale) const {
     std::sort(sorted.begin(), sorted.end());
     for (const auto& [c, v] : sorted) {
       out.col.push_back(c);
-      out.value.push_back(v * scale[r]);
+      out.value.push_back(std::min(1.0, v / total[r]));
     }
   }
   out.row_start.push_back(out.nonzeros());

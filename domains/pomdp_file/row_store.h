@@ -47,8 +47,9 @@ class RowStore {
   int64_t nonzeros() const { return nonzeros_; }
   bool nonzeros_exhausted() const { return nonzeros_ > max_nonzeros_; }
 
-  // Compressed rows, columns sorted, each row scaled by `scale[row]`.
-  SparseRows ToSparseRows(const std::vector<double>& scale) const;
+  // Compressed rows, columns sorted, each row divided by `total[row]` (its
+  // sum, so that it sums to 1; a division keeps a lone entry exactly 1).
+  SparseRows ToSparseRows(const std::vector<double>& total) const;
 
  private:
   bool Charge(int64_t writes);

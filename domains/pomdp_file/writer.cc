@@ -2,6 +2,7 @@
 
 #include "domains/pomdp_file/writer.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <map>
@@ -22,6 +23,10 @@ std::string Number(double v) {
   const std::to_chars_result r = std::to_chars(buffer, buffer + sizeof(buffer), v);
   return std::string(buffer, r.ptr);
 }
+
+// Sums and quotients of probabilities may round to just above 1, which the
+// grammar refuses.
+std::string Probability(double p) { return Number(std::min(1.0, p)); }
 
 // Names as identifiers of the format ([A-Za-z][A-Za-z0-9_-]*), unique, and
 // not reserved words: other characters become '_', a name that does not start
@@ -113,7 +118,7 @@ absl::StatusOr<std::string> WritePomdp(const Model& model, absl::string_view hea
       std::map<int, double> rewards_seen;
       for (const auto& [next, p] : next_p) {
         absl::StrAppend(&t_lines, "T: ", action_names[a], " : ", state_names[s], " : ",
-                        state_names[next], " ", Number(p), "\n");
+                        state_names[next], " ", Probability(p), "\n");
         const size_t row = static_cast<size_t>(a) * n + next;
         if (terminal) continue;  // its observation row comes from entering transitions
         std::map<int, double> conditional;
@@ -169,7 +174,7 @@ absl::StatusOr<std::string> WritePomdp(const Model& model, absl::string_view hea
       }
       for (const auto& [o, q] : obs_row[row]) {
         absl::StrAppend(&o_lines, "O: ", action_names[a], " : ", state_names[next], " : ",
-                        observation_names[o], " ", Number(q), "\n");
+                        observation_names[o], " ", Probability(q), "\n");
       }
     }
   }
@@ -198,7 +203,7 @@ absl::StatusOr<std::string> WritePomdp(const Model& model, absl::string_view hea
   list("actions", action_names);
   list("observations", observation_names);
   absl::StrAppend(&out, "start:");
-  for (double p : start) absl::StrAppend(&out, " ", Number(p));
+  for (double p : start) absl::StrAppend(&out, " ", Probability(p));
   absl::StrAppend(&out, "\n\n", t_lines, "\n", o_lines, "\n", r_lines);
   return out;
 }
