@@ -4,6 +4,7 @@
 // models/SOURCES.md (and reference-values.tsv), and a handful of entries per
 // file, read off the file by hand, come out as written.
 
+#include <cctype>
 #include <chrono>
 #include <fstream>
 #include <map>
@@ -11,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "domains/pomdp_file/pomdp.h"
 #include "gmock/gmock.h"
@@ -131,6 +133,86 @@ TEST(PomdpModels, HallwayGoalRowsResetToTheStartDistribution) {
     }
   }
   EXPECT_DOUBLE_EQ(p->R(0, 3, 56, 0), 1.0);  // R: * : * : 56 : * 1.0 (or similar)
+}
+
+// A state/action/observation token as a file writes it: a declared name, or
+// an index.
+int IndexOf(const std::vector<std::string>& names, const std::string& token) {
+  if (names.empty() || std::isdigit(static_cast<unsigned char>(token[0]))) {
+    return std::stoi(token);
+  }
+  for (size_t i = 0; i < names.size(); ++i) {
+    if (names[i] == token) return static_cast<int>(i);
+  }
+  ADD_FAILURE() << "no name " << token;
+  return 0;
+}
+
+struct Entry {
+  const char* file;
+  char matrix;  // 'T' (a, s, s'), 'O' (a, s', o) or 'R' (a, s, s', o)
+  const char* a;
+  const char* x;
+  const char* y;
+  const char* z;  // R only
+  double value;
+};
+
+// Read off the files by hand (the line each comes from is quoted).
+constexpr Entry kEntries[] = {
+    {"tiger.aaai.pomdp", 'O', "listen", "tiger-right", "tiger-right", "", 0.85},
+    {"tiger.aaai.pomdp", 'R', "open-right", "tiger-left", "tiger-left", "tiger-right", 10},
+    {"1d.noisy.pomdp", 'T', "w0", "middle", "goal", "", 0.1},  // "T: w0" row 2
+    {"1d.noisy.pomdp", 'T', "e0", "goal", "left", "", 1.0 / 3},  // 0.333333 x 3, renormalised
+    {"1d.noisy.pomdp", 'R', "e0", "middle", "goal", "goal", 1.0},  // R: * : * : goal : goal 1.0
+    {"1d.noisy.pomdp", 'R', "e0", "middle", "goal", "nothing", 0.0},
+    {"4x3.95.pomdp", 'R', "e", "0", "1", "good", -0.04},  // R: * : 0 : * : * -0.04
+    {"cheese.95.pomdp", 'R', "W0", "9", "10", "3", 1.0},  // R: * : * : 10 : * 1.0
+    {"concert.pomdp", 'R', "tv", "interested", "bored", "want-to-go", -10},
+    {"mit.pomdp", 'T', "0", "0", "0", "", 1.0},   // T: 0 : 0 : 0 1.000000
+    {"mit.pomdp", 'O', "0", "0", "0", "", 0.1215},  // O: 0 : 0 : 0 0.121500
+    {"mit.pomdp", 'R', "3", "0", "5", "7", -1.0},   // R: 3 : 0 : * : * -1.000000
+    {"network.pomdp", 'T', "unrestrict", "s000", "s000", "", 0.5},
+    {"network.pomdp", 'R', "unrestrict", "s000", "s000", "up", -20},
+    {"paint.95.pomdp", 'R', "ship", "NFL-NBL-PA", "NFL-NBL-PA", "NBL", 1.0},
+    {"parr95.95.pomdp", 'T', "0", "I", "hi-A", "", 0.5},  // T : * : I : hi-A 0.5
+    {"parr95.95.pomdp", 'O', "2", "I", "I", "", 1.0},     // O : * : I : I 1.0
+    {"parr95.95.pomdp", 'R', "1", "plus1", "I", "I", 2.0},  // R: * : plus1 : * : * 2.0
+    {"milos-aaai97.pomdp", 'R', "a0", "s0", "s3", "o1", 3.4},  // R : a0 : s0 : * : * 3.4
+    {"mini-hall2.pomdp", 'R', "1", "3", "12", "4", 1.0},  // R: * : * : 12 : * 1.000000
+    {"web-ad.pomdp", 'T', "1", "SX", "S1", "", 1.0 / 3},  // T: * : SX : S1 0.3333333333333
+    {"web-ad.pomdp", 'O', "0", "SX", "OX", "", 1.0},      // O: * : SX : OX 1.0
+    {"hallway.pomdp", 'T', "0", "0", "0", "", 1.0},
+    {"hallway2.pomdp", 'R', "4", "17", "68", "3", 1.0},  // R: * : * : 68 : * 1.000000
+    {"tagavoid.pomdp", 'T', "North", "s0", "s300", "", 0.6},
+    {"tagavoid.pomdp", 'O', "Catch", "s0", "o0", "", 1.0},  // O: * : s0 : o0 1.000000
+    {"tagavoid.pomdp", 'O', "North", "s0", "o0", "", 0.0},  // overridden: O: North : s0 : o0 0.0
+    {"tagavoid.pomdp", 'O', "North", "s0", "yes", "", 1.0},  // O: North : s0 : yes 1.000000
+};
+
+TEST(PomdpModels, HandCheckedEntriesOfEachFile) {
+  std::map<std::string, Pomdp> cache;
+  for (const Entry& e : kEntries) {
+    SCOPED_TRACE(absl::StrCat(e.file, " ", std::string(1, e.matrix), ": ", e.a, " : ", e.x,
+                              " : ", e.y, " ", e.z));
+    auto it = cache.find(e.file);
+    if (it == cache.end()) {
+      absl::StatusOr<Pomdp> p = ReadPomdpFile(ModelPath(e.file));
+      ASSERT_TRUE(p.ok()) << p.status();
+      it = cache.emplace(e.file, *std::move(p)).first;
+    }
+    const Pomdp& p = it->second;
+    const int a = IndexOf(p.action_names, e.a);
+    const int x = IndexOf(p.state_names, e.x);
+    if (e.matrix == 'T') {
+      EXPECT_NEAR(p.T(a, x, IndexOf(p.state_names, e.y)), e.value, 1e-6);
+    } else if (e.matrix == 'O') {
+      EXPECT_NEAR(p.O(a, x, IndexOf(p.observation_names, e.y)), e.value, 1e-6);
+    } else {
+      EXPECT_DOUBLE_EQ(p.R(a, x, IndexOf(p.state_names, e.y), IndexOf(p.observation_names, e.z)),
+                       e.value);
+    }
+  }
 }
 
 }  // namespace
