@@ -2,6 +2,7 @@
 #   podman build --pull=never --format docker -f docker/Dockerfile -t pomcpe .
 #   docker build -f docker/Dockerfile -t pomcpe .
 # Run: podman run -d --init -p 127.0.0.1:50051:50051 --name pomcpe pomcpe
+#   (your own models: add -v "$PWD/my-models:/models:ro")
 # The build stage uses the project's own scripts; the runtime stage holds the
 # two binaries and the shared libraries they need, and runs as a non-root user.
 
@@ -17,9 +18,12 @@ RUN apt-get update \
  && rm -rf /var/lib/apt/lists/* \
  && useradd --system --uid 10001 --no-create-home --shell /usr/sbin/nologin pomcpe
 COPY --from=build /build/bin/pomcpe-server /build/bin/pomcpe /usr/local/bin/
+# The classic .pomdp files, for sessions to name (path=tiger.95.pomdp); mount
+# a volume over /models to serve your own.
+COPY models/ /models/
 USER pomcpe
 EXPOSE 50051
 # Asks the gRPC health service (grpc.health.v1) on the port the server binds.
 HEALTHCHECK --interval=10s --timeout=5s --start-period=5s --retries=3 \
   CMD ["pomcpe", "health", "--server=127.0.0.1:50051", "--timeout=3s"]
-ENTRYPOINT ["pomcpe-server", "--address=0.0.0.0:50051"]
+ENTRYPOINT ["pomcpe-server", "--address=0.0.0.0:50051", "--models_dir=/models"]
