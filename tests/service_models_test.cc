@@ -110,7 +110,7 @@ TEST_F(ServiceModelsTest, FileUnderModelsDirAndASymlinkThatStaysInsideLoad) {
 
 TEST_F(ServiceModelsTest, PathsOutsideModelsDirAreRefused) {
   v1::Session session;
-  for (const std::string params :
+  for (const std::string& params :
        {"path=../pomcpe-outside-" + std::to_string(::getpid()) + "/secret.pomdp",
         "path=" + (outside_ / "secret.pomdp").string(), std::string("path=escape.pomdp"),
         std::string("path=sub/../../x.pomdp")}) {

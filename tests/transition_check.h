@@ -32,7 +32,9 @@ inline void ExpectStepFollowsTransitions(const Model& model, State s, int a,
     const double se = std::sqrt(t.probability * (1 - t.probability) / draws);
     EXPECT_NEAR(freq, t.probability, 5 * se + 1e-12)
         << "s=" << s << " a=" << a << " s'=" << t.next << " o=" << t.observation;
-    if (seen[key] > 0) EXPECT_DOUBLE_EQ(reward[key], t.reward);
+    if (seen[key] > 0) {
+      EXPECT_DOUBLE_EQ(reward[key], t.reward);
+    }
     seen.erase(key);
   }
   EXPECT_TRUE(seen.empty()) << "Step() produced an outcome Transitions() does not list";
