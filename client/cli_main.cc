@@ -54,6 +54,10 @@
 
 ABSL_FLAG(std::string, server, "127.0.0.1:50051", "host:port of pomcpe-server");
 ABSL_FLAG(bool, json, false, "print JSON instead of text");
+ABSL_FLAG(std::string, tls_ca, "",
+          "PEM CA certificates to verify a TLS server with (empty: plaintext)");
+ABSL_FLAG(std::string, tls_cert, "", "with --tls_ca: PEM client certificate (mutual TLS)");
+ABSL_FLAG(std::string, tls_key, "", "PEM private key of --tls_cert");
 ABSL_FLAG(absl::Duration, budget, absl::Milliseconds(200), "plan: time budget");
 ABSL_FLAG(int64_t, sims, 0, "plan: simulation budget (0: time only)");
 ABSL_FLAG(bool, stream, false, "plan: stream the anytime best action");
@@ -94,10 +98,37 @@ int Fail(const absl::Status& status) {
 
 std::string Json(const google::protobuf::Message& m) { return pomcpe::ToJson(m); }
 
+// The contents of a PEM file named by a flag; exits with a message when it
+// cannot be read (a client without its certificates cannot do anything).
+std::string ReadPemOrDie(const std::string& path, const char* flag) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  if (!in || text.str().find("-----BEGIN") == std::string::npos) {
+    std::cerr << "pomcpe: " << flag << ": cannot read a PEM file at " << path << "\n";
+    std::exit(2);
+  }
+  return text.str();
+}
+
+// Plaintext, or TLS when --tls_ca is given (and a client certificate for
+// mutual TLS with --tls_cert / --tls_key).
+std::shared_ptr<grpc::ChannelCredentials> ChannelCredentials() {
+  const std::string ca = absl::GetFlag(FLAGS_tls_ca);
+  if (ca.empty()) return grpc::InsecureChannelCredentials();
+  grpc::SslCredentialsOptions options;
+  options.pem_root_certs = ReadPemOrDie(ca, "--tls_ca");
+  if (!absl::GetFlag(FLAGS_tls_cert).empty()) {
+    options.pem_cert_chain = ReadPemOrDie(absl::GetFlag(FLAGS_tls_cert), "--tls_cert");
+    options.pem_private_key = ReadPemOrDie(absl::GetFlag(FLAGS_tls_key), "--tls_key");
+  }
+  return grpc::SslCredentials(options);
+}
+
 class Client {
  public:
   explicit Client(const std::string& address)
-      : channel_(grpc::CreateChannel(address, grpc::InsecureChannelCredentials())),
+      : channel_(grpc::CreateChannel(address, ChannelCredentials())),
         api_(v1::Planner::NewStub(channel_)) {}
 
   v1::Planner::StubInterface& api() { return *api_; }

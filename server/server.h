@@ -23,10 +23,20 @@ struct RunningServer {
   int port = 0;  // the bound port (useful with port 0)
 };
 
+// TLS: PEM files. With cert and key the server speaks only TLS; with
+// client_ca as well it requires and verifies a client certificate (mutual
+// TLS). All empty: plaintext, for loopback and trusted networks.
+struct TlsFiles {
+  std::string cert;
+  std::string key;
+  std::string client_ca;
+};
+
 // `address` is host:port; port 0 picks a free port. `threads` bounds the
-// threads serving RPCs (0: gRPC's default).
+// threads serving RPCs (0: gRPC's default). INVALID_ARGUMENT / NOT_FOUND for
+// unusable TLS files, UNAVAILABLE when the address cannot be bound.
 absl::StatusOr<RunningServer> StartServer(const std::string& address, ServiceLimits limits,
-                                          int threads = 0);
+                                          int threads = 0, const TlsFiles& tls = {});
 
 }  // namespace pomcpe
 

@@ -31,6 +31,10 @@ ABSL_FLAG(std::string, models_dir, "",
           "params path=RELATIVE); empty: model files only inline");
 ABSL_FLAG(int64_t, max_model_bytes, int64_t{8} << 20,
           "largest .pomdp model accepted, inline or from --models_dir");
+ABSL_FLAG(std::string, tls_cert, "", "PEM certificate chain: serve TLS only (with --tls_key)");
+ABSL_FLAG(std::string, tls_key, "", "PEM private key of --tls_cert");
+ABSL_FLAG(std::string, tls_client_ca, "",
+          "PEM CA certificates: require and verify client certificates (mutual TLS)");
 ABSL_FLAG(int, threads, 0, "threads serving RPCs (0: gRPC's default)");
 ABSL_FLAG(int, v, 0, "verbosity: 1 logs one line per RPC on stderr");
 
@@ -73,13 +77,21 @@ int main(int argc, char** argv) {
     return 2;
   }
   const std::string address = absl::GetFlag(FLAGS_address);
-  auto running = pomcpe::StartServer(address, limits, absl::GetFlag(FLAGS_threads));
+  pomcpe::TlsFiles tls;
+  tls.cert = absl::GetFlag(FLAGS_tls_cert);
+  tls.key = absl::GetFlag(FLAGS_tls_key);
+  tls.client_ca = absl::GetFlag(FLAGS_tls_client_ca);
+  auto running = pomcpe::StartServer(address, limits, absl::GetFlag(FLAGS_threads), tls);
   if (!running.ok()) {
     std::cerr << "pomcpe-server: " << running.status() << "\n";
     return 1;
   }
   const std::string host = address.substr(0, address.rfind(':'));
   std::cout << "listening on " << host << ":" << running->port << std::endl;
+  if (!tls.cert.empty()) {
+    std::cerr << "pomcpe-server: TLS only" << (tls.client_ca.empty() ? "" : ", client certificates required")
+              << "\n";
+  }
 
   std::signal(SIGTERM, OnSignal);
   std::signal(SIGINT, OnSignal);

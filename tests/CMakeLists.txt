@@ -40,3 +40,7 @@ target_compile_definitions(pomdp_file_test PRIVATE POMCPE_MODELS_DIR="${PROJECT_
   POMCPE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/pomdp"
 )
 gtest_discover_tests(pomdp_file_test DISCOVERY_TIMEOUT 60)
+
+add_test(NAME Tls.PlaintextAndUntrustedClientsAreRefused
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tls_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(Tls.PlaintextAndUntrustedClientsAreRefused PROPERTIES TIMEOUT 300)

@@ -22,7 +22,19 @@ from pomcpe.v1 import planner_service_pb2_grpc as pb_grpc
 
 
 class PomcpeClient:
-    def __init__(self, address, timeout_s=60.0, channel=None):
+    def __init__(self, address, timeout_s=60.0, channel=None, tls_ca=None, tls_cert=None,
+                 tls_key=None):
+        """tls_ca: path of PEM CA certificates to verify a TLS server with (None:
+        plaintext); tls_cert / tls_key: a client certificate for mutual TLS."""
+        if channel is None and tls_ca:
+            def read(path):
+                with open(path, "rb") as f:
+                    return f.read()
+            credentials = grpc.ssl_channel_credentials(
+                root_certificates=read(tls_ca),
+                private_key=read(tls_key) if tls_key else None,
+                certificate_chain=read(tls_cert) if tls_cert else None)
+            channel = grpc.secure_channel(address, credentials)
         self._channel = channel or grpc.insecure_channel(address)
         self._stub = pb_grpc.PlannerStub(self._channel)
         self._timeout = timeout_s
