@@ -115,6 +115,7 @@ void FillPlan(const Model& model, const PlanResult& r, v1::PlanResponse* out) {
   out->set_nodes(r.nodes);
   out->set_max_depth(r.max_depth);
   out->set_stopped_early(r.stopped_early);
+  out->set_tree_full(r.tree_full);
 }
 
 // Validates a PlanRequest's budget against the limits.

@@ -19,6 +19,10 @@ target_link_libraries(service_test PRIVATE pomcpe_service pomcpe_experiment grpc
   GTest::gtest_main GTest::gmock)
 gtest_discover_tests(service_test DISCOVERY_TIMEOUT 60)
 
+add_executable(service_faults_test service_faults_test.cc)
+target_link_libraries(service_faults_test PRIVATE pomcpe_service GTest::gtest_main GTest::gmock)
+gtest_discover_tests(service_faults_test DISCOVERY_TIMEOUT 60)
+
 add_executable(service_models_test service_models_test.cc)
 target_link_libraries(service_models_test PRIVATE pomcpe_service GTest::gtest_main GTest::gmock)
 target_compile_definitions(service_models_test PRIVATE POMCPE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
@@ -44,3 +48,7 @@ gtest_discover_tests(pomdp_file_test DISCOVERY_TIMEOUT 60)
 add_test(NAME Tls.PlaintextAndUntrustedClientsAreRefused
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tls_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
 set_tests_properties(Tls.PlaintextAndUntrustedClientsAreRefused PROPERTIES TIMEOUT 300)
+
+add_test(NAME Shutdown.SigtermWhileSixteenSessionsPlanExitsCleanly
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/shutdown_test.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(Shutdown.SigtermWhileSixteenSessionsPlanExitsCleanly PROPERTIES TIMEOUT 120)

@@ -1,0 +1,116 @@
+// Copyright 2026 The pomcpe Authors.
+//
+// Faults through the real server: a client that cancels a long Plan or walks
+// away from a PlanStream, and a session that reaches its node limit. In each
+// case the server stops searching promptly, answers the next call, and keeps
+// the session usable. Loopback only; every call has a deadline.
+
+#include <chrono>
+#include <thread>
+
+#include "google/protobuf/util/time_util.h"
+#include "gtest/gtest.h"
+#include "tests/service_fixture.h"
+
+namespace pomcpe {
+namespace {
+
+namespace v1 = ::pomcpe::v1;
+using ::google::protobuf::util::TimeUtil;
+using Clock = std::chrono::steady_clock;
+
+class ServiceFaultsTest : public ServerFixture {
+ protected:
+  std::string Create() {
+    v1::CreateSessionRequest request;
+    request.set_domain("long_hallway");
+    request.set_params("k1=2,k2=2");
+    request.mutable_planner()->set_seed(9);
+    v1::Session session;
+    grpc::Status s = stub_->CreateSession(Context().get(), request, &session);
+    EXPECT_TRUE(s.ok()) << s.error_message();
+    return session.session_id();
+  }
+  v1::PlanRequest Long(const std::string& id) {
+    v1::PlanRequest request;
+    request.set_session_id(id);
+    request.mutable_time_budget()->set_seconds(20);
+    return request;
+  }
+  // A short Plan must answer at once: the session's lock was given back.
+  void ExpectUsable(const std::string& id) {
+    v1::PlanRequest request;
+    request.set_session_id(id);
+    request.set_max_simulations(200);
+    v1::PlanResponse r;
+    const auto start = Clock::now();
+    grpc::Status s = stub_->Plan(Context(std::chrono::seconds(5)).get(), request, &r);
+    EXPECT_TRUE(s.ok()) << s.error_message();
+    EXPECT_EQ(r.simulations(), 200);
+    EXPECT_LT(Clock::now() - start, std::chrono::seconds(2));
+  }
+};
+
+TEST_F(ServiceFaultsTest, ACancelledLongPlanStopsWithinMillisecondsAndTheSessionStillWorks) {
+  const std::string id = Create();
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));
+  std::thread canceller([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    context.TryCancel();
+  });
+  v1::PlanResponse r;
+  const auto start = Clock::now();
+  grpc::Status s = stub_->Plan(&context, Long(id), &r);
+  const auto took = Clock::now() - start;
+  canceller.join();
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::CANCELLED);
+  EXPECT_LT(took, std::chrono::seconds(2));  // not the 20 s budget
+  // The server stops the search itself, not only the call: the next Plan on
+  // the same session (which waits for the session's lock) answers at once.
+  ExpectUsable(id);
+}
+
+TEST_F(ServiceFaultsTest, AClientThatLeavesAPlanStreamFreesTheSession) {
+  const std::string id = Create();
+  v1::PlanStreamRequest request;
+  *request.mutable_plan() = Long(id);
+  *request.mutable_report_interval() = TimeUtil::MillisecondsToDuration(20);
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));
+  auto reader = stub_->PlanStream(&context, request);
+  v1::PlanResponse first;
+  ASSERT_TRUE(reader->Read(&first));
+  EXPECT_FALSE(first.final());
+  context.TryCancel();  // the client goes away mid-stream
+  v1::PlanResponse rest;
+  while (reader->Read(&rest)) {
+  }
+  EXPECT_EQ(reader->Finish().error_code(), grpc::StatusCode::CANCELLED);
+  ExpectUsable(id);
+}
+
+TEST_F(ServiceFaultsTest, AFullTreeStillAnswersAndSaysItStoppedGrowing) {
+  ServiceLimits limits;
+  limits.max_nodes_per_session = 500;
+  Start(limits);
+  const std::string id = Create();
+  v1::PlanRequest request;
+  request.set_session_id(id);
+  request.set_max_simulations(20000);
+  v1::PlanResponse r;
+  grpc::Status s = stub_->Plan(Context().get(), request, &r);
+  ASSERT_TRUE(s.ok()) << s.error_message();
+  EXPECT_TRUE(r.tree_full());
+  EXPECT_LE(r.nodes(), 500 + 1);
+  EXPECT_EQ(r.simulations(), 20000);
+  EXPECT_GE(r.best_action(), 0);
+  // A session that did not reach the limit says so too.
+  request.set_session_id(Create());
+  request.set_max_simulations(10);
+  ASSERT_TRUE(stub_->Plan(Context().get(), request, &r).ok());
+  EXPECT_FALSE(r.tree_full());
+}
+
+}  // namespace
+}  // namespace pomcpe

@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# SIGTERM while 16 sessions are planning 20 s budgets: the server gives the
+# calls its 2 s of grace, cancels them, and exits 0 within a few seconds;
+# every client gets an answer or an error, none hangs. Loopback, bounded.
+set -euo pipefail
+bin=$1
+tmp=$(mktemp -d)
+server_pid=
+cleanup() {
+  [ -n "$server_pid" ] && kill -9 "$server_pid" 2>/dev/null || true
+  rm -rf "$tmp"
+}
+trap cleanup EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+"$bin/pomcpe-server" --address=127.0.0.1:0 >"$tmp/out" 2>"$tmp/err" &
+server_pid=$!
+for _ in $(seq 100); do [ -s "$tmp/out" ] && break; sleep 0.05; done
+address=$(head -n1 "$tmp/out" | sed -n 's/^listening on //p')
+[ -n "$address" ] || fail "no address"
+cli() { timeout 30 "$bin/pomcpe" --server="$address" --timeout=25s "$@"; }
+
+clients=()
+for i in $(seq 16); do
+  session=$(cli create long_hallway --params=k1=2,k2=2 --seed="$i")
+  cli plan "$session" --budget=20s >"$tmp/plan$i" 2>&1 &
+  clients+=($!)
+done
+sleep 1
+start=$(date +%s%N)
+kill -TERM "$server_pid"
+rc=0; wait "$server_pid" || rc=$?
+server_pid=
+elapsed_ms=$(( ($(date +%s%N) - start) / 1000000 ))
+[ $rc -eq 0 ] || fail "server exit code $rc after SIGTERM"
+[ $elapsed_ms -lt 6000 ] || fail "shutdown took $elapsed_ms ms"
+for pid in "${clients[@]}"; do
+  client_rc=0; wait "$pid" || client_rc=$?
+  [ $client_rc -ne 124 ] || fail "a client hung until its timeout"
+done
+echo "shutdown_test: ok ($elapsed_ms ms)"
