@@ -10,13 +10,15 @@
 //   pomcpe plan SESSION [--budget=200ms] [--sims=N] [--stream --interval=50ms]
 //   pomcpe advance SESSION ACTION OBSERVATION     (names, or numbers as indices)
 //   pomcpe belief SESSION [--top_k=10]
-//   pomcpe sessions
+//   pomcpe sessions [SESSION...]                  (a server lists only the sessions named)
 //   pomcpe delete SESSION
 //   pomcpe health
 //   pomcpe run --domain=long_hallway --params=k1=1,k2=1 --episodes=100 --parallel=4
 //   pomcpe run --model_file=models/tiger.95.pomdp --max_steps=90
 //   pomcpe load --sessions=8 --rounds=20 --budget=50ms   (Plan latency under load)
 //
+// SESSION is the handle ID:TOKEN that `create` prints: the token proves the
+// session is the caller's. --auth_token_file for a server that wants one.
 // Output is for people by default and JSON with --json (protobuf's JSON of
 // the response; for `run`, the same keys as pomcpe-experiment --json).
 // Errors print the status code and message and exit 1; usage errors exit 2.
@@ -54,6 +56,8 @@
 
 ABSL_FLAG(std::string, server, "127.0.0.1:50051", "host:port of pomcpe-server");
 ABSL_FLAG(bool, json, false, "print JSON instead of text");
+ABSL_FLAG(std::string, auth_token_file, "",
+          "file holding the server's auth token, sent as 'authorization: Bearer' on every call");
 ABSL_FLAG(std::string, tls_ca, "",
           "PEM CA certificates to verify a TLS server with (empty: plaintext)");
 ABSL_FLAG(std::string, tls_cert, "", "with --tls_ca: PEM client certificate (mutual TLS)");
@@ -125,6 +129,32 @@ std::shared_ptr<grpc::ChannelCredentials> ChannelCredentials() {
   return grpc::SslCredentials(options);
 }
 
+// A session as the CLI names it: "ID:TOKEN", what `create` prints. The token
+// is what makes the session the caller's (server/access.h); an id alone gets
+// UNAUTHENTICATED from the server.
+std::string HandleOf(const v1::Session& session) {
+  return absl::StrCat(session.session_id(), ":", session.session_token());
+}
+std::string IdOf(const std::string& handle) { return handle.substr(0, handle.find(':')); }
+std::vector<std::string> TokenOf(const std::string& handle) {
+  const size_t colon = handle.find(':');
+  if (colon == std::string::npos) return {};
+  return {handle.substr(colon + 1)};
+}
+
+// --auth_token_file's token, or "" without the flag.
+std::string ReadAuthToken() {
+  const std::string path = absl::GetFlag(FLAGS_auth_token_file);
+  if (path.empty()) return "";
+  std::ifstream in(path);
+  std::string token;
+  if (!(in >> token)) {
+    std::cerr << "pomcpe: --auth_token_file: cannot read a token from " << path << "\n";
+    std::exit(2);
+  }
+  return token;
+}
+
 class Client {
  public:
   explicit Client(const std::string& address)
@@ -134,9 +164,16 @@ class Client {
   v1::Planner::StubInterface& api() { return *api_; }
   std::shared_ptr<grpc::Channel> channel() { return channel_; }
 
-  // A context whose deadline is --timeout from now.
-  static std::unique_ptr<grpc::ClientContext> Context() {
+  // A context whose deadline is --timeout from now, carrying the server's
+  // auth token (--auth_token_file) and `session_tokens`.
+  static std::unique_ptr<grpc::ClientContext> Context(
+      const std::vector<std::string>& session_tokens = {}) {
     auto context = std::make_unique<grpc::ClientContext>();
+    static const std::string* auth = new std::string(ReadAuthToken());
+    if (!auth->empty()) context->AddMetadata("authorization", "Bearer " + *auth);
+    for (const std::string& t : session_tokens) {
+      if (!t.empty()) context->AddMetadata("pomcpe-session-token", t);
+    }
     context->set_deadline(std::chrono::system_clock::now() +
                           absl::ToChronoMilliseconds(absl::GetFlag(FLAGS_timeout)));
     context->set_wait_for_ready(absl::GetFlag(FLAGS_wait_for_server));
@@ -151,9 +188,9 @@ class Client {
 // Best effort: a session left behind expires after the server's idle timeout.
 void DeleteQuietly(Client& client, const std::string& session) {
   v1::DeleteSessionRequest request;
-  request.set_session_id(session);
+  request.set_session_id(IdOf(session));
   v1::DeleteSessionResponse r;
-  (void)client.api().DeleteSession(Client::Context().get(), request, &r);
+  (void)client.api().DeleteSession(Client::Context(TokenOf(session)).get(), request, &r);
 }
 
 void PrintPlan(const v1::PlanResponse& r) {
@@ -254,14 +291,14 @@ int Create(Client& client, std::string domain) {
   if (absl::GetFlag(FLAGS_json)) {
     std::cout << Json(r) << "\n";
   } else {
-    std::cout << r.session_id() << "\n";
+    std::cout << HandleOf(r) << "\n";
   }
   return 0;
 }
 
 v1::PlanRequest MakePlanRequest(const std::string& session) {
   v1::PlanRequest request;
-  request.set_session_id(session);
+  request.set_session_id(IdOf(session));
   *request.mutable_time_budget() =
       TimeUtil::NanosecondsToDuration(absl::ToInt64Nanoseconds(absl::GetFlag(FLAGS_budget)));
   request.set_max_simulations(absl::GetFlag(FLAGS_sims));
@@ -275,7 +312,7 @@ int Plan(Client& client, const std::string& session) {
     *request.mutable_plan() = MakePlanRequest(session);
     *request.mutable_report_interval() =
         TimeUtil::NanosecondsToDuration(absl::ToInt64Nanoseconds(absl::GetFlag(FLAGS_interval)));
-    auto context = Client::Context();
+    auto context = Client::Context(TokenOf(session));
     auto reader = client.api().PlanStream(context.get(), request);
     v1::PlanResponse r;
     while (reader->Read(&r)) {
@@ -292,7 +329,7 @@ int Plan(Client& client, const std::string& session) {
     return s.ok() ? 0 : Fail(s);
   }
   v1::PlanResponse r;
-  grpc::Status s = client.api().Plan(Client::Context().get(), MakePlanRequest(session), &r);
+  grpc::Status s = client.api().Plan(Client::Context(TokenOf(session)).get(), MakePlanRequest(session), &r);
   if (!s.ok()) return Fail(s);
   if (json) {
     std::cout << Json(r) << "\n";
@@ -305,7 +342,7 @@ int Plan(Client& client, const std::string& session) {
 int Advance(Client& client, const std::string& session, const std::string& action,
             const std::string& observation) {
   v1::AdvanceRequest request;
-  request.set_session_id(session);
+  request.set_session_id(IdOf(session));
   int index = 0;
   if (absl::SimpleAtoi(action, &index)) {
     request.set_action_index(index);
@@ -318,7 +355,7 @@ int Advance(Client& client, const std::string& session, const std::string& actio
     request.set_observation_name(observation);
   }
   v1::AdvanceResponse r;
-  grpc::Status s = client.api().Advance(Client::Context().get(), request, &r);
+  grpc::Status s = client.api().Advance(Client::Context(TokenOf(session)).get(), request, &r);
   if (!s.ok()) return Fail(s);
   if (absl::GetFlag(FLAGS_json)) {
     std::cout << Json(r) << "\n";
@@ -331,10 +368,10 @@ int Advance(Client& client, const std::string& session, const std::string& actio
 
 int Belief(Client& client, const std::string& session) {
   v1::GetBeliefRequest request;
-  request.set_session_id(session);
+  request.set_session_id(IdOf(session));
   request.set_top_k(absl::GetFlag(FLAGS_top_k));
   v1::Belief r;
-  grpc::Status s = client.api().GetBelief(Client::Context().get(), request, &r);
+  grpc::Status s = client.api().GetBelief(Client::Context(TokenOf(session)).get(), request, &r);
   if (!s.ok()) return Fail(s);
   if (absl::GetFlag(FLAGS_json)) {
     std::cout << Json(r) << "\n";
@@ -344,9 +381,15 @@ int Belief(Client& client, const std::string& session) {
   return 0;
 }
 
-int Sessions(Client& client) {
+// Lists the sessions whose handles are given (a server shows a caller only
+// the sessions whose tokens it sends).
+int Sessions(Client& client, const std::vector<std::string>& handles) {
+  std::vector<std::string> tokens;
+  for (const std::string& h : handles) {
+    for (const std::string& t : TokenOf(h)) tokens.push_back(t);
+  }
   v1::ListSessionsResponse r;
-  grpc::Status s = client.api().ListSessions(Client::Context().get(), {}, &r);
+  grpc::Status s = client.api().ListSessions(Client::Context(tokens).get(), {}, &r);
   if (!s.ok()) return Fail(s);
   if (absl::GetFlag(FLAGS_json)) {
     std::cout << Json(r) << "\n";
@@ -364,9 +407,9 @@ int Sessions(Client& client) {
 
 int Delete(Client& client, const std::string& session) {
   v1::DeleteSessionRequest request;
-  request.set_session_id(session);
+  request.set_session_id(IdOf(session));
   v1::DeleteSessionResponse r;
-  grpc::Status s = client.api().DeleteSession(Client::Context().get(), request, &r);
+  grpc::Status s = client.api().DeleteSession(Client::Context(TokenOf(session)).get(), request, &r);
   if (!s.ok()) return Fail(s);
   if (!absl::GetFlag(FLAGS_json)) std::cout << "deleted " << session << "\n";
   return 0;
@@ -386,15 +429,16 @@ int Health(Client& client) {
 // One session on the server behind the runner's EpisodePlanner interface.
 class RemotePlanner final : public pomcpe::EpisodePlanner {
  public:
+  // `session`: the handle ID:TOKEN.
   RemotePlanner(Client& client, std::string session, v1::PlanRequest plan)
       : client_(client), session_(std::move(session)), plan_(std::move(plan)) {
-    plan_.set_session_id(session_);
+    plan_.set_session_id(IdOf(session_));
   }
   ~RemotePlanner() override { DeleteQuietly(client_, session_); }
 
   absl::StatusOr<pomcpe::PlanResult> Plan() override {
     v1::PlanResponse r;
-    grpc::Status s = client_.api().Plan(Client::Context().get(), plan_, &r);
+    grpc::Status s = client_.api().Plan(Client::Context(TokenOf(session_)).get(), plan_, &r);
     if (!s.ok()) return ToAbsl(s);
     pomcpe::PlanResult out;
     out.best_action = r.best_action();
@@ -410,11 +454,11 @@ class RemotePlanner final : public pomcpe::EpisodePlanner {
 
   absl::Status Advance(int action, int observation) override {
     v1::AdvanceRequest request;
-    request.set_session_id(session_);
+    request.set_session_id(IdOf(session_));
     request.set_action_index(action);
     request.set_observation_index(observation);
     v1::AdvanceResponse r;
-    return ToAbsl(client_.api().Advance(Client::Context().get(), request, &r));
+    return ToAbsl(client_.api().Advance(Client::Context(TokenOf(session_)).get(), request, &r));
   }
 
  private:
@@ -471,7 +515,7 @@ int Run(Client& client) {
           return absl::Status(static_cast<absl::StatusCode>(s.error_code()),
                               absl::StrCat("CreateSession: ", s.error_message()));
         }
-        RemotePlanner remote(client, session.session_id(), plan);
+        RemotePlanner remote(client, HandleOf(session), plan);
         return pomcpe::PlayEpisode(**model, remote, config.max_steps,
                                    pomcpe::WorldSeed(config.seed, i));
       },
@@ -521,6 +565,7 @@ int Load(Client& client) {
       if (!errors[i].ok()) return;
       pomcpe::Rng world(i + 1);
       pomcpe::State state = (*model)->SampleInitialState(world);
+      std::string handle = HandleOf(session);
       v1::PlanRequest plan;
       plan.set_session_id(session.session_id());
       *plan.mutable_time_budget() =
@@ -528,7 +573,7 @@ int Load(Client& client) {
       for (int r = 0; r < rounds; ++r) {
         v1::PlanResponse response;
         const auto start = std::chrono::steady_clock::now();
-        errors[i] = client.api().Plan(Client::Context().get(), plan, &response);
+        errors[i] = client.api().Plan(Client::Context(TokenOf(handle)).get(), plan, &response);
         const double ms = std::chrono::duration<double, std::milli>(
                               std::chrono::steady_clock::now() - start)
                               .count();
@@ -542,18 +587,19 @@ int Load(Client& client) {
         advance.set_observation_index(step.observation);
         v1::AdvanceResponse ignored;
         if (step.terminal ||
-            !client.api().Advance(Client::Context().get(), advance, &ignored).ok()) {
+            !client.api().Advance(Client::Context(TokenOf(handle)).get(), advance, &ignored).ok()) {
           // The episode ended: start the world and the session's belief over.
-          DeleteQuietly(client, plan.session_id());
+          DeleteQuietly(client, handle);
           errors[i] = client.api().CreateSession(Client::Context().get(), request, &session);
           if (!errors[i].ok()) break;
+          handle = HandleOf(session);
           plan.set_session_id(session.session_id());
           state = (*model)->SampleInitialState(world);
         } else {
           state = step.next;
         }
       }
-      DeleteQuietly(client, plan.session_id());
+      DeleteQuietly(client, handle);
     });
   }
   for (std::thread& t : threads) t.join();
@@ -586,7 +632,7 @@ int main(int argc, char** argv) {
   absl::SetProgramUsageMessage(
       "command-line client of pomcpe-server.\n"
       "  pomcpe domains | describe DOMAIN | create DOMAIN | plan SESSION |\n"
-      "  advance SESSION ACTION OBSERVATION | belief SESSION | sessions |\n"
+      "  advance SESSION ACTION OBSERVATION | belief SESSION | sessions [SESSION...] |\n"
       "  delete SESSION | health | run | load\n"
       "flags go anywhere, e.g. pomcpe plan SESSION --budget=100ms --json");
   std::vector<char*> args = absl::ParseCommandLine(argc, argv);
@@ -607,7 +653,7 @@ int main(int argc, char** argv) {
     return need(3, "SESSION ACTION OBSERVATION") ? Advance(client, rest[0], rest[1], rest[2]) : 2;
   }
   if (command == "belief") return need(1, "SESSION") ? Belief(client, rest[0]) : 2;
-  if (command == "sessions") return need(0, "no arguments") ? Sessions(client) : 2;
+  if (command == "sessions") return Sessions(client, rest);
   if (command == "delete") return need(1, "SESSION") ? Delete(client, rest[0]) : 2;
   if (command == "health") return need(0, "no arguments") ? Health(client) : 2;
   if (command == "run") return need(0, "no arguments (flags only)") ? Run(client) : 2;

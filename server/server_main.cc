@@ -8,6 +8,7 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <string>
 
@@ -31,6 +32,9 @@ ABSL_FLAG(std::string, models_dir, "",
           "params path=RELATIVE); empty: model files only inline");
 ABSL_FLAG(int64_t, max_model_bytes, int64_t{8} << 20,
           "largest .pomdp model accepted, inline or from --models_dir");
+ABSL_FLAG(std::string, auth_token_file, "",
+          "file with a token every Planner call must send as 'authorization: Bearer "
+          "TOKEN' (health checks stay open); empty: no server-wide token");
 ABSL_FLAG(std::string, tls_cert, "", "PEM certificate chain: serve TLS only (with --tls_key)");
 ABSL_FLAG(std::string, tls_key, "", "PEM private key of --tls_cert");
 ABSL_FLAG(std::string, tls_client_ca, "",
@@ -58,6 +62,14 @@ int main(int argc, char** argv) {
   limits.max_nodes_per_session = absl::GetFlag(FLAGS_max_nodes_per_session);
   limits.max_budget = absl::GetFlag(FLAGS_max_budget);
   limits.verbosity = absl::GetFlag(FLAGS_v);
+  if (const std::string path = absl::GetFlag(FLAGS_auth_token_file); !path.empty()) {
+    std::ifstream in(path);
+    if (!(in >> limits.auth_token) || limits.auth_token.size() < 16) {
+      std::cerr << "pomcpe-server: --auth_token_file " << path
+                << " must hold a token of at least 16 characters\n";
+      return 2;
+    }
+  }
   limits.models.models_dir = absl::GetFlag(FLAGS_models_dir);
   limits.models.max_model_bytes = absl::GetFlag(FLAGS_max_model_bytes);
   if (!limits.models.models_dir.empty() &&

@@ -2,6 +2,8 @@
 
 #include "server/service.h"
 
+#include "server/access.h"
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -178,9 +180,12 @@ absl::StatusOr<int> Resolve(const Model& model, bool action, bool by_name,
 PlannerService::PlannerService(ServiceLimits limits)
     : limits_(limits), sessions_(limits.sessions) {}
 
-grpc::Status PlannerService::ListDomains(grpc::ServerContext*, const v1::ListDomainsRequest*,
+grpc::Status PlannerService::ListDomains(grpc::ServerContext* context, const v1::ListDomainsRequest*,
                                          v1::ListDomainsResponse* response) {
   RpcLog log(limits_.verbosity, "ListDomains", "");
+  if (absl::Status auth = CheckServerToken(*context, limits_.auth_token); !auth.ok()) {
+    return log.Done(ToGrpc(auth));
+  }
   for (const DomainInfo& info : BuiltinDomains()) {
     v1::DomainInfo* d = response->add_domains();
     d->set_name(info.name);
@@ -195,10 +200,13 @@ grpc::Status PlannerService::ListDomains(grpc::ServerContext*, const v1::ListDom
   return log.Done(grpc::Status::OK);
 }
 
-grpc::Status PlannerService::DescribeDomain(grpc::ServerContext*,
+grpc::Status PlannerService::DescribeDomain(grpc::ServerContext* context,
                                             const v1::DescribeDomainRequest* request,
                                             v1::DomainDescription* response) {
   RpcLog log(limits_.verbosity, "DescribeDomain", "");
+  if (absl::Status auth = CheckServerToken(*context, limits_.auth_token); !auth.ok()) {
+    return log.Done(ToGrpc(auth));
+  }
   absl::StatusOr<std::unique_ptr<Model>> model =
       LoadModel(request->domain(), request->params(), request->model_text(), limits_.models);
   if (!model.ok()) return log.Done(ToGrpc(model.status()));
@@ -206,10 +214,13 @@ grpc::Status PlannerService::DescribeDomain(grpc::ServerContext*,
   return log.Done(grpc::Status::OK);
 }
 
-grpc::Status PlannerService::CreateSession(grpc::ServerContext*,
+grpc::Status PlannerService::CreateSession(grpc::ServerContext* context,
                                            const v1::CreateSessionRequest* request,
                                            v1::Session* response) {
   RpcLog log(limits_.verbosity, "CreateSession", "");
+  if (absl::Status auth = CheckServerToken(*context, limits_.auth_token); !auth.ok()) {
+    return log.Done(ToGrpc(auth));
+  }
   absl::StatusOr<std::unique_ptr<Model>> made =
       LoadModel(request->domain(), request->params(), request->model_text(), limits_.models);
   if (!made.ok()) return log.Done(ToGrpc(made.status()));
@@ -227,6 +238,7 @@ grpc::Status PlannerService::CreateSession(grpc::ServerContext*,
       sessions_.Add(request->domain(), request->params(), model, *std::move(planner));
   if (!session.ok()) return log.Done(ToGrpc(session.status()));
   response->set_session_id((*session)->id);
+  response->set_session_token((*session)->token);
   Describe(*model, request->domain(), request->params(), response->mutable_domain());
   *response->mutable_planner() = ConfigFromOptions(resolved, request->planner().variant());
   response->set_steps(0);
@@ -235,12 +247,26 @@ grpc::Status PlannerService::CreateSession(grpc::ServerContext*,
   return log.Done(grpc::Status::OK);
 }
 
+absl::StatusOr<std::shared_ptr<Session>> PlannerService::FindForCaller(
+    const grpc::ServerContext& context, const std::string& id) {
+  absl::StatusOr<std::shared_ptr<Session>> session = sessions_.Find(id);
+  if (!session.ok()) return session.status();
+  if (absl::Status owner = CheckSessionToken(SessionTokens(context), (*session)->token);
+      !owner.ok()) {
+    return owner;
+  }
+  return session;
+}
+
 grpc::Status PlannerService::Plan(grpc::ServerContext* context, const v1::PlanRequest* request,
                                   v1::PlanResponse* response) {
   RpcLog log(limits_.verbosity, "Plan", request->session_id());
+  if (absl::Status auth = CheckServerToken(*context, limits_.auth_token); !auth.ok()) {
+    return log.Done(ToGrpc(auth));
+  }
   absl::StatusOr<Budget> budget = ToBudget(*request, limits_);
   if (!budget.ok()) return log.Done(ToGrpc(budget.status()));
-  absl::StatusOr<std::shared_ptr<Session>> session = sessions_.Find(request->session_id());
+  absl::StatusOr<std::shared_ptr<Session>> session = FindForCaller(*context, request->session_id());
   if (!session.ok()) return log.Done(ToGrpc(session.status()));
   Session& s = **session;
   std::lock_guard<std::mutex> lock(s.mu);
@@ -259,6 +285,9 @@ grpc::Status PlannerService::PlanStream(grpc::ServerContext* context,
                                         const v1::PlanStreamRequest* request,
                                         grpc::ServerWriter<v1::PlanResponse>* writer) {
   RpcLog log(limits_.verbosity, "PlanStream", request->plan().session_id());
+  if (absl::Status auth = CheckServerToken(*context, limits_.auth_token); !auth.ok()) {
+    return log.Done(ToGrpc(auth));
+  }
   absl::StatusOr<Budget> total = ToBudget(request->plan(), limits_);
   if (!total.ok()) return log.Done(ToGrpc(total.status()));
   absl::Duration interval = absl::Milliseconds(100);
@@ -270,7 +299,7 @@ grpc::Status PlannerService::PlanStream(grpc::ServerContext* context,
     }
   }
   absl::StatusOr<std::shared_ptr<Session>> session =
-      sessions_.Find(request->plan().session_id());
+      FindForCaller(*context, request->plan().session_id());
   if (!session.ok()) return log.Done(ToGrpc(session.status()));
   Session& s = **session;
   std::lock_guard<std::mutex> lock(s.mu);
@@ -310,10 +339,13 @@ grpc::Status PlannerService::PlanStream(grpc::ServerContext* context,
   return log.Done(grpc::Status::OK);
 }
 
-grpc::Status PlannerService::Advance(grpc::ServerContext*, const v1::AdvanceRequest* request,
+grpc::Status PlannerService::Advance(grpc::ServerContext* context, const v1::AdvanceRequest* request,
                                      v1::AdvanceResponse* response) {
   RpcLog log(limits_.verbosity, "Advance", request->session_id());
-  absl::StatusOr<std::shared_ptr<Session>> session = sessions_.Find(request->session_id());
+  if (absl::Status auth = CheckServerToken(*context, limits_.auth_token); !auth.ok()) {
+    return log.Done(ToGrpc(auth));
+  }
+  absl::StatusOr<std::shared_ptr<Session>> session = FindForCaller(*context, request->session_id());
   if (!session.ok()) return log.Done(ToGrpc(session.status()));
   Session& s = **session;
   if (request->action_case() == v1::AdvanceRequest::ACTION_NOT_SET) {
@@ -342,13 +374,16 @@ grpc::Status PlannerService::Advance(grpc::ServerContext*, const v1::AdvanceRequ
   return log.Done(grpc::Status::OK);
 }
 
-grpc::Status PlannerService::GetBelief(grpc::ServerContext*, const v1::GetBeliefRequest* request,
+grpc::Status PlannerService::GetBelief(grpc::ServerContext* context, const v1::GetBeliefRequest* request,
                                        v1::Belief* response) {
   RpcLog log(limits_.verbosity, "GetBelief", request->session_id());
+  if (absl::Status auth = CheckServerToken(*context, limits_.auth_token); !auth.ok()) {
+    return log.Done(ToGrpc(auth));
+  }
   if (request->top_k() < 0 || request->top_k() > 1000) {
     return log.Done(Invalid(absl::StrCat("top_k must be in [0, 1000], got ", request->top_k())));
   }
-  absl::StatusOr<std::shared_ptr<Session>> session = sessions_.Find(request->session_id());
+  absl::StatusOr<std::shared_ptr<Session>> session = FindForCaller(*context, request->session_id());
   if (!session.ok()) return log.Done(ToGrpc(session.status()));
   Session& s = **session;
   std::lock_guard<std::mutex> lock(s.mu);
@@ -357,18 +392,29 @@ grpc::Status PlannerService::GetBelief(grpc::ServerContext*, const v1::GetBelief
   return log.Done(grpc::Status::OK);
 }
 
-grpc::Status PlannerService::DeleteSession(grpc::ServerContext*,
+grpc::Status PlannerService::DeleteSession(grpc::ServerContext* context,
                                            const v1::DeleteSessionRequest* request,
                                            v1::DeleteSessionResponse*) {
   RpcLog log(limits_.verbosity, "DeleteSession", request->session_id());
+  if (absl::Status auth = CheckServerToken(*context, limits_.auth_token); !auth.ok()) {
+    return log.Done(ToGrpc(auth));
+  }
+  absl::StatusOr<std::shared_ptr<Session>> session =
+      FindForCaller(*context, request->session_id());
+  if (!session.ok()) return log.Done(ToGrpc(session.status()));
   return log.Done(ToGrpc(sessions_.Remove(request->session_id())));
 }
 
-grpc::Status PlannerService::ListSessions(grpc::ServerContext*, const v1::ListSessionsRequest*,
+grpc::Status PlannerService::ListSessions(grpc::ServerContext* context, const v1::ListSessionsRequest*,
                                           v1::ListSessionsResponse* response) {
   RpcLog log(limits_.verbosity, "ListSessions", "");
+  if (absl::Status auth = CheckServerToken(*context, limits_.auth_token); !auth.ok()) {
+    return log.Done(ToGrpc(auth));
+  }
   const absl::Time now = absl::Now();
+  const std::vector<std::string> tokens = SessionTokens(*context);
   for (const std::shared_ptr<Session>& s : sessions_.List()) {
+    if (!CheckSessionToken(tokens, s->token).ok()) continue;  // not the caller's
     v1::SessionSummary* out = response->add_sessions();
     out->set_session_id(s->id);
     out->set_domain(s->domain);

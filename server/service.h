@@ -24,6 +24,8 @@ struct ServiceLimits {
   int64_t max_simulations = 100'000'000;  // per Plan call
   int max_particles = 1'000'000;
   ModelSourceOptions models;
+  // Non-empty: every Planner call must carry "authorization: Bearer <this>".
+  std::string auth_token;
   // One log line per RPC on stderr when > 0.
   int verbosity = 0;
 };
@@ -61,6 +63,11 @@ class PlannerService final : public pomcpe::v1::Planner::Service {
   SessionManager& sessions() { return sessions_; }
 
  private:
+  // The session `id` when the call carries its token: NOT_FOUND,
+  // UNAUTHENTICATED (no token) or PERMISSION_DENIED (wrong token) otherwise.
+  absl::StatusOr<std::shared_ptr<Session>> FindForCaller(const grpc::ServerContext& context,
+                                                         const std::string& id);
+
   const ServiceLimits limits_;
   SessionManager sessions_;
 };

@@ -2,21 +2,13 @@
 
 #include "server/session_manager.h"
 
-#include <random>
+#include "server/access.h"
+
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 
 namespace pomcpe {
-
-std::string NewSessionId() {
-  static std::mutex mu;
-  static std::random_device device;
-  std::lock_guard<std::mutex> lock(mu);
-  std::string id;
-  for (int i = 0; i < 4; ++i) absl::StrAppendFormat(&id, "%08x", device());
-  return id;
-}
 
 SessionManager::SessionManager(SessionLimits limits) : limits_(limits) {
   if (limits_.idle_timeout > absl::ZeroDuration()) {
@@ -62,7 +54,8 @@ absl::StatusOr<std::shared_ptr<Session>> SessionManager::Add(
     std::string domain, std::string params, std::shared_ptr<const Model> model,
     std::unique_ptr<Planner> planner) {
   auto session = std::make_shared<Session>();
-  session->id = NewSessionId();
+  session->id = NewSecret();
+  session->token = NewSecret();
   session->domain = std::move(domain);
   session->params = std::move(params);
   session->model = std::move(model);

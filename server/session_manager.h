@@ -24,6 +24,7 @@ namespace pomcpe {
 
 struct Session {
   std::string id;
+  std::string token;  // the caller's proof of ownership (server/access.h)
   std::string domain;
   std::string params;
   std::shared_ptr<const Model> model;
@@ -78,9 +79,6 @@ class SessionManager {
   std::thread expiry_;
 };
 
-// 128 bits from the operating system's CSPRNG (std::random_device reads
-// /dev/urandom on Linux), as 32 hex digits.
-std::string NewSessionId();
 
 }  // namespace pomcpe
 

@@ -19,6 +19,11 @@ target_link_libraries(service_test PRIVATE pomcpe_service pomcpe_experiment grpc
   GTest::gtest_main GTest::gmock)
 gtest_discover_tests(service_test DISCOVERY_TIMEOUT 60)
 
+add_executable(service_access_test service_access_test.cc)
+target_link_libraries(service_access_test PRIVATE pomcpe_service grpc_health_proto GTest::gtest_main
+  GTest::gmock)
+gtest_discover_tests(service_access_test DISCOVERY_TIMEOUT 60)
+
 add_executable(service_faults_test service_faults_test.cc)
 target_link_libraries(service_faults_test PRIVATE pomcpe_service GTest::gtest_main GTest::gmock)
 gtest_discover_tests(service_faults_test DISCOVERY_TIMEOUT 60)

@@ -26,11 +26,16 @@ cli() { timeout 60 "$bin/pomcpe" --server="$address" "$@"; }
 cli domains | grep -q '^long_hallway:' || fail "domains"
 cli describe rocksample --params=n=7,k=8 | grep -q 'check_7' || fail "describe"
 session=$(cli create long_hallway --params=start=E --seed=5)
-[ ${#session} -eq 32 ] || fail "create printed '$session'"
+[ ${#session} -eq 65 ] || fail "create printed '$session' (want ID:TOKEN)"
 cli plan "$session" --budget=50ms | grep -q '^best action: ' || fail "plan"
 cli plan "$session" --sims=500 --budget=0s --json | grep -q '"best_action_name"' || fail "plan --json"
 cli belief "$session" | grep -q '0.5' || fail "belief"
-cli sessions | grep -q "$session" || fail "sessions"
+cli sessions "$session" | grep -q "${session%%:*}" || fail "sessions"
+[ -z "$(cli sessions | tail -n +2)" ] || fail "sessions without a token listed some"
+set +e
+cli plan "${session%%:*}" --budget=10ms 2>"$tmp/e0"; rc0=$?
+set -e
+[ $rc0 -eq 1 ] && grep -q UNAUTHENTICATED "$tmp/e0" || fail "an id without its token: $rc0 $(cat "$tmp/e0")"
 
 # Errors: status code and message on stderr, exit 1; the session unchanged.
 set +e
@@ -60,7 +65,7 @@ done
 cli describe pomdp_file --model_file="$models/tiger.95.pomdp" | grep -q '^states: tiger-left, tiger-right' \
   || fail "describe --model_file"
 session=$(cli create pomdp_file --params=path=shuttle.95.pomdp)
-[ ${#session} -eq 32 ] || fail "create by path printed '$session'"
+[ ${#session} -eq 65 ] || fail "create by path printed '$session'"
 cli delete "$session" >/dev/null
 args=(--episodes=3 --sims_per_step=300 --max_steps=30 --seed=4 --json)
 remote=$(cli run --model_file="$models/tiger.95.pomdp" "${args[@]}")

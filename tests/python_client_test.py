@@ -85,7 +85,18 @@ class PythonClientTest(unittest.TestCase):
             env=dict(os.environ, POMCPE_PYTHON_GEN=os.path.join(BIN, "..", "python")))
         self.assertEqual(out.returncode, 0, out.stderr)
         self.assertIn("star in 2/2", out.stdout)
-        self.assertEqual(len(self.client.list_sessions()), 0)  # the agent cleaned up
+        self.assertIn("sessions left: 0", out.stdout)  # the agent cleaned up
+
+    def test_a_session_is_only_its_creators(self):
+        session = self.client.create_session("tiger", seed=4)
+        stranger = PomcpeClient(self.address, timeout_s=30)
+        with self.assertRaises(grpc.RpcError) as caught:
+            stranger.plan(session.session_id, max_simulations=10)
+        self.assertEqual(caught.exception.code(), grpc.StatusCode.UNAUTHENTICATED)
+        self.assertEqual(len(stranger.list_sessions()), 0)
+        self.assertEqual([s.session_id for s in self.client.list_sessions()], [session.session_id])
+        stranger.close()
+        self.client.delete_session(session.session_id)
 
 
 if __name__ == "__main__":

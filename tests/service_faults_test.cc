@@ -29,6 +29,7 @@ class ServiceFaultsTest : public ServerFixture {
     v1::Session session;
     grpc::Status s = stub_->CreateSession(Context().get(), request, &session);
     EXPECT_TRUE(s.ok()) << s.error_message();
+    Remember(session);
     return session.session_id();
   }
   v1::PlanRequest Long(const std::string& id) {
@@ -53,15 +54,14 @@ class ServiceFaultsTest : public ServerFixture {
 
 TEST_F(ServiceFaultsTest, ACancelledLongPlanStopsWithinMillisecondsAndTheSessionStillWorks) {
   const std::string id = Create();
-  grpc::ClientContext context;
-  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));
+  auto context = Context(std::chrono::seconds(30));
   std::thread canceller([&] {
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    context.TryCancel();
+    context->TryCancel();
   });
   v1::PlanResponse r;
   const auto start = Clock::now();
-  grpc::Status s = stub_->Plan(&context, Long(id), &r);
+  grpc::Status s = stub_->Plan(context.get(), Long(id), &r);
   const auto took = Clock::now() - start;
   canceller.join();
   EXPECT_EQ(s.error_code(), grpc::StatusCode::CANCELLED);
@@ -76,13 +76,12 @@ TEST_F(ServiceFaultsTest, AClientThatLeavesAPlanStreamFreesTheSession) {
   v1::PlanStreamRequest request;
   *request.mutable_plan() = Long(id);
   *request.mutable_report_interval() = TimeUtil::MillisecondsToDuration(20);
-  grpc::ClientContext context;
-  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));
-  auto reader = stub_->PlanStream(&context, request);
+  auto context = Context(std::chrono::seconds(30));
+  auto reader = stub_->PlanStream(context.get(), request);
   v1::PlanResponse first;
   ASSERT_TRUE(reader->Read(&first));
   EXPECT_FALSE(first.final());
-  context.TryCancel();  // the client goes away mid-stream
+  context->TryCancel();  // the client goes away mid-stream
   v1::PlanResponse rest;
   while (reader->Read(&rest)) {
   }

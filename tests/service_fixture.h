@@ -8,6 +8,9 @@
 
 #include <chrono>
 #include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "grpcpp/grpcpp.h"
@@ -37,13 +40,29 @@ class ServerFixture : public ::testing::Test {
     server_ = RunningServer();
   }
 
-  static std::unique_ptr<grpc::ClientContext> Context(
+  // A context with a deadline that carries the tokens of every session this
+  // test created through Remember() (server/access.h allows several).
+  std::unique_ptr<grpc::ClientContext> Context(
+      std::chrono::milliseconds timeout = std::chrono::seconds(30)) {
+    auto c = Anonymous(timeout);
+    std::lock_guard<std::mutex> lock(tokens_mu_);
+    for (const std::string& t : tokens_) c->AddMetadata("pomcpe-session-token", t);
+    return c;
+  }
+  // The same without any token.
+  static std::unique_ptr<grpc::ClientContext> Anonymous(
       std::chrono::milliseconds timeout = std::chrono::seconds(30)) {
     auto c = std::make_unique<grpc::ClientContext>();
     c->set_deadline(std::chrono::system_clock::now() + timeout);
     return c;
   }
+  void Remember(const pomcpe::v1::Session& session) {
+    std::lock_guard<std::mutex> lock(tokens_mu_);
+    if (!session.session_token().empty()) tokens_.push_back(session.session_token());
+  }
 
+  std::mutex tokens_mu_;
+  std::vector<std::string> tokens_;
   RunningServer server_;
   std::shared_ptr<grpc::Channel> channel_;
   std::unique_ptr<pomcpe::v1::Planner::StubInterface> stub_;

@@ -58,7 +58,9 @@ class ServiceModelsTest : public ServerFixture {
     request.set_params(params);
     request.set_model_text(text);
     request.mutable_planner()->set_seed(3);
-    return stub_->CreateSession(Context().get(), request, out);
+    grpc::Status s = stub_->CreateSession(Context().get(), request, out);
+    if (s.ok()) Remember(*out);
+    return s;
   }
 
   fs::path dir_, outside_;

@@ -20,6 +20,7 @@
 #include "gtest/gtest.h"
 #include "planner/planner.h"
 #include "server/server.h"
+#include "server/access.h"
 #include "tests/service_fixture.h"
 
 namespace pomcpe {
@@ -43,6 +44,7 @@ class ServiceTest : public ServerFixture {
     v1::Session session;
     grpc::Status s = stub_->CreateSession(Context().get(), request, &session);
     EXPECT_TRUE(s.ok()) << s.error_message();
+    Remember(session);
     return session.session_id();
   }
 
@@ -364,7 +366,8 @@ TEST(SessionManager, IdleSessionsExpireAndBusyOnesDoNot) {
   EXPECT_EQ(manager.ExpireIdle(absl::Now() + absl::Seconds(11)), 1);
   EXPECT_FALSE(manager.Find(a->id).ok());
   EXPECT_TRUE(manager.Find(b->id).ok());
-  EXPECT_NE(NewSessionId(), NewSessionId());
+  EXPECT_NE(NewSecret(), NewSecret());
+  EXPECT_EQ(NewSecret().size(), 32u);
 }
 
 }  // namespace

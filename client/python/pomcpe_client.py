@@ -23,9 +23,15 @@ from pomcpe.v1 import planner_service_pb2_grpc as pb_grpc
 
 class PomcpeClient:
     def __init__(self, address, timeout_s=60.0, channel=None, tls_ca=None, tls_cert=None,
-                 tls_key=None):
+                 tls_key=None, auth_token=None):
         """tls_ca: path of PEM CA certificates to verify a TLS server with (None:
-        plaintext); tls_cert / tls_key: a client certificate for mutual TLS."""
+        plaintext); tls_cert / tls_key: a client certificate for mutual TLS;
+        auth_token: the server's --auth_token_file token, if it has one.
+
+        The client keeps the token of every session it creates and sends it
+        with every call on that session (metadata "pomcpe-session-token")."""
+        self._auth = [("authorization", "Bearer " + auth_token)] if auth_token else []
+        self._tokens = {}
         if channel is None and tls_ca:
             def read(path):
                 with open(path, "rb") as f:
@@ -47,13 +53,14 @@ class PomcpeClient:
         self._channel.close()
 
     def list_domains(self):
-        return self._stub.ListDomains(pb.ListDomainsRequest(), timeout=self._timeout).domains
+        return self._stub.ListDomains(pb.ListDomainsRequest(), timeout=self._timeout,
+                                      metadata=self._auth).domains
 
     def describe_domain(self, domain, params="", model_text=""):
         """model_text: a .pomdp file's text, for domain "pomdp_file"."""
         return self._stub.DescribeDomain(
             pb.DescribeDomainRequest(domain=domain, params=params, model_text=model_text),
-            timeout=self._timeout)
+            timeout=self._timeout, metadata=self._auth)
 
     def create_session(self, domain, params="", algorithm="POMCPE", seed=1, model_text="",
                        **planner):
@@ -63,10 +70,18 @@ class PomcpeClient:
         file's text) or params="path=NAME" (a file under the server's
         --models_dir)."""
         config = pb.PlannerConfig(algorithm=pb.Algorithm.Value(algorithm), seed=seed, **planner)
-        return self._stub.CreateSession(
+        session = self._stub.CreateSession(
             pb.CreateSessionRequest(domain=domain, params=params, planner=config,
                                     model_text=model_text),
-            timeout=self._timeout)
+            timeout=self._timeout, metadata=self._auth)
+        self._tokens[session.session_id] = session.session_token
+        return session
+
+    def _metadata(self, session_id=None):
+        """The auth token, and the token of `session_id` (None: of every session)."""
+        ids = self._tokens if session_id is None else [session_id]
+        return self._auth + [("pomcpe-session-token", self._tokens[i])
+                             for i in ids if i in self._tokens]
 
     def plan(self, session_id, time_budget_ms=0, max_simulations=0):
         budget = duration_pb2.Duration()
@@ -74,7 +89,7 @@ class PomcpeClient:
         return self._stub.Plan(
             pb.PlanRequest(session_id=session_id, time_budget=budget,
                            max_simulations=max_simulations),
-            timeout=self._timeout)
+            timeout=self._timeout, metadata=self._metadata(session_id))
 
     def advance(self, session_id, action, observation):
         """action / observation: an index (int) or a name (str)."""
@@ -87,15 +102,20 @@ class PomcpeClient:
             request.observation_name = observation
         else:
             request.observation_index = observation
-        return self._stub.Advance(request, timeout=self._timeout)
+        return self._stub.Advance(request, timeout=self._timeout,
+                                  metadata=self._metadata(session_id))
 
     def belief(self, session_id, top_k=10):
         return self._stub.GetBelief(
-            pb.GetBeliefRequest(session_id=session_id, top_k=top_k), timeout=self._timeout)
+            pb.GetBeliefRequest(session_id=session_id, top_k=top_k), timeout=self._timeout,
+            metadata=self._metadata(session_id))
 
     def delete_session(self, session_id):
         self._stub.DeleteSession(pb.DeleteSessionRequest(session_id=session_id),
-                                 timeout=self._timeout)
+                                 timeout=self._timeout, metadata=self._metadata(session_id))
+        self._tokens.pop(session_id, None)
 
     def list_sessions(self):
-        return self._stub.ListSessions(pb.ListSessionsRequest(), timeout=self._timeout).sessions
+        """The sessions this client created (the server lists only those)."""
+        return self._stub.ListSessions(pb.ListSessionsRequest(), timeout=self._timeout,
+                                       metadata=self._metadata()).sessions

@@ -126,6 +126,8 @@ def main():
     n = len(results)
     print(f"mean discounted {sum(r[0] for r in results) / n:.3f}, "
           f"star in {sum(r[3] for r in results)}/{n}")
+    # Every session is deleted after its episode; the server lists a client's own.
+    print(f"sessions left: {len(client.list_sessions())}")
 
 
 if __name__ == "__main__":
