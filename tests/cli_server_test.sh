@@ -87,4 +87,23 @@ for _ in $(seq 100); do kill -0 "$server_pid" 2>/dev/null || break; sleep 0.05; 
 rc=0; wait "$server_pid" || rc=$?
 server_pid=
 [ $rc -eq 0 ] || fail "server exit code $rc after SIGTERM"
+# A server-wide token: Planner calls need it, health checks do not.
+printf 'cli-test-token-0123456789\n' > "$tmp/token"
+"$bin/pomcpe-server" --address=127.0.0.1:0 --auth_token_file="$tmp/token" >"$tmp/out2" 2>"$tmp/err2" &
+server_pid=$!
+for _ in $(seq 100); do [ -s "$tmp/out2" ] && break; sleep 0.05; done
+address=$(head -n1 "$tmp/out2" | sed -n 's/^listening on //p')
+[ "$(cli health)" = SERVING ] || fail "health with a server token"
+set +e
+cli domains 2>"$tmp/e5"; rc5=$?
+set -e
+[ $rc5 -eq 1 ] && grep -q UNAUTHENTICATED "$tmp/e5" || fail "no token: $rc5 $(cat "$tmp/e5")"
+cli domains --auth_token_file="$tmp/token" | grep -q '^tiger:' || fail "with the token"
+session=$(cli create tiger --auth_token_file="$tmp/token")
+cli plan "$session" --sims=50 --budget=0s --auth_token_file="$tmp/token" | grep -q '^best action: ' \
+  || fail "plan with both tokens"
+kill -TERM "$server_pid"
+rc=0; wait "$server_pid" || rc=$?
+server_pid=
+[ $rc -eq 0 ] || fail "second server exit code $rc"
 echo "cli_server_test: ok"
