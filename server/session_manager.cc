@@ -2,6 +2,10 @@
 
 #include "server/session_manager.h"
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 #include "server/access.h"
 
 
@@ -77,10 +81,23 @@ absl::StatusOr<std::shared_ptr<Session>> SessionManager::Find(const std::string&
 }
 
 absl::Status SessionManager::Remove(const std::string& id) {
-  std::lock_guard<std::mutex> lock(mu_);
-  if (sessions_.erase(id) == 0) {
-    return absl::NotFoundError(absl::StrCat("no session '", id, "'"));
+  std::shared_ptr<Session> removed;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    auto it = sessions_.find(id);
+    if (it == sessions_.end()) return absl::NotFoundError(absl::StrCat("no session '", id, "'"));
+    removed = std::move(it->second);
+    sessions_.erase(it);
   }
+  // The tree is freed here, outside the lock (unless a call still holds the
+  // session; then when that call ends). glibc keeps freed heap memory for
+  // reuse rather than giving it back, and a tree can be hundreds of MB:
+  // trimming makes a deleted session's memory leave the server's RSS, which
+  // is what operators watch (scripts/soak measures it).
+  removed.reset();
+#if defined(__GLIBC__)
+  malloc_trim(0);
+#endif
   return absl::OkStatus();
 }
 

@@ -57,3 +57,8 @@ set_tests_properties(Tls.PlaintextAndUntrustedClientsAreRefused PROPERTIES TIMEO
 add_test(NAME Shutdown.SigtermWhileSixteenSessionsPlanExitsCleanly
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/shutdown_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(Shutdown.SigtermWhileSixteenSessionsPlanExitsCleanly PROPERTIES TIMEOUT 120)
+
+# The soak client (scripts/soak); not a CTest test: it runs for a minute or more.
+add_executable(pomcpe-soak soak_main.cc)
+target_link_libraries(pomcpe-soak PRIVATE pomcpe_proto pomcpe_model gRPC::grpc++ absl::flags
+  absl::flags_parse absl::strings absl::str_format)
