@@ -149,6 +149,11 @@ TEST_F(ServiceModelsTest, OversizedMalformedOrMisdirectedInlineModelsAreRefused)
   EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_THAT(s.error_message(), HasSubstr("not both"));
 
+  // A request beyond gRPC's message limit (which follows --max_model_bytes,
+  // at least 4 MiB) is refused by gRPC before the service sees it.
+  s = Create("", std::string(6 << 20, '#'), &session);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << s.error_message();
+
   v1::CreateSessionRequest request;
   request.set_domain("tiger");
   request.set_model_text("discount: 0.9");
