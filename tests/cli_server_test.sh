@@ -6,20 +6,9 @@
 set -euo pipefail
 bin=$1
 models=$(cd "$(dirname "$0")/../models" && pwd)
-tmp=$(mktemp -d)
-server_pid=
-cleanup() {
-  [ -n "$server_pid" ] && kill -9 "$server_pid" 2>/dev/null || true
-  rm -rf "$tmp"
-}
-trap cleanup EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
+source "$(dirname "$0")/server_lib.sh"
 
-"$bin/pomcpe-server" --address=127.0.0.1:0 --v=1 --models_dir="$models" >"$tmp/out" 2>"$tmp/err" &
-server_pid=$!
-for _ in $(seq 100); do [ -s "$tmp/out" ] && break; sleep 0.05; done
-address=$(head -n1 "$tmp/out" | sed -n 's/^listening on //p')
-[ -n "$address" ] || fail "server printed no address: $(cat "$tmp/out" "$tmp/err")"
+start_server --v=1 --models_dir="$models"
 cli() { timeout 60 "$bin/pomcpe" --server="$address" "$@"; }
 
 [ "$(cli health)" = SERVING ] || fail "health"
@@ -80,19 +69,11 @@ cli run --model_file="$tmp/lh.pomdp" --episodes=1 --sims_per_step=200 --max_step
 cli load --sessions=3 --rounds=4 --budget=10ms | grep -q 'p99' || fail "load"
 
 # One log line per RPC went to stderr.
-grep -q 'rpc method=Plan session=' "$tmp/err" || fail "no RPC log lines"
-
-kill -TERM "$server_pid"
-for _ in $(seq 100); do kill -0 "$server_pid" 2>/dev/null || break; sleep 0.05; done
-rc=0; wait "$server_pid" || rc=$?
-server_pid=
-[ $rc -eq 0 ] || fail "server exit code $rc after SIGTERM"
+grep -q 'rpc method=Plan session=' "$tmp/server.err" || fail "no RPC log lines"
+stop_server
 # A server-wide token: Planner calls need it, health checks do not.
 printf 'cli-test-token-0123456789\n' > "$tmp/token"
-"$bin/pomcpe-server" --address=127.0.0.1:0 --auth_token_file="$tmp/token" >"$tmp/out2" 2>"$tmp/err2" &
-server_pid=$!
-for _ in $(seq 100); do [ -s "$tmp/out2" ] && break; sleep 0.05; done
-address=$(head -n1 "$tmp/out2" | sed -n 's/^listening on //p')
+start_server --auth_token_file="$tmp/token"
 [ "$(cli health)" = SERVING ] || fail "health with a server token"
 set +e
 cli domains 2>"$tmp/e5"; rc5=$?
@@ -102,8 +83,5 @@ cli domains --auth_token_file="$tmp/token" | grep -q '^tiger:' || fail "with the
 session=$(cli create tiger --auth_token_file="$tmp/token")
 cli plan "$session" --sims=50 --budget=0s --auth_token_file="$tmp/token" | grep -q '^best action: ' \
   || fail "plan with both tokens"
-kill -TERM "$server_pid"
-rc=0; wait "$server_pid" || rc=$?
-server_pid=
-[ $rc -eq 0 ] || fail "second server exit code $rc"
+stop_server
 echo "cli_server_test: ok"

@@ -1,6 +1,6 @@
 // Copyright 2026 The pomcpe Authors.
 //
-// A real pomcpe server on 127.0.0.1 with an ephemeral port, and a stub for it,
+// A real pomcpe server on 127.0.0.1 with an ephemeral port, and a client of it,
 // for the service tests.
 
 #ifndef POMCPE_TESTS_SERVICE_FIXTURE_H_

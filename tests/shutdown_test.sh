@@ -4,20 +4,9 @@
 # every client gets an answer or an error, none hangs. Loopback, bounded.
 set -euo pipefail
 bin=$1
-tmp=$(mktemp -d)
-server_pid=
-cleanup() {
-  [ -n "$server_pid" ] && kill -9 "$server_pid" 2>/dev/null || true
-  rm -rf "$tmp"
-}
-trap cleanup EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
+source "$(dirname "$0")/server_lib.sh"
 
-"$bin/pomcpe-server" --address=127.0.0.1:0 >"$tmp/out" 2>"$tmp/err" &
-server_pid=$!
-for _ in $(seq 100); do [ -s "$tmp/out" ] && break; sleep 0.05; done
-address=$(head -n1 "$tmp/out" | sed -n 's/^listening on //p')
-[ -n "$address" ] || fail "no address"
+start_server
 cli() { timeout 30 "$bin/pomcpe" --server="$address" --timeout=25s "$@"; }
 
 clients=()
@@ -28,11 +17,8 @@ for i in $(seq 16); do
 done
 sleep 1
 start=$(date +%s%N)
-kill -TERM "$server_pid"
-rc=0; wait "$server_pid" || rc=$?
-server_pid=
+stop_server
 elapsed_ms=$(( ($(date +%s%N) - start) / 1000000 ))
-[ $rc -eq 0 ] || fail "server exit code $rc after SIGTERM"
 [ $elapsed_ms -lt 6000 ] || fail "shutdown took $elapsed_ms ms"
 for pid in "${clients[@]}"; do
   client_rc=0; wait "$pid" || client_rc=$?

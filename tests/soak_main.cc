@@ -176,7 +176,7 @@ class Worker {
     }
   }
 
-  std::unique_ptr<v1::Planner::Stub> stub_;
+  std::unique_ptr<v1::Planner::StubInterface> stub_;
   pomcpe::Rng rng_;
   Totals* totals_;
   std::vector<Handle> sessions_;

@@ -5,14 +5,7 @@
 # also refuses a client without a certificate. Loopback only, bounded.
 set -euo pipefail
 bin=$1 source=$2
-tmp=$(mktemp -d)
-server_pid=
-cleanup() {
-  [ -n "$server_pid" ] && kill -9 "$server_pid" 2>/dev/null || true
-  rm -rf "$tmp"
-}
-trap cleanup EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
+source "$(dirname "$0")/server_lib.sh"
 cd "$tmp"
 
 # A CA, a server certificate for 127.0.0.1, a client certificate, and a
@@ -26,17 +19,9 @@ ossl x509 -req -in server.csr -CA ca.pem -CAkey ca.key -CAcreateserial -out serv
 ossl req -newkey rsa:2048 -nodes -keyout client.key -out client.csr -subj /CN=pomcpe-test-client
 ossl x509 -req -in client.csr -CA ca.pem -CAkey ca.key -CAcreateserial -out client.pem -days 1
 
-start() {
-  "$bin/pomcpe-server" --address=127.0.0.1:0 "$@" >out 2>err &
-  server_pid=$!
-  for _ in $(seq 100); do [ -s out ] && break; sleep 0.05; done
-  address=$(head -n1 out | sed -n 's/^listening on //p')
-  [ -n "$address" ] || fail "server printed no address: $(cat out err)"
-}
-stop() { kill -TERM "$server_pid"; wait "$server_pid" || fail "server exit $?"; server_pid=; }
 cli() { timeout 30 "$bin/pomcpe" --server="$address" --timeout=5s "$@"; }
 
-start --tls_cert=server.pem --tls_key=server.key
+start_server --tls_cert=server.pem --tls_key=server.key
 [ "$(cli health --tls_ca=ca.pem)" = SERVING ] || fail "TLS client"
 session=$(cli create tiger --tls_ca=ca.pem)
 cli plan "$session" --sims=100 --budget=0s --tls_ca=ca.pem | grep -q '^best action: ' || fail "TLS plan"
@@ -52,13 +37,13 @@ client = PomcpeClient(address, timeout_s=10, tls_ca="ca.pem")
 assert [d.name for d in client.list_domains()][0] == "long_hallway"
 client.close()
 PY
-stop
+stop_server
 
-start --tls_cert=server.pem --tls_key=server.key --tls_client_ca=ca.pem
+start_server --tls_cert=server.pem --tls_key=server.key --tls_client_ca=ca.pem
 [ "$(cli health --tls_ca=ca.pem --tls_cert=client.pem --tls_key=client.key)" = SERVING ] \
   || fail "mutual TLS client"
 cli health --tls_ca=ca.pem >/dev/null 2>&1 && fail "a client without a certificate got through"
-stop
+stop_server
 
 # Unusable files are refused at start, with the flag named.
 "$bin/pomcpe-server" --address=127.0.0.1:0 --tls_cert=server.pem >/dev/null 2>err && fail "cert without key"
