@@ -91,6 +91,12 @@ class Parser {
   absl::Status ParseNumbers(int64_t n, absl::string_view what, std::vector<double>* out);
   absl::Status ParseSignedNumber(double* out);
   absl::Status LimitError(const Token& at, const RowStore& store, absl::string_view what);
+  // T and O alike: rows (a, s) for a in `actions`, s in `states`. One entry
+  // (column `col`, or every column for kAny), or a whole row.
+  absl::Status SetEntry(RowStore& store, const char* matrix, const Token& head, Range actions,
+                        Range states, int col, double value);
+  absl::Status SetRows(RowStore& store, const char* matrix, const Token& head, Range actions,
+                       Range states, absl::Span<const double> row);
 
   int Count(Space space) const {
     switch (space) {
@@ -470,6 +476,33 @@ absl::Status Parser::LimitError(const Token& at, const RowStore& store,
                                 "large state sets write many"));
 }
 
+absl::Status Parser::SetEntry(RowStore& store, const char* matrix, const Token& head,
+                              Range actions, Range states, int col, double value) {
+  const int64_t n = pomdp_.num_states;
+  for (int a = actions.lo; a <= actions.hi; ++a) {
+    for (int st = states.lo; st <= states.hi; ++st) {
+      const int64_t row = a * n + st;
+      const bool ok = col == kAny ? store.Fill(row, value, head.line, head.column)
+                                  : store.Set(row, col, value, head.line, head.column);
+      if (!ok) return LimitError(head, store, matrix);
+    }
+  }
+  return absl::OkStatus();
+}
+
+absl::Status Parser::SetRows(RowStore& store, const char* matrix, const Token& head,
+                             Range actions, Range states, absl::Span<const double> row) {
+  const int64_t n = pomdp_.num_states;
+  for (int a = actions.lo; a <= actions.hi; ++a) {
+    for (int st = states.lo; st <= states.hi; ++st) {
+      if (!store.Replace(a * n + st, row, head.line, head.column)) {
+        return LimitError(head, store, matrix);
+      }
+    }
+  }
+  return absl::OkStatus();
+}
+
 // T: a : s : s' p | T: a : s (uniform | reset | p...) | T: a (uniform | identity | p...)
 absl::Status Parser::ParseTransition() {
   const Token head = tok_;
@@ -489,15 +522,7 @@ absl::Status Parser::ParseTransition() {
       POMCPE_RETURN_IF_ERROR(Advance());
       POMCPE_RETURN_IF_ERROR(ParseIndex(Space::kState, &next));
       POMCPE_RETURN_IF_ERROR(ParseProbabilities(1, "'T: a : s : s''", &values));
-      for (int ai = ra.lo; ai <= ra.hi; ++ai) {
-        for (int si = rs.lo; si <= rs.hi; ++si) {
-          const int64_t row = int64_t{ai} * n + si;
-          const bool ok = next == kAny ? store.Fill(row, values[0], head.line, head.column)
-                                       : store.Set(row, next, values[0], head.line, head.column);
-          if (!ok) return LimitError(head, store, "T");
-        }
-      }
-      return absl::OkStatus();
+      return SetEntry(store, "T", head, ra, rs, next, values[0]);
     }
     // One row per (a, s).
     if (tok_.kind == TokenKind::kUniform) {
@@ -511,14 +536,7 @@ absl::Status Parser::ParseTransition() {
     } else {
       POMCPE_RETURN_IF_ERROR(ParseProbabilities(n, "the row 'T: a : s'", &values));
     }
-    for (int ai = ra.lo; ai <= ra.hi; ++ai) {
-      for (int si = rs.lo; si <= rs.hi; ++si) {
-        if (!store.Replace(int64_t{ai} * n + si, values, head.line, head.column)) {
-          return LimitError(head, store, "T");
-        }
-      }
-    }
-    return absl::OkStatus();
+    return SetRows(store, "T", head, ra, rs, values);
   }
   // A whole |S| x |S| matrix per action.
   enum { kDense, kUniform, kIdentity } form = kDense;
@@ -582,15 +600,7 @@ absl::Status Parser::ParseObservation() {
       POMCPE_RETURN_IF_ERROR(Advance());
       POMCPE_RETURN_IF_ERROR(ParseIndex(Space::kObservation, &o));
       POMCPE_RETURN_IF_ERROR(ParseProbabilities(1, "'O: a : s' : o'", &values));
-      for (int ai = ra.lo; ai <= ra.hi; ++ai) {
-        for (int si = rn.lo; si <= rn.hi; ++si) {
-          const int64_t row = int64_t{ai} * n + si;
-          const bool ok = o == kAny ? store.Fill(row, values[0], head.line, head.column)
-                                    : store.Set(row, o, values[0], head.line, head.column);
-          if (!ok) return LimitError(head, store, "O");
-        }
-      }
-      return absl::OkStatus();
+      return SetEntry(store, "O", head, ra, rn, o, values[0]);
     }
     POMCPE_RETURN_IF_ERROR(reject_special());
     if (tok_.kind == TokenKind::kUniform) {
@@ -599,14 +609,7 @@ absl::Status Parser::ParseObservation() {
     } else {
       POMCPE_RETURN_IF_ERROR(ParseProbabilities(m, "the row 'O: a : s''", &values));
     }
-    for (int ai = ra.lo; ai <= ra.hi; ++ai) {
-      for (int si = rn.lo; si <= rn.hi; ++si) {
-        if (!store.Replace(int64_t{ai} * n + si, values, head.line, head.column)) {
-          return LimitError(head, store, "O");
-        }
-      }
-    }
-    return absl::OkStatus();
+    return SetRows(store, "O", head, ra, rn, values);
   }
   POMCPE_RETURN_IF_ERROR(reject_special());
   const bool uniform = tok_.kind == TokenKind::kUniform;
