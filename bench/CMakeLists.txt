@@ -2,6 +2,6 @@ add_executable(pomcpe-entropy-numerics entropy_numerics.cc)
 target_link_libraries(pomcpe-entropy-numerics PRIVATE pomcpe_planner)
 
 # Google Benchmark: `build/bin/pomcpe-bench --help`. Not part of the tests.
-add_executable(pomcpe-bench pomdp_file_bench.cc)
-target_link_libraries(pomcpe-bench PRIVATE pomcpe_domains benchmark::benchmark_main)
+add_executable(pomcpe-bench pomdp_file_bench.cc planner_bench.cc)
+target_link_libraries(pomcpe-bench PRIVATE pomcpe_planner pomcpe_domains benchmark::benchmark_main)
 target_compile_definitions(pomcpe-bench PRIVATE POMCPE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")

@@ -88,7 +88,12 @@ absl::StatusOr<std::unique_ptr<Model>> MakeRockSample(const DomainInfo& info,
   if (!n.ok()) return n.status();
   absl::StatusOr<int> k = IntParam(info, p, "k", 1, RockSample::kMaxRocks);
   if (!k.ok()) return k.status();
-  absl::StatusOr<RockSample> model = RockSample::Create(*n, *k);
+  const std::string& rollout = p.at("rollout");
+  if (rollout != "preferred" && rollout != "random") {
+    return absl::InvalidArgumentError(absl::StrCat(
+        info.name, ": parameter rollout must be preferred or random, got '", rollout, "'"));
+  }
+  absl::StatusOr<RockSample> model = RockSample::Create(*n, *k, rollout == "preferred");
   if (!model.ok()) return model.status();
   return std::make_unique<RockSample>(std::move(*model));
 }
@@ -145,7 +150,10 @@ const std::vector<DomainInfo>& BuiltinDomains() {
        {{"accuracy", "0.85", "probability that listening hears the tiger's side"}}},
       {"rocksample",
        "RockSample(n, k) (Smith & Simmons 2004), published layouts for (7,8) and (11,11)",
-       {{"n", "7", "grid size"}, {"k", "8", "number of rocks"}}},
+       {{"n", "7", "grid size"},
+        {"k", "8", "number of rocks"},
+        {"rollout", "preferred",
+         "rollout policy: preferred (Silver & Veness's preferred actions) or random"}}},
       {"pomdp_file",
        "any finite POMDP in Cassandra's .pomdp format; no terminal states, episodes "
        "end at the step limit",

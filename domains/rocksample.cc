@@ -32,7 +32,7 @@ uint64_t SetCount(uint64_t m, int rock, int count) {
 
 }  // namespace
 
-absl::StatusOr<RockSample> RockSample::Create(int n, int k) {
+absl::StatusOr<RockSample> RockSample::Create(int n, int k, bool preferred_rollouts) {
   if (n < 1 || n > kMaxSize) {
     return absl::InvalidArgumentError(
         absl::StrCat("rocksample: n must be in [1, ", kMaxSize, "], got ", n));
@@ -41,15 +41,19 @@ absl::StatusOr<RockSample> RockSample::Create(int n, int k) {
     return absl::InvalidArgumentError(absl::StrCat(
         "rocksample: k must be in [1, min(", kMaxRocks, ", n*n)], got ", k));
   }
+  auto made = [preferred_rollouts](RockSample model) {
+    model.preferred_rollouts_ = preferred_rollouts;
+    return model;
+  };
   if (n == 7 && k == 8) {
-    return RockSample(7, {{2, 0}, {0, 1}, {3, 1}, {6, 3}, {2, 4}, {3, 4}, {5, 5}, {1, 6}},
-                      {0, 3});
+    return made(RockSample(7, {{2, 0}, {0, 1}, {3, 1}, {6, 3}, {2, 4}, {3, 4}, {5, 5}, {1, 6}},
+                      {0, 3}));
   }
   if (n == 11 && k == 11) {
-    return RockSample(11,
+    return made(RockSample(11,
                       {{0, 3}, {0, 7}, {1, 8}, {2, 4}, {3, 3}, {3, 8}, {4, 3},
                        {5, 8}, {6, 1}, {9, 3}, {9, 9}},
-                      {0, 5});
+                      {0, 5}));
   }
   // Other sizes: distinct cells from a fixed seed, so an (n, k) instance is
   // the same everywhere.
@@ -61,7 +65,7 @@ absl::StatusOr<RockSample> RockSample::Create(int n, int k) {
     for (const Cell& r : rocks) taken |= (r.x == c.x && r.y == c.y);
     if (!taken) rocks.push_back(c);
   }
-  return RockSample(n, std::move(rocks), {0, n / 2});
+  return made(RockSample(n, std::move(rocks), {0, n / 2}));
 }
 
 RockSample::RockSample(int n, std::vector<Cell> rocks, Cell start)

@@ -45,8 +45,11 @@ class RockSample final : public Model {
   // The rollout memory holds the rover's cell (8 bits) and 4 bits per rock.
   static constexpr int kMaxRocks = 14;
 
-  // 1 <= n <= kMaxSize, 1 <= k <= min(kMaxRocks, n * n).
-  static absl::StatusOr<RockSample> Create(int n, int k);
+  // 1 <= n <= kMaxSize, 1 <= k <= min(kMaxRocks, n * n). With
+  // `preferred_rollouts` false the model offers no rollout policy, so the
+  // planner rolls out uniformly at random (the setting of Silver & Veness's
+  // speed comparisons).
+  static absl::StatusOr<RockSample> Create(int n, int k, bool preferred_rollouts = true);
 
   std::string name() const override { return "rocksample"; }
   int num_actions() const override { return kCheckFirst + k_; }
@@ -70,7 +73,7 @@ class RockSample final : public Model {
   std::vector<std::pair<State, double>> InitialDistribution() const override;
   std::vector<Transition> Transitions(State s, int action) const override;
 
-  bool has_rollout_policy() const override { return true; }
+  bool has_rollout_policy() const override { return preferred_rollouts_; }
   uint64_t InitialMemory() const override;
   uint64_t UpdateMemory(uint64_t memory, int action, int observation) const override;
   int RolloutAction(State s, uint64_t memory, Rng& rng) const override;
@@ -100,6 +103,7 @@ class RockSample final : public Model {
   int RockAt(int x, int y) const { return grid_[y * n_ + x]; }
 
   int n_, k_;
+  bool preferred_rollouts_ = true;
   std::vector<Cell> rocks_;
   Cell start_;
   std::vector<int> grid_;         // rock index per cell, or -1

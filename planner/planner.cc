@@ -559,12 +559,26 @@ double Planner::RootReductionByDefinition(int action) const {
   return beliefs_[root_].particles.ComputeEntropy() - weighted / static_cast<double>(n);
 }
 
+Planner::MemoryReport Planner::Memory() const {
+  MemoryReport r;
+  r.belief_nodes = static_cast<int64_t>(beliefs_.size());
+  r.action_nodes = static_cast<int64_t>(actions_.size());
+  r.belief_node_bytes = sizeof(BeliefNode);
+  r.action_node_bytes = sizeof(ActionNode);
+  r.node_storage_bytes =
+      (beliefs_.capacity() + spare_beliefs_.capacity()) * sizeof(BeliefNode) +
+      (actions_.capacity() + spare_actions_.capacity()) * sizeof(ActionNode);
+  for (size_t i = 0; i < beliefs_.size(); ++i) {
+    r.stored_particles += beliefs_[i].particles.total();
+    r.particle_heap_bytes += beliefs_[i].particles.HeapBytes();
+  }
+  r.root_sample_bytes = root_samples_.capacity() * sizeof(State);
+  return r;
+}
+
 size_t Planner::MemoryBytes() const {
-  size_t bytes = (beliefs_.capacity() + spare_beliefs_.capacity()) * sizeof(BeliefNode) +
-                 (actions_.capacity() + spare_actions_.capacity()) * sizeof(ActionNode) +
-                 root_samples_.capacity() * sizeof(State);
-  for (size_t i = 0; i < beliefs_.size(); ++i) bytes += beliefs_[i].particles.HeapBytes();
-  return bytes;
+  const MemoryReport r = Memory();
+  return r.node_storage_bytes + r.particle_heap_bytes + r.root_sample_bytes;
 }
 
 }  // namespace pomcpe

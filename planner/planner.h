@@ -116,6 +116,19 @@ class Planner {
   int64_t root_visits() const { return beliefs_[root_].visits; }
   // Approximate bytes held by the tree (nodes and particle storage).
   size_t MemoryBytes() const;
+  // Where those bytes are. Node storage counts the arenas' capacity (live and
+  // spare blocks); particle storage counts each live node's heap.
+  struct MemoryReport {
+    int64_t belief_nodes = 0;
+    int64_t action_nodes = 0;
+    size_t belief_node_bytes = 0;  // sizeof one belief node, inline counts included
+    size_t action_node_bytes = 0;  // sizeof one action node
+    size_t node_storage_bytes = 0;
+    int64_t stored_particles = 0;  // particles held by all belief nodes
+    size_t particle_heap_bytes = 0;
+    size_t root_sample_bytes = 0;
+  };
+  MemoryReport Memory() const;
 
   // For tests: the root's particle multiset and one root action's children.
   const ParticleCounts& root_particles() const { return beliefs_[root_].particles; }

@@ -39,6 +39,14 @@ TEST(Registry, BadValuesSayWhatIsAllowed) {
   EXPECT_THAT(MakeModel("long_hallway", "start=Q").status().message(), HasSubstr("A or E"));
   EXPECT_THAT(MakeModel("rocksample", "n=99").status().message(), HasSubstr("[1, 15]"));
   EXPECT_THAT(MakeModel("tiger", "accuracy=2").status().message(), HasSubstr("[0.5, 1]"));
+  EXPECT_THAT(MakeModel("rocksample", "rollout=smart").status().message(),
+              HasSubstr("preferred or random"));
+}
+
+TEST(Registry, RockSampleRolloutParameterTurnsThePreferredActionsOff) {
+  EXPECT_TRUE((*MakeModel("rocksample", ""))->has_rollout_policy());
+  EXPECT_TRUE((*MakeModel("rocksample", "rollout=preferred"))->has_rollout_policy());
+  EXPECT_FALSE((*MakeModel("rocksample", "n=7,k=8,rollout=random"))->has_rollout_policy());
 }
 
 TEST(Registry, ParamParserRejectsMalformedLists) {

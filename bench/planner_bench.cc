@@ -1,0 +1,238 @@
+// Copyright 2026 The pomcpe Authors.
+//
+// The search loop in pomcpe-bench: simulations per second of POMCP and
+// POMCPe on every built-in domain and a .pomdp model, from a fresh root and
+// from a root reused after Advance; the entropy update alone; Advance with
+// its rejection top-up; and the tree's memory.
+//
+// Every run is seeded (seed 1), so an iteration does the same work each time
+// and across builds: a change in time is a change in cost, not in the tree.
+//
+//   build/bin/pomcpe-bench --benchmark_filter='BM_Plan' --benchmark_repetitions=5 \
+//       --benchmark_report_aggregates_only=true
+//
+// Counters: sims/s and steps/s (generative-model calls, tree and rollout
+// alike), steps/sim, s/step (the time per model call, the figure POMCPe's
+// bookkeeping is held to), and for the tree after one Plan: nodes, bytes per
+// belief node (with its action nodes) and heap bytes per stored particle.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "benchmark/benchmark.h"
+#include "domains/registry.h"
+#include "planner/entropy.h"
+#include "planner/particle_counts.h"
+#include "planner/planner.h"
+
+namespace pomcpe {
+namespace {
+
+constexpr int64_t kSimulations = 10'000;
+
+struct Domain {
+  const char* label;
+  const char* name;
+  const char* params;
+};
+
+// RockSample with random rollouts: the setting of Silver & Veness's speed
+// figures, and the one the speed target is stated in.
+const std::vector<Domain>& Domains() {
+  static const auto* domains = new std::vector<Domain>{
+      {"tiger", "tiger", ""},
+      {"rocksample_7_8", "rocksample", "n=7,k=8,rollout=random"},
+      {"rocksample_11_11", "rocksample", "n=11,k=11,rollout=random"},
+      {"long_hallway_1_1", "long_hallway", "k1=1,k2=1"},
+      {"long_hallway_2_2", "long_hallway", "k1=2,k2=2"},
+      {"hallway_pomdp", "pomdp_file", "path=" POMCPE_MODELS_DIR "/hallway.pomdp"},
+  };
+  return *domains;
+}
+
+std::shared_ptr<const Model> Load(const Domain& d) {
+  absl::StatusOr<std::unique_ptr<Model>> model = MakeModel(d.name, d.params);
+  if (!model.ok()) return nullptr;
+  return std::shared_ptr<const Model>(*std::move(model));
+}
+
+PlannerOptions Options(Algorithm algorithm) {
+  PlannerOptions o;
+  o.algorithm = algorithm;
+  o.particles = 1000;
+  o.seed = 1;
+  return o;
+}
+
+std::unique_ptr<Planner> NewPlanner(const std::shared_ptr<const Model>& model,
+                                    Algorithm algorithm) {
+  absl::StatusOr<std::unique_ptr<Planner>> p = Planner::Create(model, Options(algorithm));
+  return p.ok() ? *std::move(p) : nullptr;
+}
+
+// A planner whose root is the child of one real step after a first search:
+// the state every Plan after the first starts from.
+std::unique_ptr<Planner> AdvancedPlanner(const std::shared_ptr<const Model>& model,
+                                         Algorithm algorithm) {
+  std::unique_ptr<Planner> planner = NewPlanner(model, algorithm);
+  if (planner == nullptr) return nullptr;
+  Budget budget;
+  budget.simulations = kSimulations;
+  absl::StatusOr<PlanResult> plan = planner->Plan(budget);
+  if (!plan.ok()) return nullptr;
+  Rng world(7);
+  State s = model->SampleInitialState(world);
+  const StepResult step = model->Step(s, plan->best_action, world);
+  if (!planner->Advance(plan->best_action, step.observation).ok() || planner->terminal()) {
+    return nullptr;
+  }
+  return planner;
+}
+
+void ReportTree(benchmark::State& state, const Planner& planner) {
+  const Planner::MemoryReport m = planner.Memory();
+  const double actions = static_cast<double>(planner.model().num_actions());
+  state.counters["nodes"] = static_cast<double>(m.belief_nodes);
+  state.counters["B/node"] = static_cast<double>(m.belief_node_bytes) +
+                             actions * static_cast<double>(m.action_node_bytes);
+  state.counters["B/particle"] =
+      m.stored_particles > 0
+          ? static_cast<double>(m.particle_heap_bytes) / static_cast<double>(m.stored_particles)
+          : 0.0;
+}
+
+void BM_Plan(benchmark::State& state, Domain domain, Algorithm algorithm, bool reused) {
+  const std::shared_ptr<const Model> model = Load(domain);
+  if (model == nullptr) {
+    state.SkipWithError("model failed to load");
+    return;
+  }
+  int64_t sims = 0, steps = 0;
+  std::unique_ptr<Planner> last;
+  for (auto _ : state) {
+    state.PauseTiming();
+    last.reset();
+    std::unique_ptr<Planner> planner =
+        reused ? AdvancedPlanner(model, algorithm) : NewPlanner(model, algorithm);
+    if (planner == nullptr) {
+      state.ResumeTiming();
+      state.SkipWithError("planner setup failed");
+      break;
+    }
+    Budget budget;
+    budget.simulations = kSimulations;
+    state.ResumeTiming();
+    absl::StatusOr<PlanResult> plan = planner->Plan(budget);
+    state.PauseTiming();
+    if (plan.ok()) {
+      sims += plan->simulations;
+      steps += plan->model_steps;
+    }
+    last = std::move(planner);
+    state.ResumeTiming();
+  }
+  using benchmark::Counter;
+  state.counters["sims/s"] = Counter(static_cast<double>(sims), Counter::kIsRate);
+  state.counters["steps/s"] = Counter(static_cast<double>(steps), Counter::kIsRate);
+  state.counters["s/step"] =
+      Counter(static_cast<double>(steps), Counter::kIsRate | Counter::kInvert);
+  state.counters["steps/sim"] = sims > 0 ? static_cast<double>(steps) / sims : 0.0;
+  if (last != nullptr) ReportTree(state, *last);
+}
+
+// The O(1) entropy update of Proposition 1 on a skewed multiset, against the
+// same additions without it.
+void BM_ParticleAdd(benchmark::State& state, bool track_entropy) {
+  Rng rng(1);
+  ParticleCounts counts;
+  for (auto _ : state) {
+    // Geometric-like state distribution: a few heavy states, a long tail.
+    const State s = static_cast<State>(__builtin_ctzll(rng.Next() | (uint64_t{1} << 40)));
+    counts.Add(s, track_entropy);
+    if (counts.total() >= 1'000'000) {
+      state.PauseTiming();
+      counts = ParticleCounts();
+      state.ResumeTiming();
+    }
+  }
+  benchmark::DoNotOptimize(counts.entropy());
+}
+
+void BM_EntropyAfterAdd(benchmark::State& state) {
+  double h = 0.5;
+  int64_t n = 1000, c = 3;
+  for (auto _ : state) {
+    h = EntropyAfterAdd(h, n, c);
+    benchmark::DoNotOptimize(h);
+    ++n;
+    c = (c + 7) & 255;
+  }
+}
+
+// Advance after a short search, so the child holds few particles and the
+// top-up samples most of the 1 000.
+void BM_AdvanceWithTopUp(benchmark::State& state, Domain domain, Algorithm algorithm) {
+  const std::shared_ptr<const Model> model = Load(domain);
+  if (model == nullptr) {
+    state.SkipWithError("model failed to load");
+    return;
+  }
+  int64_t added = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    std::unique_ptr<Planner> planner = NewPlanner(model, algorithm);
+    Budget budget;
+    budget.simulations = 200;
+    absl::StatusOr<PlanResult> plan = planner->Plan(budget);
+    Rng world(7);
+    const StepResult step =
+        model->Step(model->SampleInitialState(world), plan->best_action, world);
+    int64_t before = 0;
+    for (const Planner::ChildView& c : planner->RootChildren(plan->best_action)) {
+      if (c.observation == step.observation) before = c.particles->total();
+    }
+    state.ResumeTiming();
+    const absl::Status advanced = planner->Advance(plan->best_action, step.observation);
+    state.PauseTiming();
+    if (!advanced.ok()) {
+      state.ResumeTiming();
+      state.SkipWithError("advance failed");
+      break;
+    }
+    added += planner->root_particles().total() - before;
+    planner.reset();
+    state.ResumeTiming();
+  }
+  state.counters["topped_up/s"] =
+      benchmark::Counter(static_cast<double>(added), benchmark::Counter::kIsRate);
+}
+
+void RegisterAll() {
+  for (const Domain& d : Domains()) {
+    for (const auto& [algorithm, label] :
+         {std::pair{Algorithm::kPomcp, "pomcp"}, std::pair{Algorithm::kPomcpe, "pomcpe"}}) {
+      for (bool reused : {false, true}) {
+        benchmark::RegisterBenchmark(
+            (std::string("BM_Plan/") + label + "/" + d.label + (reused ? "/reused" : "/fresh"))
+                .c_str(),
+            BM_Plan, d, algorithm, reused)
+            ->Unit(benchmark::kMillisecond)
+            ->MeasureProcessCPUTime()
+            ->UseRealTime();
+      }
+      benchmark::RegisterBenchmark(
+          (std::string("BM_AdvanceWithTopUp/") + label + "/" + d.label).c_str(),
+          BM_AdvanceWithTopUp, d, algorithm)
+          ->Unit(benchmark::kMicrosecond);
+    }
+  }
+  benchmark::RegisterBenchmark("BM_ParticleAdd/entropy", BM_ParticleAdd, true);
+  benchmark::RegisterBenchmark("BM_ParticleAdd/plain", BM_ParticleAdd, false);
+  benchmark::RegisterBenchmark("BM_EntropyAfterAdd", BM_EntropyAfterAdd);
+}
+
+const bool registered = (RegisterAll(), true);
+
+}  // namespace
+}  // namespace pomcpe
