@@ -5,3 +5,8 @@ target_link_libraries(pomcpe-entropy-numerics PRIVATE pomcpe_planner)
 add_executable(pomcpe-bench pomdp_file_bench.cc planner_bench.cc)
 target_link_libraries(pomcpe-bench PRIVATE pomcpe_planner pomcpe_domains benchmark::benchmark_main)
 target_compile_definitions(pomcpe-bench PRIVATE POMCPE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+
+# Load generator against a running server: `build/bin/pomcpe-load --help`.
+add_executable(pomcpe-load load_main.cc)
+target_link_libraries(pomcpe-load PRIVATE pomcpe_planner_config pomcpe_domains gRPC::grpc++
+  absl::flags absl::flags_parse absl::flags_usage absl::synchronization)

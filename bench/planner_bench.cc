@@ -2,14 +2,14 @@
 //
 // The search loop in pomcpe-bench: simulations per second of POMCP and
 // POMCPe on every built-in domain and a .pomdp model, from a fresh root and
-// from a root reused after Advance; the entropy update alone; Advance with
+// from a root reused after three steps (Plan, Advance); the entropy update alone; Advance with
 // its rejection top-up; and the tree's memory.
 //
 // Every run is seeded (seed 1), so an iteration does the same work each time
 // and across builds: a change in time is a change in cost, not in the tree.
 //
-//   build/bin/pomcpe-bench --benchmark_filter='BM_Plan' --benchmark_repetitions=5 \
-//       --benchmark_report_aggregates_only=true
+//   build/bin/pomcpe-bench --benchmark_filter='BM_Plan' --benchmark_repetitions=5
+//     --benchmark_report_aggregates_only=true
 //
 // Counters: sims/s and steps/s (generative-model calls, tree and rollout
 // alike), steps/sim, s/step (the time per model call, the figure POMCPe's
@@ -71,21 +71,29 @@ std::unique_ptr<Planner> NewPlanner(const std::shared_ptr<const Model>& model,
   return p.ok() ? *std::move(p) : nullptr;
 }
 
-// A planner whose root is the child of one real step after a first search:
-// the state every Plan after the first starts from.
+// A planner three real steps into an episode, each after a search of
+// kSimulations: the state a session's Plans start from once it runs. Three,
+// not one: the tree's two arrays (planner/node_arena.h) have then both been
+// grown and recycled, as they are in a long session, so the timed search
+// measures the search and not the first touch of fresh pages (which made a
+// one-step setup 2.5x slower on RockSample on this VM).
 std::unique_ptr<Planner> AdvancedPlanner(const std::shared_ptr<const Model>& model,
                                          Algorithm algorithm) {
   std::unique_ptr<Planner> planner = NewPlanner(model, algorithm);
   if (planner == nullptr) return nullptr;
-  Budget budget;
-  budget.simulations = kSimulations;
-  absl::StatusOr<PlanResult> plan = planner->Plan(budget);
-  if (!plan.ok()) return nullptr;
   Rng world(7);
   State s = model->SampleInitialState(world);
-  const StepResult step = model->Step(s, plan->best_action, world);
-  if (!planner->Advance(plan->best_action, step.observation).ok() || planner->terminal()) {
-    return nullptr;
+  for (int step = 0; step < 3; ++step) {
+    Budget budget;
+    budget.simulations = kSimulations;
+    absl::StatusOr<PlanResult> plan = planner->Plan(budget);
+    if (!plan.ok()) return nullptr;
+    const StepResult r = model->Step(s, plan->best_action, world);
+    if (r.terminal || !planner->Advance(plan->best_action, r.observation).ok() ||
+        planner->terminal()) {
+      return nullptr;
+    }
+    s = r.next;
   }
   return planner;
 }
@@ -159,13 +167,15 @@ void BM_ParticleAdd(benchmark::State& state, bool track_entropy) {
   benchmark::DoNotOptimize(counts.entropy());
 }
 
-void BM_EntropyAfterAdd(benchmark::State& state) {
+// The update alone, on counts within the tables (n < 4096, as in almost
+// every tree node) and beyond them.
+void BM_EntropyAfterAdd(benchmark::State& state, int64_t base) {
   double h = 0.5;
-  int64_t n = 1000, c = 3;
+  int64_t n = 0, c = 3;
   for (auto _ : state) {
-    h = EntropyAfterAdd(h, n, c);
+    h = EntropyAfterAdd(h, base + n, c);
     benchmark::DoNotOptimize(h);
-    ++n;
+    n = (n + 1) & 1023;
     c = (c + 7) & 255;
   }
 }
@@ -229,7 +239,8 @@ void RegisterAll() {
   }
   benchmark::RegisterBenchmark("BM_ParticleAdd/entropy", BM_ParticleAdd, true);
   benchmark::RegisterBenchmark("BM_ParticleAdd/plain", BM_ParticleAdd, false);
-  benchmark::RegisterBenchmark("BM_EntropyAfterAdd", BM_EntropyAfterAdd);
+  benchmark::RegisterBenchmark("BM_EntropyAfterAdd/small_counts", BM_EntropyAfterAdd, 1000);
+  benchmark::RegisterBenchmark("BM_EntropyAfterAdd/large_counts", BM_EntropyAfterAdd, 100000);
 }
 
 const bool registered = (RegisterAll(), true);

@@ -1,4 +1,5 @@
 add_library(pomcpe_planner
+  entropy.cc
   options.cc
   particle_counts.cc
   planner.cc)

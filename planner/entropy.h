@@ -29,13 +29,37 @@ namespace pomcpe {
 // x log1p(1/x), taken as 0 at x = 0 (its limit).
 inline double XLog1pInv(double x) { return x > 0 ? x * std::log1p(1.0 / x) : 0.0; }
 
+// The update's logarithms of small counts, tabulated: the update runs once
+// per tree step of every POMCPe simulation, and three calls into libm were
+// most of what POMCPe's bookkeeping cost over POMCP's (bench/planner_bench.cc).
+struct EntropyTables {
+  static constexpr int64_t kSize = 4096;
+  double xlog1p_inv[kSize];  // XLog1pInv(k), computed by that function
+  double log[kSize];         // log(k); log[0] unused
+  double inverse[kSize];     // 1 / k; inverse[0] unused
+  EntropyTables();
+};
+extern const EntropyTables kEntropyTables;
+
+inline double XLog1pInvOfCount(int64_t k) {
+  return k < EntropyTables::kSize ? kEntropyTables.xlog1p_inv[k]
+                                  : XLog1pInv(static_cast<double>(k));
+}
+
 // Entropy after adding one particle to a state holding `c` of the `n`
-// particles of a set whose entropy was `h` (c = 0 for a new state).
+// particles of a set whose entropy was `h` (c = 0 for a new state). For
+// counts in the tables, log1p((n - c) / (c + 1)) is taken as
+// log(n + 1) - log(c + 1): each logarithm is correctly rounded, so the
+// difference is within a few ulps of log(4096) (~1e-15) of the exact value,
+// and it is exactly 0 when c = n.
 inline double EntropyAfterAdd(double h, int64_t n, int64_t c) {
   const double dn = static_cast<double>(n), dc = static_cast<double>(c);
-  const double next = (dn * h - XLog1pInv(dc) + XLog1pInv(dn) +
-                       std::log1p((dn - dc) / (dc + 1.0))) /
-                      (dn + 1.0);
+  const double ratio_log = n + 1 < EntropyTables::kSize
+                               ? kEntropyTables.log[n + 1] - kEntropyTables.log[c + 1]
+                               : std::log1p((dn - dc) / (dc + 1.0));
+  const double sum = dn * h - XLog1pInvOfCount(c) + XLog1pInvOfCount(n) + ratio_log;
+  const double next =
+      n + 1 < EntropyTables::kSize ? sum * kEntropyTables.inverse[n + 1] : sum / (dn + 1.0);
   return next > 0 ? next : 0.0;
 }
 

@@ -135,10 +135,16 @@ struct Budget {
   absl::Duration time = absl::ZeroDuration();  // zero = no time limit
   // Absolute deadline (for example a caller's RPC deadline).
   absl::Time deadline = absl::InfiniteFuture();
+  // When `time` started counting, e.g. when a request arrived, so that time
+  // spent waiting for a core counts against it. InfinitePast: when Plan is
+  // called.
+  absl::Time started = absl::InfinitePast();
   // Set from another thread to stop the search early.
   const std::atomic<bool>* cancel = nullptr;
   // Polled about once a millisecond; returning true stops the search early.
   // For callers whose cancellation is a query, e.g. an RPC's IsCancelled().
+  // It may block (the server hands its core to another search there); the
+  // clock is read again after it returns.
   std::function<bool()> should_stop;
 };
 

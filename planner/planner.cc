@@ -50,6 +50,44 @@ absl::Status Validate(const Model& model, const PlannerOptions& o) {
   return absl::OkStatus();
 }
 
+// 1 / sqrt(n) and 1 / sqrt(log(n + 1)) for small visit counts, which is
+// where almost every action node's count is: each visit of an action node
+// sets both (explore, decay), and the square root and logarithm were a
+// measurable share of a tree step.
+struct VisitTables {
+  static constexpr int64_t kSize = 4096;
+  double inv_sqrt[kSize];
+  double inv_sqrt_log1p[kSize];
+  double sqrt_log[kSize];  // sqrt(log n), the UCB1 numerator of a belief node
+  VisitTables() {
+    inv_sqrt[0] = inv_sqrt_log1p[0] = sqrt_log[0] = 0.0;
+    for (int64_t n = 1; n < kSize; ++n) {
+      inv_sqrt[n] = 1.0 / std::sqrt(static_cast<double>(n));
+      inv_sqrt_log1p[n] = 1.0 / std::sqrt(std::log(static_cast<double>(n) + 1.0));
+      sqrt_log[n] = std::sqrt(std::log(static_cast<double>(n)));
+    }
+  }
+};
+const VisitTables kVisitTables;
+
+double SqrtLog(int64_t n) {
+  return n < VisitTables::kSize ? kVisitTables.sqrt_log[n]
+                                : std::sqrt(std::log(static_cast<double>(n)));
+}
+
+double InvSqrt(int64_t n) {
+  return n < VisitTables::kSize ? kVisitTables.inv_sqrt[n]
+                                : 1.0 / std::sqrt(static_cast<double>(n));
+}
+
+// The action arrays' block size: one node's actions are appended as one
+// contiguous run, which must fit in a block.
+int ActionBlockLog2(int num_actions) {
+  int log2 = 10;
+  while ((1 << log2) < num_actions) ++log2;
+  return log2;
+}
+
 }  // namespace
 
 double DefaultExploration(const Model& model) {
@@ -82,8 +120,13 @@ Planner::Planner(std::shared_ptr<const Model> model, const PlannerOptions& optio
       options_(options),
       entropy_(options.algorithm == Algorithm::kPomcpe),
       rollout_knowledge_(model_->has_rollout_policy()),
+      num_actions_(model_->num_actions()),
       gamma_(options.gamma),
-      rng_(options.seed) {
+      rng_(options.seed),
+      actions_(ActionBlockLog2(num_actions_)),
+      action_entropy_(ActionBlockLog2(num_actions_)),
+      spare_actions_(ActionBlockLog2(num_actions_)),
+      spare_action_entropy_(ActionBlockLog2(num_actions_)) {
   ParticleCounts initial;
   for (int i = 0; i < options_.particles; ++i) {
     initial.Add(model_->SampleInitialState(rng_), /*track_entropy=*/false);
@@ -93,8 +136,9 @@ Planner::Planner(std::shared_ptr<const Model> model, const PlannerOptions& optio
 }
 
 void Planner::Expand(int32_t b) {
-  beliefs_[b].first_action = static_cast<int32_t>(actions_.size());
-  actions_.append(model_->num_actions());
+  // Both arrays grow by the same runs, so their indices stay aligned.
+  beliefs_[b].first_action = static_cast<int32_t>(actions_.append(num_actions_));
+  if (entropy_) action_entropy_.append(num_actions_);
 }
 
 int32_t Planner::FindChild(const ActionNode& a, int observation) const {
@@ -104,48 +148,65 @@ int32_t Planner::FindChild(const ActionNode& a, int observation) const {
   return -1;
 }
 
-double Planner::Reduction(const BeliefNode& b, const ActionNode& a) const {
-  if (a.child_particles == 0) return 0.0;
-  const double n = static_cast<double>(a.child_particles);
-  double dh = b.particles.entropy() - a.sum_nh / n;
+double Planner::Reduction(const BeliefNode& b, const ActionEntropy& a) const {
+  // n DH = n H(b) - sum_i n_i H(b_i), and the gate's margin times n is
+  // z (m_b - 1) / 2, so the only division is the one cached in a.
+  const double n_dh = static_cast<double>(a.child_particles) * b.particles.entropy() - a.sum_nh;
   if (options_.entropy_gate > 0) {
-    const double bias =
-        options_.entropy_gate * static_cast<double>(b.particles.distinct() - 1) / (2.0 * n);
-    dh = options_.entropy_gate_hard ? (dh > bias ? dh : 0.0) : std::max(0.0, dh - bias);
+    const double n_bias =
+        options_.entropy_gate * static_cast<double>(b.particles.distinct() - 1) / 2.0;
+    if (options_.entropy_gate_hard) return n_dh > n_bias ? n_dh * a.inv_child_particles : 0.0;
+    return n_dh > n_bias ? (n_dh - n_bias) * a.inv_child_particles : 0.0;
   }
-  return dh;
+  return n_dh * a.inv_child_particles;
+}
+
+double Planner::EntropyDecayAt(int64_t visits) const {
+  const double n = static_cast<double>(visits);
+  switch (options_.entropy_decay) {
+    case EntropyDecay::kUcb:
+      return InvSqrt(visits);
+    case EntropyDecay::kLinear:
+      return 1.0 / n;
+    default:
+      return visits < VisitTables::kSize ? kVisitTables.inv_sqrt_log1p[visits]
+                                         : 1.0 / std::sqrt(std::log(n + 1.0));
+  }
 }
 
 int Planner::SelectAction(int32_t b) {
   const BeliefNode& node = beliefs_[b];
-  const double log_n = std::log(static_cast<double>(std::max<int64_t>(node.visits, 1)));
-  const int num_actions = model_->num_actions();
+  const double sqrt_log_n = SqrtLog(std::max<int64_t>(node.visits, 1));
+  const double exploration = options_.c * sqrt_log_n;
+  // The UCB form of the entropy decay is sqrt(log N(b) / N(b,a)).
+  const double entropy_scale =
+      options_.e * (options_.entropy_decay == EntropyDecay::kUcb ? sqrt_log_n : 1.0);
+  // Reduction() with its per-node part hoisted: n_a DH counts above
+  // `threshold`, less `subtract` (the gate's margin, or nothing).
+  const double h = node.particles.entropy();
+  double threshold = -kInfinity, subtract = 0.0;
+  if (options_.entropy_gate > 0) {
+    threshold = options_.entropy_gate * static_cast<double>(node.particles.distinct() - 1) / 2.0;
+    subtract = options_.entropy_gate_hard ? 0.0 : threshold;
+  }
+  const int num_actions = num_actions_;
+  const ActionNode* actions = &actions_[node.first_action];
+  const ActionEntropy* entropy = entropy_ ? &action_entropy_[node.first_action] : nullptr;
   double best = -kInfinity;
   int choice = 0;
   uint32_t ties = 0;
   for (int i = 0; i < num_actions; ++i) {
-    const ActionNode& a = actions_[node.first_action + i];
+    const ActionNode& a = actions[i];
     double score;
     if (a.visits == 0) {
       score = kInfinity;
     } else {
-      const double n = static_cast<double>(a.visits);
-      const double ucb = std::sqrt(log_n / n);
-      score = a.q + options_.c * ucb;
-      if (entropy_) {
-        double decay;
-        switch (options_.entropy_decay) {
-          case EntropyDecay::kUcb:
-            decay = ucb;
-            break;
-          case EntropyDecay::kLinear:
-            decay = 1.0 / n;
-            break;
-          default:
-            decay = 1.0 / std::sqrt(std::log(n + 1.0));
-            break;
-        }
-        score += options_.e * (Reduction(node, a) + a.max_dh) * decay;
+      score = a.q + exploration * a.explore;
+      if (entropy != nullptr) {
+        const ActionEntropy& x = entropy[i];
+        const double n_dh = static_cast<double>(x.child_particles) * h - x.sum_nh;
+        const double dh = n_dh > threshold ? (n_dh - subtract) * x.inv_child_particles : 0.0;
+        score += entropy_scale * (dh + x.max_dh) * x.decay;
       }
     }
     if (score > best) {
@@ -218,9 +279,10 @@ Planner::SimResult Planner::Simulate(State s, int32_t b, int depth, double gamma
     if (entropy_) {
       const double before = static_cast<double>(particles.total()) * particles.entropy();
       particles.Add(step.next, /*track_entropy=*/true);
-      ActionNode& node = actions_[an];
-      node.sum_nh += static_cast<double>(particles.total()) * particles.entropy() - before;
-      ++node.child_particles;
+      ActionEntropy& stats = action_entropy_[an];
+      stats.sum_nh += static_cast<double>(particles.total()) * particles.entropy() - before;
+      ++stats.child_particles;
+      stats.inv_child_particles = 1.0 / static_cast<double>(stats.child_particles);
     } else {
       particles.Add(step.next, /*track_entropy=*/false);
     }
@@ -254,13 +316,16 @@ Planner::SimResult Planner::Simulate(State s, int32_t b, int depth, double gamma
   ++node.visits;
   ++action.visits;
   action.q += (value - action.q) / static_cast<double>(action.visits);
+  action.explore = InvSqrt(action.visits);
 
   double offer = 0.0;
   if (entropy_) {
-    action.max_dh = std::max(action.max_dh, below);
+    ActionEntropy& stats = action_entropy_[an];
+    stats.decay = EntropyDecayAt(action.visits);
+    stats.max_dh = std::max(stats.max_dh, below);
     double candidate = below;
-    if (action.child_particles >= options_.k_threshold) {
-      candidate = std::max(candidate, Reduction(node, action));
+    if (stats.child_particles >= options_.k_threshold) {
+      candidate = std::max(candidate, Reduction(node, stats));
     }
     double per_level = options_.entropy_discount;
     if (options_.entropy_gamma_discount) per_level *= gamma_;
@@ -291,10 +356,12 @@ int Planner::Recommend(int32_t b) const {
         options_.recommendation == Recommendation::kVisits ||
         (options_.recommendation == Recommendation::kVisitsThenQ && node.particles.entropy() > 0);
     if (options_.recommendation == Recommendation::kValuePlusInformation) {
-      auto score = [&](const ActionNode& x) {
-        return x.q + options_.e * (Reduction(node, x) + x.max_dh);
+      auto score = [&](int action) {
+        const ActionEntropy& x = action_entropy_[node.first_action + action];
+        return actions_[node.first_action + action].q +
+               options_.e * (Reduction(node, x) + x.max_dh);
       };
-      better = score(a) > score(incumbent);
+      better = entropy_ ? score(i) > score(best) : a.q > incumbent.q;
     } else if (by_visits) {
       better = a.visits > incumbent.visits ||
                (a.visits == incumbent.visits && a.q > incumbent.q);
@@ -311,8 +378,10 @@ void Planner::CollectStats(PlanResult* result) const {
   result->actions.clear();
   for (int i = 0; i < model_->num_actions(); ++i) {
     const ActionNode& a = actions_[root.first_action + i];
+    const ActionEntropy* x = entropy_ ? &action_entropy_[root.first_action + i] : nullptr;
     result->actions.push_back(ActionStats{i, a.visits, a.q,
-                                          entropy_ ? Reduction(root, a) : 0.0, a.max_dh});
+                                          x != nullptr ? Reduction(root, *x) : 0.0,
+                                          x != nullptr ? x->max_dh : 0.0});
   }
   result->best_action = Recommend(root_);
   result->nodes = node_count();
@@ -348,7 +417,12 @@ absl::StatusOr<PlanResult> Planner::Plan(const Budget& budget) {
   // The time limit is the budget's time or what is left before the deadline,
   // whichever is shorter; only the latter counts as stopping early.
   absl::Duration limit = absl::InfiniteDuration();
-  if (budget.time > absl::ZeroDuration()) limit = budget.time;
+  if (budget.time > absl::ZeroDuration()) {
+    limit = budget.time;
+    if (budget.started != absl::InfinitePast()) {
+      limit -= std::max(absl::ZeroDuration(), absl::Now() - budget.started);
+    }
+  }
   bool deadline_first = false;
   if (budget.deadline != absl::InfiniteFuture()) {
     const absl::Duration left = budget.deadline - absl::Now();
@@ -380,7 +454,7 @@ absl::StatusOr<PlanResult> Planner::Plan(const Budget& budget) {
       break;
     }
     if ((timed || budget.should_stop) && done >= next_check) {
-      const Clock::time_point now = Clock::now();
+      Clock::time_point now = Clock::now();
       if (now >= end) {
         result.stopped_early = deadline_first;
         break;
@@ -388,11 +462,18 @@ absl::StatusOr<PlanResult> Planner::Plan(const Budget& budget) {
       // The hook may cost far more than a clock read (an RPC's
       // IsCancelled() takes locks): poll it about once a millisecond.
       if (budget.should_stop && now - last_poll >= std::chrono::milliseconds(1)) {
-        last_poll = now;
         if (budget.should_stop()) {
           result.stopped_early = true;
           break;
         }
+        // It may have blocked: time the next interval from here.
+        last_check = last_poll = now = Clock::now();
+        if (now >= end) {
+          result.stopped_early = deadline_first;
+          break;
+        }
+        next_check = done + interval;
+        continue;
       }
       const auto gap = now - last_check;
       if (gap < std::chrono::microseconds(10) && interval < 4096) interval *= 2;
@@ -416,16 +497,19 @@ void Planner::SetRoot(int32_t child, ParticleCounts particles, uint64_t memory) 
   if (!(child == 0 && beliefs_.size() == 1 && actions_.empty())) {
     NodeArena<BeliefNode>& beliefs = spare_beliefs_;
     NodeArena<ActionNode>& actions = spare_actions_;
+    NodeArena<ActionEntropy>& entropy = spare_action_entropy_;
     beliefs.clear();
     actions.clear();
+    entropy.clear();
     beliefs.push_back(std::move(beliefs_[child]));
     for (size_t next = 0; next < beliefs.size(); ++next) {
       BeliefNode& b = beliefs[next];
       b.next_sibling = -1;
       if (b.first_action < 0) continue;
       const int32_t old_first = b.first_action;
-      b.first_action = static_cast<int32_t>(actions.size());
-      for (int i = 0; i < model_->num_actions(); ++i) {
+      b.first_action = static_cast<int32_t>(actions.append(num_actions_));
+      if (entropy_) entropy.append(num_actions_);
+      for (int i = 0; i < num_actions_; ++i) {
         ActionNode a = actions_[old_first + i];
         int32_t new_first = -1;
         for (int32_t c = a.first_child; c >= 0;) {
@@ -436,15 +520,18 @@ void Planner::SetRoot(int32_t child, ParticleCounts particles, uint64_t memory) 
           c = sibling;
         }
         a.first_child = new_first;
-        actions.push_back(a);
+        actions[b.first_action + i] = a;
+        if (entropy_) entropy[b.first_action + i] = action_entropy_[old_first + i];
       }
     }
     beliefs_.swap(beliefs);
     actions_.swap(actions);
+    action_entropy_.swap(entropy);
     // The discarded part of the old tree is freed here; its blocks stay for
     // the next Advance.
     spare_beliefs_.clear();
     spare_actions_.clear();
+    spare_action_entropy_.clear();
   }
   root_ = 0;
   BeliefNode& root = beliefs_[0];
@@ -455,15 +542,18 @@ void Planner::SetRoot(int32_t child, ParticleCounts particles, uint64_t memory) 
   if (root.first_action < 0) Expand(0);
   // The root's entropy was just recomputed; recompute its actions' sums too,
   // so that DH at the root is exact.
-  for (int i = 0; i < model_->num_actions(); ++i) {
-    ActionNode& a = actions_[beliefs_[0].first_action + i];
+  for (int i = 0; entropy_ && i < model_->num_actions(); ++i) {
+    ActionEntropy& a = action_entropy_[beliefs_[0].first_action + i];
     a.sum_nh = 0;
     a.child_particles = 0;
-    for (int32_t c = a.first_child; c >= 0; c = beliefs_[c].next_sibling) {
+    const int32_t first_child = actions_[beliefs_[0].first_action + i].first_child;
+    for (int32_t c = first_child; c >= 0; c = beliefs_[c].next_sibling) {
       const ParticleCounts& p = beliefs_[c].particles;
       a.sum_nh += static_cast<double>(p.total()) * p.entropy();
       a.child_particles += p.total();
     }
+    a.inv_child_particles =
+        a.child_particles > 0 ? 1.0 / static_cast<double>(a.child_particles) : 0.0;
   }
   root_samples_.clear();
   for (const ParticleCounts::Entry& e : beliefs_[0].particles.entries()) {
@@ -567,7 +657,8 @@ Planner::MemoryReport Planner::Memory() const {
   r.action_node_bytes = sizeof(ActionNode);
   r.node_storage_bytes =
       (beliefs_.capacity() + spare_beliefs_.capacity()) * sizeof(BeliefNode) +
-      (actions_.capacity() + spare_actions_.capacity()) * sizeof(ActionNode);
+      (actions_.capacity() + spare_actions_.capacity()) * sizeof(ActionNode) +
+      (action_entropy_.capacity() + spare_action_entropy_.capacity()) * sizeof(ActionEntropy);
   for (size_t i = 0; i < beliefs_.size(); ++i) {
     r.stored_particles += beliefs_[i].particles.total();
     r.particle_heap_bytes += beliefs_[i].particles.HeapBytes();

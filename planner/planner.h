@@ -142,13 +142,27 @@ class Planner {
   double RootReductionByDefinition(int action) const;
 
  private:
+  // The fields every selection reads, kept to 32 bytes so that the action
+  // nodes of one belief node share as few cache lines as possible.
   struct ActionNode {
     double q = 0;
+    // 1 / sqrt(visits), set on each visit: the UCB1 term is then
+    // c sqrt(log N(b)) * explore, one square root per selection instead of
+    // one per action.
+    double explore = 0;
+    int64_t visits = 0;
+    int32_t first_child = -1;
+  };
+  // POMCPe's statistics of an action node, in a parallel array (same index)
+  // that POMCP never allocates.
+  struct ActionEntropy {
     double sum_nh = 0;  // sum_i n_i H(b_i) over the children
     double max_dh = 0;
-    int64_t visits = 0;
+    double decay = 0;   // the entropy term's decay at the current visits
+    // 1 / n_a (0 while n_a = 0), set when n_a changes: DH(b, a) is then a
+    // multiplication, where selection would otherwise divide once per action.
+    double inv_child_particles = 0;
     int64_t child_particles = 0;  // n_a = sum_i n_i
-    int32_t first_child = -1;
   };
   struct BeliefNode {
     ParticleCounts particles;
@@ -171,7 +185,10 @@ class Planner {
   double Rollout(State s, uint64_t memory, int depth, double gamma_pow);
   int SelectAction(int32_t b);
   int Recommend(int32_t b) const;
-  double Reduction(const BeliefNode& b, const ActionNode& a) const;
+  double Reduction(const BeliefNode& b, const ActionEntropy& a) const;
+  // The entropy term's decay at `visits` visits, without the UCB form's
+  // sqrt(log N(b)) (the caller's).
+  double EntropyDecayAt(int64_t visits) const;
   void Expand(int32_t b);
   int32_t FindChild(const ActionNode& a, int observation) const;
   void SetRoot(int32_t child, ParticleCounts particles, uint64_t memory);
@@ -181,14 +198,17 @@ class Planner {
   PlannerOptions options_;
   bool entropy_ = false;  // POMCPe bookkeeping on
   bool rollout_knowledge_ = false;  // the model keeps rollout memory
+  int num_actions_;  // the model's, read once: a virtual call per selection adds up
   double gamma_;
   Rng rng_;
   NodeArena<BeliefNode> beliefs_;
   NodeArena<ActionNode> actions_;
+  NodeArena<ActionEntropy> action_entropy_;  // empty for POMCP
   // The arrays SetRoot compacts the kept subtree into; swapped with the live
   // ones, so their blocks are reused from one Advance to the next.
   NodeArena<BeliefNode> spare_beliefs_;
   NodeArena<ActionNode> spare_actions_;
+  NodeArena<ActionEntropy> spare_action_entropy_;
   int32_t root_ = 0;
   std::vector<State> root_samples_;  // the root's non-terminal particles, flat
   bool terminal_ = false;

@@ -40,6 +40,9 @@ ABSL_FLAG(std::string, tls_key, "", "PEM private key of --tls_cert");
 ABSL_FLAG(std::string, tls_client_ca, "",
           "PEM CA certificates: require and verify client certificates (mutual TLS)");
 ABSL_FLAG(int, threads, 0, "threads serving RPCs (0: gRPC's default)");
+ABSL_FLAG(int, search_slots, 0,
+          "Plans that search at once; the others wait their turn in ~1 ms slices, so "
+          "deadlines hold under load (0: one per core, -1: no limit)");
 ABSL_FLAG(int, v, 0, "verbosity: 1 logs one line per RPC on stderr");
 
 namespace {
@@ -60,6 +63,7 @@ int main(int argc, char** argv) {
   limits.sessions.max_sessions = absl::GetFlag(FLAGS_max_sessions);
   limits.sessions.idle_timeout = absl::GetFlag(FLAGS_session_idle_timeout);
   limits.max_nodes_per_session = absl::GetFlag(FLAGS_max_nodes_per_session);
+  limits.search_slots = absl::GetFlag(FLAGS_search_slots);
   limits.max_budget = absl::GetFlag(FLAGS_max_budget);
   limits.verbosity = absl::GetFlag(FLAGS_v);
   if (const std::string path = absl::GetFlag(FLAGS_auth_token_file); !path.empty()) {
@@ -83,8 +87,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (limits.sessions.max_sessions < 1 || limits.max_nodes_per_session < 0 ||
+      limits.search_slots < -1 ||
       limits.max_budget <= absl::ZeroDuration()) {
-    std::cerr << "pomcpe-server: --max_sessions must be >= 1, --max_nodes_per_session >= 0 "
+    std::cerr << "pomcpe-server: --max_sessions must be >= 1, --max_nodes_per_session >= 0, "
+                 "--search_slots >= -1 "
                  "and --max_budget positive\n";
     return 2;
   }

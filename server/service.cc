@@ -4,10 +4,12 @@
 
 #include "server/access.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <thread>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
@@ -178,7 +180,11 @@ absl::StatusOr<int> Resolve(const Model& model, bool action, bool by_name,
 }  // namespace
 
 PlannerService::PlannerService(ServiceLimits limits)
-    : limits_(limits), sessions_(limits.sessions) {}
+    : limits_(limits), sessions_(limits.sessions) {
+  int slots = limits_.search_slots;
+  if (slots == 0) slots = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (slots > 0) search_slots_ = std::make_unique<CpuSlots>(slots);
+}
 
 grpc::Status PlannerService::ListDomains(grpc::ServerContext* context, const v1::ListDomainsRequest*,
                                          v1::ListDomainsResponse* response) {
@@ -260,6 +266,9 @@ absl::StatusOr<std::shared_ptr<Session>> PlannerService::FindForCaller(
 
 grpc::Status PlannerService::Plan(grpc::ServerContext* context, const v1::PlanRequest* request,
                                   v1::PlanResponse* response) {
+  // The budget counts from here: time spent waiting for the session or for
+  // a core is the caller's time too.
+  const absl::Time arrived = absl::Now();
   RpcLog log(limits_.verbosity, "Plan", request->session_id());
   if (absl::Status auth = CheckServerToken(*context, limits_.auth_token); !auth.ok()) {
     return log.Done(ToGrpc(auth));
@@ -272,7 +281,16 @@ grpc::Status PlannerService::Plan(grpc::ServerContext* context, const v1::PlanRe
   std::lock_guard<std::mutex> lock(s.mu);
   s.last_used = absl::Now();
   budget->deadline = Deadline(*context);
-  budget->should_stop = [context] { return context->IsCancelled(); };
+  budget->started = arrived;
+  const absl::Time end =
+      std::min(budget->deadline, budget->time > absl::ZeroDuration() ? arrived + budget->time
+                                                                     : absl::InfiniteFuture());
+  CpuSlots::Hold core(search_slots_.get(), end);
+  budget->should_stop = [context, &core] {
+    if (context->IsCancelled()) return true;
+    core.Yield();
+    return false;
+  };
   absl::StatusOr<PlanResult> result = s.planner->Plan(*budget);
   if (!result.ok()) return log.Done(ToGrpc(result.status()));
   FillPlan(*s.model, *result, response);
@@ -310,6 +328,7 @@ grpc::Status PlannerService::PlanStream(grpc::ServerContext* context,
   const absl::Time end = total->time > absl::ZeroDuration() ? start + total->time
                                                             : absl::InfiniteFuture();
   const absl::Time deadline = Deadline(*context);
+  CpuSlots::Hold core(search_slots_.get(), std::min(end, deadline));
   int64_t simulations = 0;
   PlanResult last;
   bool done = false;
@@ -319,7 +338,11 @@ grpc::Status PlannerService::PlanStream(grpc::ServerContext* context,
     if (slice.time <= absl::ZeroDuration()) slice.time = absl::Nanoseconds(1);
     if (total->simulations > 0) slice.simulations = total->simulations - simulations;
     slice.deadline = deadline;
-    slice.should_stop = [context] { return context->IsCancelled(); };
+    slice.should_stop = [context, &core] {
+      if (context->IsCancelled()) return true;
+      core.Yield();
+      return false;
+    };
     absl::StatusOr<PlanResult> r = s.planner->Plan(slice);
     if (!r.ok()) return log.Done(ToGrpc(r.status()));
     simulations += r->simulations;

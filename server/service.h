@@ -13,6 +13,7 @@
 #include "absl/time/time.h"
 #include "pomcpe/v1/planner_service.grpc.pb.h"
 #include "server/model_source.h"
+#include "server/cpu_slots.h"
 #include "server/session_manager.h"
 
 namespace pomcpe {
@@ -28,6 +29,9 @@ struct ServiceLimits {
   std::string auth_token;
   // One log line per RPC on stderr when > 0.
   int verbosity = 0;
+  // Searches that run at once (server/cpu_slots.h): 0 = one per core,
+  // -1 = no admission control (every Plan searches in its own thread).
+  int search_slots = 0;
 };
 
 class PlannerService final : public pomcpe::v1::Planner::Service {
@@ -70,6 +74,7 @@ class PlannerService final : public pomcpe::v1::Planner::Service {
 
   const ServiceLimits limits_;
   SessionManager sessions_;
+  std::unique_ptr<CpuSlots> search_slots_;  // null: no admission control
 };
 
 }  // namespace pomcpe

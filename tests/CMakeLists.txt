@@ -9,7 +9,7 @@ endfunction()
 
 pomcpe_test(entropy_test entropy_test.cc)
 pomcpe_test(domains_test long_hallway_test.cc tiger_test.cc rocksample_test.cc registry_test.cc)
-pomcpe_test(planner_test planner_test.cc)
+pomcpe_test(planner_test planner_test.cc node_arena_test.cc)
 pomcpe_test(statistical_test statistical_test.cc)
 target_compile_definitions(statistical_test PRIVATE POMCPE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 pomcpe_test(experiment_test experiment_test.cc)
@@ -18,6 +18,10 @@ add_executable(service_test service_test.cc)
 target_link_libraries(service_test PRIVATE pomcpe_service pomcpe_experiment grpc_health_proto
   GTest::gtest_main GTest::gmock)
 gtest_discover_tests(service_test DISCOVERY_TIMEOUT 60)
+
+add_executable(cpu_slots_test cpu_slots_test.cc)
+target_link_libraries(cpu_slots_test PRIVATE pomcpe_service GTest::gtest_main)
+gtest_discover_tests(cpu_slots_test DISCOVERY_TIMEOUT 60)
 
 add_executable(service_access_test service_access_test.cc)
 target_link_libraries(service_access_test PRIVATE pomcpe_service grpc_health_proto GTest::gtest_main

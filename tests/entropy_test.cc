@@ -4,6 +4,7 @@
 
 #include "planner/entropy.h"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -69,6 +70,27 @@ TEST(EntropyUpdate, SkewedSetWithOneRareParticleStaysAccurate) {
   EXPECT_NEAR(counts.entropy(), exact, 1e-12 * exact);
   // Not a requirement, a record of why the rearranged form is used.
   EXPECT_GT(std::abs(thesis - exact), std::abs(counts.entropy() - exact));
+}
+
+TEST(EntropyUpdate, TabulatedCountsAgreeWithLibmOnBothSidesOfTheTable) {
+  // Every (n, c) near the table's edge and a spread below it: the tabulated
+  // update must match the log1p form to within 1e-14 relative.
+  auto reference = [](double h, int64_t n, int64_t c) {
+    const double dn = static_cast<double>(n), dc = static_cast<double>(c);
+    return (dn * h - XLog1pInv(dc) + XLog1pInv(dn) + std::log1p((dn - dc) / (dc + 1.0))) /
+           (dn + 1.0);
+  };
+  const int64_t edge = EntropyTables::kSize;
+  for (int64_t n : {int64_t{1}, int64_t{2}, int64_t{17}, int64_t{1000}, edge - 2, edge - 1, edge,
+                    edge + 1, int64_t{100000}}) {
+    for (int64_t c : {int64_t{0}, int64_t{1}, n / 2, n - 1, n}) {
+      if (c > n) continue;
+      const double h = 0.3;
+      const double want = reference(h, n, c);
+      EXPECT_NEAR(EntropyAfterAdd(h, n, c), want, 1e-14 * std::max(1.0, want))
+          << "n=" << n << " c=" << c;
+    }
+  }
 }
 
 TEST(EntropyUpdate, ThesisFormulaReproducesItsOwnBaseCases) {

@@ -1,0 +1,345 @@
+// Copyright 2026 The pomcpe Authors.
+//
+// pomcpe-load: N concurrent sessions against a running server, each looping
+// Plan(time budget) / Advance for R rounds, as remote agents would. Reports
+//  - deadline overshoot: p50 / p99 / max of (a Plan's wall time at the
+//    client - its budget);
+//  - RPC overhead: the p50 wall time of a 1-simulation Plan over gRPC minus
+//    the p50 of the same Plan in this process (same domain, options, seed);
+//  - throughput (Plans and simulations per second), errors by status code,
+//    and the server's RSS before and after (from /proc, with --server_pid).
+// As a table, or one JSON object with --json. Loopback only (the server
+// must be on 127.0.0.1, ::1 or localhost), bounded by --rounds and by
+// --max_seconds.
+//
+//   build/bin/pomcpe-load --server=127.0.0.1:50051 --sessions=32 --rounds=20
+//     --budget_ms=50 --server_pid=$(pgrep pomcpe-server)
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "absl/flags/flag.h"
+#include "absl/flags/parse.h"
+#include "absl/flags/usage.h"
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/synchronization/mutex.h"
+#include "domains/registry.h"
+#include "grpcpp/grpcpp.h"
+#include "planner/planner.h"
+#include "pomcpe/v1/planner_service.grpc.pb.h"
+#include "server/planner_config.h"
+
+ABSL_FLAG(std::string, server, "127.0.0.1:50051", "host:port of the server (loopback only)");
+ABSL_FLAG(int, sessions, 8, "concurrent sessions, one client thread each");
+ABSL_FLAG(int, rounds, 20, "Plan / Advance rounds per session");
+ABSL_FLAG(int, budget_ms, 50, "time budget of each Plan");
+ABSL_FLAG(std::string, domain, "long_hallway", "domain of every session");
+ABSL_FLAG(std::string, params, "", "domain parameters");
+ABSL_FLAG(std::string, algorithm, "pomcpe", "pomcp or pomcpe");
+ABSL_FLAG(int, particles, 1000, "root particles per session");
+ABSL_FLAG(int, overhead_samples, 500,
+          "1-simulation Plans timed over gRPC and in process (0: skip)");
+ABSL_FLAG(int, server_pid, 0, "the server's process id, to report its RSS (0: not reported)");
+ABSL_FLAG(int, max_seconds, 600, "stop every session after this long");
+ABSL_FLAG(bool, json, false, "print one JSON object instead of a table");
+
+namespace {
+
+namespace v1 = ::pomcpe::v1;
+using Clock = std::chrono::steady_clock;
+
+double Percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const size_t i = static_cast<size_t>(p * static_cast<double>(v.size() - 1) + 0.5);
+  return v[std::min(i, v.size() - 1)];
+}
+
+// VmRSS or VmHWM of a process, in MiB; 0 when it cannot be read.
+double ProcMiB(int pid, const std::string& field) {
+  if (pid <= 0) return 0.0;
+  std::ifstream in(absl::StrCat("/proc/", pid, "/status"));
+  std::string line;
+  while (std::getline(in, line)) {
+    if (absl::StartsWith(line, field + ":")) {
+      return std::strtod(line.c_str() + field.size() + 1, nullptr) / 1024.0;
+    }
+  }
+  return 0.0;
+}
+
+bool IsLoopback(const std::string& address) {
+  return absl::StartsWith(address, "127.") || absl::StartsWith(address, "localhost:") ||
+         absl::StartsWith(address, "[::1]:") || absl::StartsWith(address, "ipv4:127.");
+}
+
+v1::CreateSessionRequest SessionRequest(uint64_t seed) {
+  v1::CreateSessionRequest request;
+  request.set_domain(absl::GetFlag(FLAGS_domain));
+  request.set_params(absl::GetFlag(FLAGS_params));
+  request.mutable_planner()->set_algorithm(absl::GetFlag(FLAGS_algorithm) == "pomcp"
+                                               ? v1::POMCP
+                                               : v1::POMCPE);
+  request.mutable_planner()->set_particles(absl::GetFlag(FLAGS_particles));
+  request.mutable_planner()->set_seed(seed);
+  return request;
+}
+
+std::unique_ptr<grpc::ClientContext> Context(const std::string& token, absl::Duration timeout) {
+  auto c = std::make_unique<grpc::ClientContext>();
+  c->set_deadline(std::chrono::system_clock::now() + absl::ToChronoNanoseconds(timeout));
+  if (!token.empty()) c->AddMetadata("pomcpe-session-token", token);
+  return c;
+}
+
+struct Totals {
+  absl::Mutex mu;
+  std::vector<double> overshoot_ms ABSL_GUARDED_BY(mu);
+  int64_t plans ABSL_GUARDED_BY(mu) = 0;
+  int64_t simulations ABSL_GUARDED_BY(mu) = 0;
+  std::map<std::string, int64_t> errors ABSL_GUARDED_BY(mu);
+
+  void Error(const std::string& what, const grpc::Status& s) {
+    absl::MutexLock lock(&mu);
+    ++errors[absl::StrCat(what, ": ", s.error_code(), " ", s.error_message())];
+  }
+};
+
+// One agent: plays episodes in its own copy of the world, asking the server
+// for each action.
+void RunSession(v1::Planner::StubInterface* stub, const pomcpe::Model& world, int index,
+                Clock::time_point stop_at, Totals* totals) {
+  const absl::Duration budget = absl::Milliseconds(absl::GetFlag(FLAGS_budget_ms));
+  const absl::Duration timeout = budget + absl::Seconds(30);
+  pomcpe::Rng rng(pomcpe::DeriveSeed(1, static_cast<uint64_t>(index)));
+  std::string id, token;
+  pomcpe::State state = 0;
+  auto start_episode = [&]() -> bool {
+    v1::Session session;
+    grpc::Status s = stub->CreateSession(Context("", timeout).get(),
+                                         SessionRequest(rng.Next() % 1000000), &session);
+    if (!s.ok()) {
+      totals->Error("CreateSession", s);
+      return false;
+    }
+    id = session.session_id();
+    token = session.session_token();
+    state = world.SampleInitialState(rng);
+    return true;
+  };
+  auto end_episode = [&] {
+    v1::DeleteSessionRequest request;
+    request.set_session_id(id);
+    v1::DeleteSessionResponse response;
+    grpc::Status s = stub->DeleteSession(Context(token, timeout).get(), request, &response);
+    if (!s.ok()) totals->Error("DeleteSession", s);
+    id.clear();
+  };
+  for (int round = 0; round < absl::GetFlag(FLAGS_rounds) && Clock::now() < stop_at; ++round) {
+    if (id.empty() && !start_episode()) return;
+    v1::PlanRequest plan;
+    plan.set_session_id(id);
+    plan.mutable_time_budget()->set_seconds(absl::ToInt64Seconds(budget));
+    plan.mutable_time_budget()->set_nanos(
+        static_cast<int32_t>(absl::ToInt64Nanoseconds(budget) % 1'000'000'000));
+    v1::PlanResponse response;
+    const Clock::time_point sent = Clock::now();
+    grpc::Status s = stub->Plan(Context(token, timeout).get(), plan, &response);
+    const double wall_ms =
+        std::chrono::duration<double, std::milli>(Clock::now() - sent).count();
+    if (!s.ok()) {
+      totals->Error("Plan", s);
+      continue;
+    }
+    {
+      absl::MutexLock lock(&totals->mu);
+      totals->overshoot_ms.push_back(wall_ms - absl::ToDoubleMilliseconds(budget));
+      ++totals->plans;
+      totals->simulations += response.simulations();
+    }
+    const pomcpe::StepResult step = world.Step(state, response.best_action(), rng);
+    v1::AdvanceRequest advance;
+    advance.set_session_id(id);
+    advance.set_action_index(response.best_action());
+    advance.set_observation_index(step.observation);
+    v1::AdvanceResponse advanced;
+    s = stub->Advance(Context(token, timeout).get(), advance, &advanced);
+    if (!s.ok()) totals->Error("Advance", s);
+    state = step.next;
+    if (!s.ok() || step.terminal || advanced.terminal()) end_episode();
+  }
+  if (!id.empty()) end_episode();
+}
+
+struct Overhead {
+  double rpc_us = 0, in_process_us = 0;
+};
+
+// p50 of a 1-simulation Plan over gRPC and in process, on sessions created
+// the same way.
+Overhead MeasureOverhead(v1::Planner::StubInterface* stub,
+                         std::shared_ptr<const pomcpe::Model> model, int samples,
+                         Totals* totals) {
+  Overhead out;
+  const absl::Duration timeout = absl::Seconds(10);
+  v1::Session session;
+  grpc::Status s = stub->CreateSession(Context("", timeout).get(), SessionRequest(1), &session);
+  if (!s.ok()) {
+    totals->Error("CreateSession", s);
+    return out;
+  }
+  std::vector<double> rpc, local;
+  v1::PlanRequest plan;
+  plan.set_session_id(session.session_id());
+  plan.set_max_simulations(1);
+  for (int i = 0; i < samples; ++i) {
+    v1::PlanResponse response;
+    auto context = Context(session.session_token(), timeout);
+    const Clock::time_point sent = Clock::now();
+    s = stub->Plan(context.get(), plan, &response);
+    rpc.push_back(std::chrono::duration<double, std::micro>(Clock::now() - sent).count());
+    if (!s.ok()) totals->Error("Plan(1)", s);
+  }
+  v1::DeleteSessionRequest del;
+  del.set_session_id(session.session_id());
+  v1::DeleteSessionResponse deleted;
+  stub->DeleteSession(Context(session.session_token(), timeout).get(), del, &deleted);
+
+  absl::StatusOr<pomcpe::PlannerOptions> options =
+      pomcpe::OptionsFromConfig(SessionRequest(1).planner(), 10000000);
+  if (!options.ok()) return out;
+  absl::StatusOr<std::unique_ptr<pomcpe::Planner>> planner =
+      pomcpe::Planner::Create(model, *options);
+  if (!planner.ok()) return out;
+  pomcpe::Budget budget;
+  budget.simulations = 1;
+  for (int i = 0; i < samples; ++i) {
+    const Clock::time_point start = Clock::now();
+    absl::StatusOr<pomcpe::PlanResult> result = (*planner)->Plan(budget);
+    local.push_back(std::chrono::duration<double, std::micro>(Clock::now() - start).count());
+    if (!result.ok()) break;
+  }
+  out.rpc_us = Percentile(rpc, 0.5);
+  out.in_process_us = Percentile(local, 0.5);
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  absl::SetProgramUsageMessage(
+      "pomcpe-load --server=127.0.0.1:PORT [--sessions=N --rounds=R --budget_ms=B --json]");
+  absl::ParseCommandLine(argc, argv);
+  const std::string address = absl::GetFlag(FLAGS_server);
+  if (!IsLoopback(address)) {
+    std::cerr << "pomcpe-load: --server must be a loopback address (127.x.x.x, [::1], "
+                 "localhost), got "
+              << address << "\n";
+    return 2;
+  }
+  const int sessions = absl::GetFlag(FLAGS_sessions);
+  if (sessions < 1 || sessions > 1024 || absl::GetFlag(FLAGS_rounds) < 1 ||
+      absl::GetFlag(FLAGS_budget_ms) < 1) {
+    std::cerr << "pomcpe-load: --sessions must be in [1, 1024], --rounds and --budget_ms >= 1\n";
+    return 2;
+  }
+  absl::StatusOr<std::unique_ptr<pomcpe::Model>> made =
+      pomcpe::MakeModel(absl::GetFlag(FLAGS_domain), absl::GetFlag(FLAGS_params));
+  if (!made.ok()) {
+    std::cerr << "pomcpe-load: " << made.status() << "\n";
+    return 2;
+  }
+  std::shared_ptr<const pomcpe::Model> model(*std::move(made));
+  grpc::ChannelArguments args;
+  // One connection per session, as separate agents would have.
+  args.SetInt(GRPC_ARG_USE_LOCAL_SUBCHANNEL_POOL, 1);
+  std::vector<std::unique_ptr<v1::Planner::StubInterface>> stubs;
+  for (int i = 0; i < sessions; ++i) {
+    args.SetInt("pomcpe.load.channel", i);  // distinct args: distinct channels
+    stubs.push_back(v1::Planner::NewStub(
+        grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args)));
+  }
+  const int pid = absl::GetFlag(FLAGS_server_pid);
+  const double rss_before = ProcMiB(pid, "VmRSS");
+  Totals totals;
+  const Overhead overhead =
+      absl::GetFlag(FLAGS_overhead_samples) > 0
+          ? MeasureOverhead(stubs[0].get(), model, absl::GetFlag(FLAGS_overhead_samples),
+                            &totals)
+          : Overhead();
+
+  const Clock::time_point start = Clock::now();
+  const Clock::time_point stop_at = start + std::chrono::seconds(absl::GetFlag(FLAGS_max_seconds));
+  std::vector<std::thread> threads;
+  for (int i = 0; i < sessions; ++i) {
+    threads.emplace_back(RunSession, stubs[i].get(), std::cref(*model), i, stop_at, &totals);
+  }
+  double rss_peak_during = 0;
+  std::atomic<bool> done{false};
+  std::thread sampler([&] {
+    while (!done.load()) {
+      rss_peak_during = std::max(rss_peak_during, ProcMiB(pid, "VmRSS"));
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+  });
+  for (std::thread& t : threads) t.join();
+  done = true;
+  sampler.join();
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  const double rss_after = ProcMiB(pid, "VmRSS");
+
+  absl::MutexLock lock(&totals.mu);
+  int64_t errors = 0;
+  for (const auto& [what, n] : totals.errors) errors += n;
+  const double p50 = Percentile(totals.overshoot_ms, 0.5);
+  const double p99 = Percentile(totals.overshoot_ms, 0.99);
+  const double max = totals.overshoot_ms.empty()
+                         ? 0.0
+                         : *std::max_element(totals.overshoot_ms.begin(),
+                                             totals.overshoot_ms.end());
+  const double overhead_us = overhead.rpc_us - overhead.in_process_us;
+  if (absl::GetFlag(FLAGS_json)) {
+    std::cout << absl::StrFormat(
+        "{\"sessions\": %d, \"rounds\": %d, \"budget_ms\": %d, \"domain\": \"%s\", "
+        "\"plans\": %d, \"errors\": %d, \"overshoot_p50_ms\": %.3f, \"overshoot_p99_ms\": %.3f, "
+        "\"overshoot_max_ms\": %.3f, \"plans_per_sec\": %.1f, \"sims_per_sec\": %.0f, "
+        "\"rpc_plan1_p50_us\": %.1f, \"in_process_plan1_p50_us\": %.1f, "
+        "\"rpc_overhead_p50_us\": %.1f, \"server_rss_before_mib\": %.1f, "
+        "\"server_rss_peak_mib\": %.1f, \"server_rss_after_mib\": %.1f, \"seconds\": %.2f}\n",
+        sessions, absl::GetFlag(FLAGS_rounds), absl::GetFlag(FLAGS_budget_ms),
+        absl::GetFlag(FLAGS_domain), totals.plans, errors, p50, p99, max,
+        static_cast<double>(totals.plans) / seconds,
+        static_cast<double>(totals.simulations) / seconds, overhead.rpc_us,
+        overhead.in_process_us, overhead_us, rss_before, rss_peak_during, rss_after, seconds);
+  } else {
+    std::cout << absl::StrFormat(
+        "%8s %6s %6s %6s %6s  %9s %9s %9s  %8s %10s  %9s  %s\n", "sessions", "rounds",
+        "budget", "plans", "errors", "over p50", "over p99", "over max", "plans/s", "sims/s",
+        "rpc ovh", "server RSS MiB before/peak/after");
+    std::cout << absl::StrFormat(
+        "%8d %6d %4dms %6d %6d  %7.3fms %7.3fms %7.3fms  %8.1f %10.0f  %7.1fus  "
+        "%.1f / %.1f / %.1f\n",
+        sessions, absl::GetFlag(FLAGS_rounds), absl::GetFlag(FLAGS_budget_ms), totals.plans,
+        errors, p50, p99, max, static_cast<double>(totals.plans) / seconds,
+        static_cast<double>(totals.simulations) / seconds, overhead_us, rss_before,
+        rss_peak_during, rss_after);
+    if (overhead.rpc_us > 0) {
+      std::cout << absl::StrFormat(
+          "1-simulation Plan p50: %.1f us over gRPC, %.1f us in process\n", overhead.rpc_us,
+          overhead.in_process_us);
+    }
+  }
+  for (const auto& [what, n] : totals.errors) std::cerr << n << " x " << what << "\n";
+  return errors == 0 ? 0 : 1;
+}

@@ -1,0 +1,77 @@
+// Copyright 2026 The pomcpe Authors.
+//
+// Admission control for searches: at most `slots` Plans search at once (one
+// per core by default), and a search that holds a slot while others wait
+// hands it over about once a millisecond, in arrival order. Why: with more
+// searching threads than cores, the kernel deschedules a thread for tens of
+// milliseconds at a time (32 threads on 2 cores: each runs one slice in
+// 16), so a search whose deadline passes while it is off the core answers
+// that much late. A search waiting here sleeps on a deadline instead, and a
+// sleeping thread that wakes is scheduled at once; the slot it gave up kept
+// the cores busy in the meantime.
+//
+// Thread safety: every method may be called from any thread.
+
+#ifndef POMCPE_SERVER_CPU_SLOTS_H_
+#define POMCPE_SERVER_CPU_SLOTS_H_
+
+#include <atomic>
+#include <cstdint>
+#include <set>
+
+#include "absl/synchronization/mutex.h"
+#include "absl/time/time.h"
+
+namespace pomcpe {
+
+class CpuSlots {
+ public:
+  // `slots` >= 1.
+  explicit CpuSlots(int slots);
+
+  CpuSlots(const CpuSlots&) = delete;
+  CpuSlots& operator=(const CpuSlots&) = delete;
+
+  // Waits, first come first served, for a free slot until `deadline`; true
+  // when a slot was taken (the caller must Release it).
+  bool Acquire(absl::Time deadline);
+  void Release();
+
+  // True when some caller is waiting in Acquire.
+  bool contended() const { return waiting_.load(std::memory_order_relaxed) > 0; }
+  int slots() const { return slots_; }
+
+  // A slot held for the length of one search.
+  class Hold {
+   public:
+    // Acquires a slot of `slots` (nullptr: no admission control) waiting
+    // until `deadline` at most; without one the search runs anyway (it owes
+    // its caller one simulation), it just does not hold a slot.
+    Hold(CpuSlots* slots, absl::Time deadline);
+    ~Hold();
+    Hold(const Hold&) = delete;
+    Hold& operator=(const Hold&) = delete;
+
+    // Between simulations: when others wait, gives the slot to the first of
+    // them and queues again (until the deadline). Cheap when no one waits.
+    void Yield();
+    bool held() const { return held_; }
+
+   private:
+    CpuSlots* slots_;
+    absl::Time deadline_;
+    bool held_ = false;
+  };
+
+ private:
+  const int slots_;
+  absl::Mutex mu_;
+  int free_ ABSL_GUARDED_BY(mu_);
+  uint64_t next_ticket_ ABSL_GUARDED_BY(mu_) = 0;
+  std::set<uint64_t> queue_ ABSL_GUARDED_BY(mu_);  // tickets of waiting callers
+  std::atomic<int> waiting_{0};
+};
+
+}  // namespace pomcpe
+
+#endif  // POMCPE_SERVER_CPU_SLOTS_H_

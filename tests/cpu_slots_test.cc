@@ -1,0 +1,90 @@
+// Copyright 2026 The pomcpe Authors.
+
+#include "server/cpu_slots.h"
+
+#include <algorithm>
+#include <atomic>
+#include <thread>
+#include <vector>
+
+#include "gtest/gtest.h"
+
+namespace pomcpe {
+namespace {
+
+TEST(CpuSlots, NeverMoreHoldersThanSlotsAndEveryoneGetsTurns) {
+  CpuSlots slots(2);
+  std::atomic<int> holding{0}, most{0};
+  std::vector<int> turns(8, 0);
+  std::vector<std::thread> threads;
+  const absl::Time end = absl::Now() + absl::Milliseconds(200);
+  for (int t = 0; t < 8; ++t) {
+    threads.emplace_back([&, t] {
+      CpuSlots::Hold hold(&slots, end);
+      while (absl::Now() < end) {
+        if (hold.held()) {
+          const int now = holding.fetch_add(1) + 1;
+          int seen = most.load();
+          while (now > seen && !most.compare_exchange_weak(seen, now)) {
+          }
+          ++turns[t];
+          absl::SleepFor(absl::Microseconds(200));
+          holding.fetch_sub(1);
+        }
+        hold.Yield();
+      }
+    });
+  }
+  for (std::thread& t : threads) t.join();
+  EXPECT_LE(most.load(), 2);
+  for (int t = 0; t < 8; ++t) EXPECT_GT(turns[t], 3) << "thread " << t << " starved";
+}
+
+TEST(CpuSlots, AcquireGivesUpAtTheDeadline) {
+  CpuSlots slots(1);
+  ASSERT_TRUE(slots.Acquire(absl::InfiniteFuture()));
+  const absl::Time start = absl::Now();
+  EXPECT_FALSE(slots.Acquire(start + absl::Milliseconds(30)));
+  EXPECT_GE(absl::Now() - start, absl::Milliseconds(29));
+  EXPECT_FALSE(slots.contended());  // the waiter left the queue
+  slots.Release();
+  EXPECT_TRUE(slots.Acquire(absl::Now()));
+  slots.Release();
+}
+
+TEST(CpuSlots, YieldHandsTheSlotToTheWaiterInArrivalOrder) {
+  CpuSlots slots(1);
+  CpuSlots::Hold first(&slots, absl::InfiniteFuture());
+  ASSERT_TRUE(first.held());
+  first.Yield();  // nobody waits: keeps the slot
+  EXPECT_TRUE(first.held());
+  std::atomic<int> order{0};
+  int second_turn = -1, third_turn = -1;
+  std::thread second([&] {
+    CpuSlots::Hold hold(&slots, absl::InfiniteFuture());
+    second_turn = order.fetch_add(1);
+  });
+  while (!slots.contended()) absl::SleepFor(absl::Microseconds(50));
+  std::thread third([&] {
+    absl::SleepFor(absl::Milliseconds(5));  // queues after `second`
+    CpuSlots::Hold hold(&slots, absl::InfiniteFuture());
+    third_turn = order.fetch_add(1);
+  });
+  absl::SleepFor(absl::Milliseconds(20));
+  first.Yield();  // to `second`, then back in line behind `third`
+  second.join();
+  third.join();
+  EXPECT_EQ(second_turn, 0);
+  EXPECT_EQ(third_turn, 1);
+  EXPECT_TRUE(first.held());
+}
+
+TEST(CpuSlots, NoSlotsMeansNoAdmissionControl) {
+  CpuSlots::Hold hold(nullptr, absl::InfiniteFuture());
+  EXPECT_FALSE(hold.held());
+  hold.Yield();
+  EXPECT_FALSE(hold.held());
+}
+
+}  // namespace
+}  // namespace pomcpe
