@@ -106,6 +106,7 @@ std::unique_ptr<grpc::ClientContext> Context(const std::string& token, absl::Dur
 struct Totals {
   absl::Mutex mu;
   std::vector<double> overshoot_ms ABSL_GUARDED_BY(mu);
+  std::vector<double> search_overshoot_ms ABSL_GUARDED_BY(mu);  // the server's own elapsed
   int64_t plans ABSL_GUARDED_BY(mu) = 0;
   int64_t simulations ABSL_GUARDED_BY(mu) = 0;
   std::map<std::string, int64_t> errors ABSL_GUARDED_BY(mu);
@@ -165,6 +166,10 @@ void RunSession(v1::Planner::StubInterface* stub, const pomcpe::Model& world, in
     {
       absl::MutexLock lock(&totals->mu);
       totals->overshoot_ms.push_back(wall_ms - absl::ToDoubleMilliseconds(budget));
+      totals->search_overshoot_ms.push_back(
+          static_cast<double>(response.elapsed().seconds()) * 1e3 +
+          static_cast<double>(response.elapsed().nanos()) / 1e6 -
+          absl::ToDoubleMilliseconds(budget));
       ++totals->plans;
       totals->simulations += response.simulations();
     }
@@ -304,6 +309,11 @@ int main(int argc, char** argv) {
   for (const auto& [what, n] : totals.errors) errors += n;
   const double p50 = Percentile(totals.overshoot_ms, 0.5);
   const double p99 = Percentile(totals.overshoot_ms, 0.99);
+  // The search's own elapsed time (PlanResponse.elapsed, from when the
+  // planner started) less the budget: what the search overshot, without the
+  // network, the queueing before the planner and the client's scheduling.
+  const double search_p50 = Percentile(totals.search_overshoot_ms, 0.5);
+  const double search_p99 = Percentile(totals.search_overshoot_ms, 0.99);
   const double max = totals.overshoot_ms.empty()
                          ? 0.0
                          : *std::max_element(totals.overshoot_ms.begin(),
@@ -313,25 +323,27 @@ int main(int argc, char** argv) {
     std::cout << absl::StrFormat(
         "{\"sessions\": %d, \"rounds\": %d, \"budget_ms\": %d, \"domain\": \"%s\", "
         "\"plans\": %d, \"errors\": %d, \"overshoot_p50_ms\": %.3f, \"overshoot_p99_ms\": %.3f, "
-        "\"overshoot_max_ms\": %.3f, \"plans_per_sec\": %.1f, \"sims_per_sec\": %.0f, "
+        "\"overshoot_max_ms\": %.3f, \"search_overshoot_p50_ms\": %.3f, "
+        "\"search_overshoot_p99_ms\": %.3f, \"plans_per_sec\": %.1f, \"sims_per_sec\": %.0f, "
         "\"rpc_plan1_p50_us\": %.1f, \"in_process_plan1_p50_us\": %.1f, "
         "\"rpc_overhead_p50_us\": %.1f, \"server_rss_before_mib\": %.1f, "
         "\"server_rss_peak_mib\": %.1f, \"server_rss_after_mib\": %.1f, \"seconds\": %.2f}\n",
         sessions, absl::GetFlag(FLAGS_rounds), absl::GetFlag(FLAGS_budget_ms),
-        absl::GetFlag(FLAGS_domain), totals.plans, errors, p50, p99, max,
+        absl::GetFlag(FLAGS_domain), totals.plans, errors, p50, p99, max, search_p50, search_p99,
         static_cast<double>(totals.plans) / seconds,
         static_cast<double>(totals.simulations) / seconds, overhead.rpc_us,
         overhead.in_process_us, overhead_us, rss_before, rss_peak_during, rss_after, seconds);
   } else {
     std::cout << absl::StrFormat(
-        "%8s %6s %6s %6s %6s  %9s %9s %9s  %8s %10s  %9s  %s\n", "sessions", "rounds",
-        "budget", "plans", "errors", "over p50", "over p99", "over max", "plans/s", "sims/s",
+        "%8s %6s %6s %6s %6s  %9s %9s %9s %10s  %8s %10s  %9s  %s\n", "sessions", "rounds",
+        "budget", "plans", "errors", "over p50", "over p99", "over max", "search p99", "plans/s",
+        "sims/s",
         "rpc ovh", "server RSS MiB before/peak/after");
     std::cout << absl::StrFormat(
-        "%8d %6d %4dms %6d %6d  %7.3fms %7.3fms %7.3fms  %8.1f %10.0f  %7.1fus  "
+        "%8d %6d %4dms %6d %6d  %7.3fms %7.3fms %7.3fms %8.3fms  %8.1f %10.0f  %7.1fus  "
         "%.1f / %.1f / %.1f\n",
         sessions, absl::GetFlag(FLAGS_rounds), absl::GetFlag(FLAGS_budget_ms), totals.plans,
-        errors, p50, p99, max, static_cast<double>(totals.plans) / seconds,
+        errors, p50, p99, max, search_p99, static_cast<double>(totals.plans) / seconds,
         static_cast<double>(totals.simulations) / seconds, overhead_us, rss_before,
         rss_peak_during, rss_after);
     if (overhead.rpc_us > 0) {
