@@ -180,9 +180,11 @@ void BM_EntropyAfterAdd(benchmark::State& state, int64_t base) {
   }
 }
 
-// Advance after a short search, so the child holds few particles and the
-// top-up samples most of the 1 000.
-void BM_AdvanceWithTopUp(benchmark::State& state, Domain domain, Algorithm algorithm) {
+// Advance after a search of `searched` simulations: after a short one the
+// child holds few particles and the top-up samples most of the 1 000; after
+// a full one Advance also moves the kept subtree and frees the rest.
+void BM_AdvanceWithTopUp(benchmark::State& state, Domain domain, Algorithm algorithm,
+                         int64_t searched) {
   const std::shared_ptr<const Model> model = Load(domain);
   if (model == nullptr) {
     state.SkipWithError("model failed to load");
@@ -193,7 +195,7 @@ void BM_AdvanceWithTopUp(benchmark::State& state, Domain domain, Algorithm algor
     state.PauseTiming();
     std::unique_ptr<Planner> planner = NewPlanner(model, algorithm);
     Budget budget;
-    budget.simulations = 200;
+    budget.simulations = searched;
     absl::StatusOr<PlanResult> plan = planner->Plan(budget);
     Rng world(7);
     const StepResult step =
@@ -231,10 +233,13 @@ void RegisterAll() {
             ->MeasureProcessCPUTime()
             ->UseRealTime();
       }
-      benchmark::RegisterBenchmark(
-          (std::string("BM_AdvanceWithTopUp/") + label + "/" + d.label).c_str(),
-          BM_AdvanceWithTopUp, d, algorithm)
-          ->Unit(benchmark::kMicrosecond);
+      for (int64_t searched : {int64_t{200}, kSimulations}) {
+        benchmark::RegisterBenchmark((std::string("BM_AdvanceWithTopUp/") + label + "/" +
+                                      d.label + "/after_" + std::to_string(searched))
+                                         .c_str(),
+                                     BM_AdvanceWithTopUp, d, algorithm, searched)
+            ->Unit(benchmark::kMicrosecond);
+      }
     }
   }
   benchmark::RegisterBenchmark("BM_ParticleAdd/entropy", BM_ParticleAdd, true);

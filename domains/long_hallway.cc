@@ -44,6 +44,12 @@ LongHallway::LongHallway(int k1, int k2, bool start_at_e)
       room.neighbour[h] = RoomAt(room.x + kDx[h], room.y + kDy[h]);
     }
   }
+  // Step() needs the observation of every state it reaches; a table lookup
+  // instead of decoding was a quarter of a search's time (perf, bench/).
+  observation_of_.resize(static_cast<size_t>(num_states()));
+  for (State state = 0; state < static_cast<State>(num_states()); ++state) {
+    observation_of_[state] = static_cast<uint8_t>(ComputeObservation(state));
+  }
 }
 
 int LongHallway::RoomAt(int x, int y) const {
@@ -102,7 +108,7 @@ bool LongHallway::IsTerminal(State s) const {
   return room == star_west_ || room == star_east_;
 }
 
-int LongHallway::ObservationOf(State s) const {
+int LongHallway::ComputeObservation(State s) const {
   const Decoded d = Decode(s, num_rooms());
   const Room& room = rooms_[d.room];
   // front, back, left, right relative to the heading.

@@ -71,7 +71,8 @@ class LongHallway final : public Model {
   // must exist.
   State MakeState(Hallway hallway, int x, int y, Heading heading) const;
   // The deterministic observation an agent makes in state s.
-  int ObservationOf(State s) const;
+  int ObservationOf(State s) const { return observation_of_[s]; }
+  int ComputeObservation(State s) const;
 
  private:
   struct Room {
@@ -86,6 +87,7 @@ class LongHallway final : public Model {
   bool start_at_e_;
   int y_top_;
   std::vector<Room> rooms_;
+  std::vector<uint8_t> observation_of_;  // per state: observations are < 48
   int room_f_, star_west_, star_east_;  // rooms: F, (-2,yK), (2,yK)
 };
 

@@ -4,4 +4,4 @@ add_library(pomcpe_planner
   particle_counts.cc
   planner.cc)
 target_link_libraries(pomcpe_planner PUBLIC pomcpe_model absl::status absl::statusor
-  absl::strings absl::time)
+  absl::strings absl::time absl::span)

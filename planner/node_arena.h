@@ -20,6 +20,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -45,6 +46,8 @@ class NodeArena {
   bool empty() const { return size_ == 0; }
   size_t capacity() const { return BlockStart(blocks_.size()); }
 
+  static constexpr bool kTrivial = std::is_trivially_destructible_v<T>;
+
   // Appends a default-constructed element (or `value`).
   void push_back(T value = T()) {
     if (size_ == capacity()) AddBlock();
@@ -63,13 +66,20 @@ class NodeArena {
       if (first + n <= end) break;
       first = end;
     }
-    size_ = first + n;  // elements past size_ are always default-constructed
+    if constexpr (kTrivial) {
+      for (size_t i = first; i < first + n; ++i) (*this)[i] = T();
+    }
+    size_ = first + n;  // otherwise elements past size_ are default-constructed
     return first;
   }
 
   // Resets every element (freeing what it holds) and keeps the blocks.
   void clear() {
-    for (size_t i = 0; i < size_; ++i) (*this)[i] = T();
+    // Elements that own nothing are reset when reused instead, so clearing
+    // a large tree's action nodes costs nothing.
+    if constexpr (!kTrivial) {
+      for (size_t i = 0; i < size_; ++i) (*this)[i] = T();
+    }
     size_ = 0;
   }
 

@@ -3,48 +3,135 @@
 #include "planner/particle_counts.h"
 
 #include <cmath>
+#include <cstring>
+#include <utility>
 
 #include "planner/entropy.h"
 
 namespace pomcpe {
 
-int64_t* ParticleCounts::Find(State s) {
-  if (index_.empty()) {
-    for (Entry& e : entries_) {
-      if (e.state == s) return &e.count;
-    }
-    return nullptr;
+ParticleCounts::ParticleCounts(const ParticleCounts& other)
+    : size_(other.size_),
+      capacity_(other.size_ > 1 ? other.size_ : 1),
+      buckets_(other.buckets_),
+      total_(other.total_),
+      entropy_(other.entropy_) {
+  if (capacity_ > 1) {
+    heap_ = new Entry[capacity_];
+    std::memcpy(heap_, other.data(), size_ * sizeof(Entry));
+  } else {
+    inline_ = other.size_ == 1 ? *other.data() : Entry{0, 0};
   }
-  const size_t mask = index_.size() - 1;
-  for (size_t b = Mix64(s) & mask;; b = (b + 1) & mask) {
-    const int32_t slot = index_[b];
-    if (slot == 0) return nullptr;
-    if (entries_[slot - 1].state == s) return &entries_[slot - 1].count;
+  if (buckets_ > 0) {
+    index_.reset(new int32_t[buckets_]);
+    std::memcpy(index_.get(), other.index_.get(), buckets_ * sizeof(int32_t));
   }
 }
 
-void ParticleCounts::Rehash(size_t buckets) {
-  index_.assign(buckets, 0);
+ParticleCounts& ParticleCounts::operator=(const ParticleCounts& other) {
+  if (this != &other) *this = ParticleCounts(other);
+  return *this;
+}
+
+ParticleCounts::ParticleCounts(ParticleCounts&& other) noexcept
+    : size_(other.size_),
+      capacity_(other.capacity_),
+      index_(std::move(other.index_)),
+      buckets_(other.buckets_),
+      total_(other.total_),
+      entropy_(other.entropy_) {
+  if (capacity_ > 1) {
+    heap_ = other.heap_;
+  } else {
+    inline_ = other.inline_;
+  }
+  other.capacity_ = 1;
+  other.size_ = 0;
+  other.buckets_ = 0;
+  other.total_ = 0;
+  other.entropy_ = 0.0;
+}
+
+ParticleCounts& ParticleCounts::operator=(ParticleCounts&& other) noexcept {
+  if (this == &other) return *this;
+  Release();
+  size_ = other.size_;
+  capacity_ = other.capacity_;
+  if (capacity_ > 1) {
+    heap_ = other.heap_;
+  } else {
+    inline_ = other.inline_;
+  }
+  index_ = std::move(other.index_);
+  buckets_ = other.buckets_;
+  total_ = other.total_;
+  entropy_ = other.entropy_;
+  other.capacity_ = 1;
+  other.size_ = 0;
+  other.buckets_ = 0;
+  other.total_ = 0;
+  other.entropy_ = 0.0;
+  return *this;
+}
+
+ParticleCounts::~ParticleCounts() { Release(); }
+
+void ParticleCounts::Release() {
+  if (capacity_ > 1) delete[] heap_;
+  capacity_ = 1;
+  size_ = 0;
+  index_.reset();
+  buckets_ = 0;
+}
+
+int64_t* ParticleCounts::Find(State s) {
+  Entry* entries = data();
+  if (buckets_ == 0) {
+    for (uint32_t i = 0; i < size_; ++i) {
+      if (entries[i].state == s) return &entries[i].count;
+    }
+    return nullptr;
+  }
+  const size_t mask = buckets_ - 1;
+  for (size_t b = Mix64(s) & mask;; b = (b + 1) & mask) {
+    const int32_t slot = index_[b];
+    if (slot == 0) return nullptr;
+    if (entries[slot - 1].state == s) return &entries[slot - 1].count;
+  }
+}
+
+void ParticleCounts::Rehash(uint32_t buckets) {
+  index_.reset(new int32_t[buckets]());
+  buckets_ = buckets;
   const size_t mask = buckets - 1;
-  for (size_t i = 0; i < entries_.size(); ++i) {
-    size_t b = Mix64(entries_[i].state) & mask;
+  const Entry* entries = data();
+  for (uint32_t i = 0; i < size_; ++i) {
+    size_t b = Mix64(entries[i].state) & mask;
     while (index_[b] != 0) b = (b + 1) & mask;
     index_[b] = static_cast<int32_t>(i + 1);
   }
 }
 
 void ParticleCounts::Insert(State s, int64_t count) {
-  entries_.push_back(Entry{s, count});
-  if (entries_.size() <= kLinearLimit) return;
+  if (size_ == capacity_) {
+    const uint32_t grown = capacity_ > 1 ? capacity_ * 2 : 4;
+    Entry* bigger = new Entry[grown];
+    std::memcpy(bigger, data(), size_ * sizeof(Entry));
+    if (capacity_ > 1) delete[] heap_;
+    heap_ = bigger;
+    capacity_ = grown;
+  }
+  data()[size_++] = Entry{s, count};
+  if (size_ <= kLinearLimit) return;
   // Keep the load factor at most 1/2.
-  if (entries_.size() * 2 > index_.size()) {
-    Rehash(index_.empty() ? 32 : index_.size() * 2);
+  if (size_ * 2 > buckets_) {
+    Rehash(buckets_ == 0 ? 32 : buckets_ * 2);
     return;
   }
-  const size_t mask = index_.size() - 1;
+  const size_t mask = buckets_ - 1;
   size_t b = Mix64(s) & mask;
   while (index_[b] != 0) b = (b + 1) & mask;
-  index_[b] = static_cast<int32_t>(entries_.size());
+  index_[b] = static_cast<int32_t>(size_);
 }
 
 int64_t ParticleCounts::Add(State s, bool track_entropy) {
@@ -74,7 +161,7 @@ double ParticleCounts::ComputeEntropy() const {
   if (total_ == 0) return 0.0;
   const double n = static_cast<double>(total_);
   double h = 0.0;
-  for (const Entry& e : entries_) {
+  for (const Entry& e : entries()) {
     const double p = static_cast<double>(e.count) / n;
     h -= p * std::log(p);
   }

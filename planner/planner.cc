@@ -618,7 +618,7 @@ BeliefSummary Planner::Belief(int top_k) const {
   summary.entropy = p.entropy();
   summary.particles = p.total();
   summary.distinct_states = p.distinct();
-  std::vector<ParticleCounts::Entry> entries = p.entries();
+  std::vector<ParticleCounts::Entry> entries(p.entries().begin(), p.entries().end());
   std::stable_sort(entries.begin(), entries.end(),
                    [](const auto& x, const auto& y) { return x.count > y.count; });
   const double total = static_cast<double>(std::max<int64_t>(p.total(), 1));
