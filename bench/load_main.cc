@@ -53,6 +53,9 @@ ABSL_FLAG(int, overhead_samples, 500,
 ABSL_FLAG(int, server_pid, 0, "the server's process id, to report its RSS (0: not reported)");
 ABSL_FLAG(int, max_seconds, 600, "stop every session after this long");
 ABSL_FLAG(bool, json, false, "print one JSON object instead of a table");
+ABSL_FLAG(int, idle_sessions, 0,
+          "instead of the load: create this many sessions, never plan, and report the "
+          "server's RSS per session (needs --server_pid), then delete them");
 
 namespace {
 
@@ -240,6 +243,49 @@ Overhead MeasureOverhead(v1::Planner::StubInterface* stub,
   return out;
 }
 
+// Memory of sessions that exist but do not plan: the server's RSS before,
+// with `count` sessions, and after they are deleted.
+int RunIdle(v1::Planner::StubInterface* stub, int count, int pid) {
+  const absl::Duration timeout = absl::Seconds(30);
+  const double before = ProcMiB(pid, "VmRSS");
+  std::vector<std::pair<std::string, std::string>> made;
+  int errors = 0;
+  for (int i = 0; i < count; ++i) {
+    v1::Session session;
+    grpc::Status s = stub->CreateSession(Context("", timeout).get(),
+                                         SessionRequest(static_cast<uint64_t>(i)), &session);
+    if (!s.ok()) {
+      if (++errors <= 3) std::cerr << "CreateSession: " << s.error_message() << "\n";
+      continue;
+    }
+    made.emplace_back(session.session_id(), session.session_token());
+  }
+  const double with = ProcMiB(pid, "VmRSS");
+  for (const auto& [id, token] : made) {
+    v1::DeleteSessionRequest request;
+    request.set_session_id(id);
+    v1::DeleteSessionResponse response;
+    stub->DeleteSession(Context(token, timeout).get(), request, &response);
+  }
+  const double after = ProcMiB(pid, "VmRSS");
+  const double per = made.empty() ? 0.0 : (with - before) * 1024.0 / made.size();
+  if (absl::GetFlag(FLAGS_json)) {
+    std::cout << absl::StrFormat(
+        "{\"idle_sessions\": %d, \"domain\": \"%s\", \"particles\": %d, \"errors\": %d, "
+        "\"server_rss_before_mib\": %.1f, \"server_rss_with_sessions_mib\": %.1f, "
+        "\"server_rss_after_delete_mib\": %.1f, \"kib_per_session\": %.2f}\n",
+        made.size(), absl::GetFlag(FLAGS_domain), absl::GetFlag(FLAGS_particles), errors, before,
+        with, after, per);
+  } else {
+    std::cout << absl::StrFormat(
+        "%d idle %s sessions (%d particles): server RSS %.1f MiB before, %.1f MiB with them "
+        "(%.2f KiB each), %.1f MiB after deleting them; %d errors\n",
+        made.size(), absl::GetFlag(FLAGS_domain), absl::GetFlag(FLAGS_particles), before, with,
+        per, after, errors);
+  }
+  return errors == 0 ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -276,6 +322,13 @@ int main(int argc, char** argv) {
         grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args)));
   }
   const int pid = absl::GetFlag(FLAGS_server_pid);
+  if (absl::GetFlag(FLAGS_idle_sessions) > 0) {
+    if (pid <= 0) {
+      std::cerr << "pomcpe-load: --idle_sessions needs --server_pid\n";
+      return 2;
+    }
+    return RunIdle(stubs[0].get(), absl::GetFlag(FLAGS_idle_sessions), pid);
+  }
   const double rss_before = ProcMiB(pid, "VmRSS");
   Totals totals;
   const Overhead overhead =

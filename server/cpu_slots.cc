@@ -4,7 +4,8 @@
 
 namespace pomcpe {
 
-CpuSlots::CpuSlots(int slots) : slots_(slots < 1 ? 1 : slots), free_(slots_) {}
+CpuSlots::CpuSlots(int slots, absl::Duration slice)
+    : slots_(slots < 1 ? 1 : slots), slice_(slice), free_(slots_) {}
 
 bool CpuSlots::Acquire(absl::Time deadline) {
   absl::MutexLock lock(&mu_);
@@ -37,6 +38,7 @@ void CpuSlots::Release() {
 CpuSlots::Hold::Hold(CpuSlots* slots, absl::Time deadline)
     : slots_(slots), deadline_(deadline) {
   if (slots_ != nullptr) held_ = slots_->Acquire(deadline_);
+  since_ = absl::Now();
 }
 
 CpuSlots::Hold::~Hold() {
@@ -46,12 +48,13 @@ CpuSlots::Hold::~Hold() {
 void CpuSlots::Hold::Yield() {
   if (slots_ == nullptr) return;
   if (held_) {
-    if (!slots_->contended()) return;
+    if (!slots_->contended() || absl::Now() - since_ < slots_->slice()) return;
     slots_->Release();
   }
   // Without a slot (the first wait timed out) this returns at once, the
   // deadline having passed.
   held_ = slots_->Acquire(deadline_);
+  since_ = absl::Now();
 }
 
 }  // namespace pomcpe

@@ -26,8 +26,9 @@ namespace pomcpe {
 
 class CpuSlots {
  public:
-  // `slots` >= 1.
-  explicit CpuSlots(int slots);
+  // `slots` >= 1; a holder hands its slot over once it has held it for
+  // `slice` and someone waits.
+  explicit CpuSlots(int slots, absl::Duration slice = absl::Milliseconds(1));
 
   CpuSlots(const CpuSlots&) = delete;
   CpuSlots& operator=(const CpuSlots&) = delete;
@@ -40,6 +41,7 @@ class CpuSlots {
   // True when some caller is waiting in Acquire.
   bool contended() const { return waiting_.load(std::memory_order_relaxed) > 0; }
   int slots() const { return slots_; }
+  absl::Duration slice() const { return slice_; }
 
   // A slot held for the length of one search.
   class Hold {
@@ -52,19 +54,22 @@ class CpuSlots {
     Hold(const Hold&) = delete;
     Hold& operator=(const Hold&) = delete;
 
-    // Between simulations: when others wait, gives the slot to the first of
-    // them and queues again (until the deadline). Cheap when no one waits.
+    // Between simulations: when others wait and the slot has been held for
+    // a slice, gives it to the first of them and queues again (until the
+    // deadline). Cheap when no one waits.
     void Yield();
     bool held() const { return held_; }
 
    private:
     CpuSlots* slots_;
     absl::Time deadline_;
+    absl::Time since_;  // when the slot was taken
     bool held_ = false;
   };
 
  private:
   const int slots_;
+  const absl::Duration slice_;
   absl::Mutex mu_;
   int free_ ABSL_GUARDED_BY(mu_);
   uint64_t next_ticket_ ABSL_GUARDED_BY(mu_) = 0;

@@ -67,6 +67,11 @@ absl::StatusOr<RunningServer> StartServer(const std::string& address, ServiceLim
   grpc::ServerBuilder builder;
   builder.AddListeningPort(address, *credentials, &out.port);
   builder.RegisterService(out.service.get());
+  // gRPC sets SO_REUSEPORT by default, so a second server on a taken port
+  // starts "successfully" and the kernel splits the connections between the
+  // two (found when stale servers skewed a load measurement). One server
+  // per port: the second must fail to listen.
+  builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
   // An inline .pomdp model may be larger than gRPC's default 4 MiB message.
   const int64_t max_message =
       std::max<int64_t>(int64_t{4} << 20, limits.models.max_model_bytes + (int64_t{1} << 20));

@@ -183,7 +183,7 @@ PlannerService::PlannerService(ServiceLimits limits)
     : limits_(limits), sessions_(limits.sessions) {
   int slots = limits_.search_slots;
   if (slots == 0) slots = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  if (slots > 0) search_slots_ = std::make_unique<CpuSlots>(slots);
+  if (slots > 0) search_slots_ = std::make_unique<CpuSlots>(slots, limits_.search_slice);
 }
 
 grpc::Status PlannerService::ListDomains(grpc::ServerContext* context, const v1::ListDomainsRequest*,

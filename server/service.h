@@ -32,6 +32,8 @@ struct ServiceLimits {
   // Searches that run at once (server/cpu_slots.h): 0 = one per core,
   // -1 = no admission control (every Plan searches in its own thread).
   int search_slots = 0;
+  // How long a search keeps its slot while others wait (cpu_slots.h).
+  absl::Duration search_slice = absl::Milliseconds(1);
 };
 
 class PlannerService final : public pomcpe::v1::Planner::Service {

@@ -111,5 +111,15 @@ TEST_F(ServiceFaultsTest, AFullTreeStillAnswersAndSaysItStoppedGrowing) {
   EXPECT_FALSE(r.tree_full());
 }
 
+TEST(ServerStartup, ASecondServerOnATakenPortFailsInsteadOfSharingIt) {
+  absl::StatusOr<RunningServer> first = StartServer("127.0.0.1:0", ServiceLimits());
+  ASSERT_TRUE(first.ok()) << first.status();
+  absl::StatusOr<RunningServer> second =
+      StartServer(absl::StrCat("127.0.0.1:", first->port), ServiceLimits());
+  EXPECT_FALSE(second.ok()) << "both servers listen on port " << first->port;
+  if (second.ok()) second->server->Shutdown();
+  first->server->Shutdown();
+}
+
 }  // namespace
 }  // namespace pomcpe

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <memory>
 #include <thread>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "domains/long_hallway.h"
@@ -272,6 +273,39 @@ TEST_F(ServiceTest, TimeBudgetAndShorterDeadlineAreHonoured) {
   EXPECT_TRUE(plan.stopped_early());
   EXPECT_GE(plan.best_action(), 0);
   EXPECT_LT(TimeUtil::DurationToMilliseconds(plan.elapsed()), 300);
+}
+
+TEST_F(ServiceTest, OneSearchSlotStillAnswersEveryConcurrentPlanWithinItsBudget) {
+  // Eight Plans of 100 ms, one slot: a queue that made Plans wait for the
+  // slot beyond their budgets (a plain semaphore) would take 800 ms for the
+  // last one. Time spent waiting counts against the budget, and the slot
+  // changes hands every millisecond, so every Plan answers by its budget
+  // with a search of its own.
+  ServiceLimits limits;
+  limits.search_slots = 1;
+  Start(limits);
+  std::vector<std::string> ids;
+  for (int i = 0; i < 8; ++i) ids.push_back(Create("", 10 + i));
+  std::vector<v1::PlanResponse> plans(ids.size());
+  std::vector<grpc::Status> status(ids.size());
+  std::vector<double> wall_ms(ids.size());
+  std::vector<std::thread> threads;
+  for (size_t i = 0; i < ids.size(); ++i) {
+    threads.emplace_back([&, i] {
+      const auto start = std::chrono::steady_clock::now();
+      status[i] = Plan(ids[i], 0, &plans[i], absl::Milliseconds(100));
+      wall_ms[i] = std::chrono::duration<double, std::milli>(
+                       std::chrono::steady_clock::now() - start).count();
+    });
+  }
+  for (std::thread& t : threads) t.join();
+  for (size_t i = 0; i < ids.size(); ++i) {
+    ASSERT_TRUE(status[i].ok()) << status[i].error_message();
+    EXPECT_GE(plans[i].best_action(), 0);
+    EXPECT_GT(plans[i].simulations(), 1) << "plan " << i << " never got the core";
+    // Generous for sanitizer builds and a loaded machine; 800 ms is the bug.
+    EXPECT_LT(wall_ms[i], 400) << "plan " << i;
+  }
 }
 
 TEST_F(ServiceTest, PlanStreamReportsTheAnytimeActionAndEndsWithTheFinal) {
