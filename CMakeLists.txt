@@ -16,6 +16,8 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 # Fuzzing build (scripts/fuzz): clang, every library instrumented for coverage
 # and ASan/UBSan, and only what the fuzz targets need (no gRPC, no tests).
 option(POMCPE_FUZZ "build the libFuzzer targets only (needs clang)" OFF)
+# The planner's root-parallel search uses std::thread.
+find_package(Threads REQUIRED)
 if(POMCPE_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "POMCPE_FUZZ needs clang: CXX=clang++ cmake -DPOMCPE_FUZZ=ON ...")

@@ -238,7 +238,10 @@ void RegisterAll() {
                                       d.label + "/after_" + std::to_string(searched))
                                          .c_str(),
                                      BM_AdvanceWithTopUp, d, algorithm, searched)
-            ->Unit(benchmark::kMicrosecond);
+            ->Unit(benchmark::kMicrosecond)
+            // Each iteration first searches `searched` simulations, untimed:
+            // a fixed count keeps the wall time of the long setup bounded.
+            ->Iterations(searched > 1000 ? 40 : 2000);
       }
     }
   }

@@ -34,6 +34,8 @@ ABSL_FLAG(std::optional<std::string>, recommendation, std::nullopt, "q, visits, 
 ABSL_FLAG(std::optional<double>, shaping, std::nullopt,
           "weight of potential-based entropy shaping (0 = off)");
 ABSL_FLAG(int, particles, 1000, "root particles");
+ABSL_FLAG(int, search_threads, 1,
+          "threads per Plan: root-parallel trees whose root statistics are merged (1: one tree)");
 ABSL_FLAG(int64_t, sims_per_step, 10000, "simulations per step (0: time only)");
 ABSL_FLAG(double, time_per_step_ms, 0, "planning time per step in ms (0: simulations only)");
 ABSL_FLAG(int, episodes, 100, "episodes per configuration");
@@ -52,6 +54,7 @@ absl::StatusOr<ExperimentConfig> ExperimentConfigFromFlags() {
   base.time_per_step = absl::Milliseconds(absl::GetFlag(FLAGS_time_per_step_ms));
   base.seed = absl::GetFlag(FLAGS_seed);
   base.planner.particles = absl::GetFlag(FLAGS_particles);
+  base.planner.search_threads = absl::GetFlag(FLAGS_search_threads);
 
   // The variant first, then every flag given explicitly on top of it.
   std::vector<std::pair<std::string, std::string>> settings = {

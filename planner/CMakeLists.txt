@@ -2,6 +2,7 @@ add_library(pomcpe_planner
   entropy.cc
   options.cc
   particle_counts.cc
-  planner.cc)
+  planner.cc
+  root_parallel.cc)
 target_link_libraries(pomcpe_planner PUBLIC pomcpe_model absl::status absl::statusor
-  absl::strings absl::time absl::span)
+  absl::strings absl::time absl::span Threads::Threads)

@@ -109,7 +109,17 @@ struct PlannerOptions {
   int64_t max_nodes = 0;
 
   uint64_t seed = 1;
+
+  // Threads one Plan searches with. Above 1: root parallelisation, as many
+  // independent trees (own root particles, own generator seeded from `seed`,
+  // max_nodes shared out) searched at once and their root statistics merged
+  // (docs/performance.md measures it against one thread). With a simulation
+  // budget (split evenly over the trees) every setting gives the same results
+  // on every run; 1 is the single-tree search, unchanged bit for bit.
+  int search_threads = 1;
 };
+
+inline constexpr int kMaxSearchThreads = 64;
 
 // The named parameter sets behind PlannerOptions::variant.
 //   "thesis": SPEC section 1 exactly (K_threshold 10, log decay, no gate,

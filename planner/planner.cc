@@ -44,6 +44,10 @@ absl::Status Validate(const Model& model, const PlannerOptions& o) {
     return Invalid("max_depth", "in [1, 100000]", o.max_depth);
   }
   if (o.max_nodes < 0) return Invalid("max_nodes", ">= 0", static_cast<double>(o.max_nodes));
+  if (o.search_threads < 1 || o.search_threads > kMaxSearchThreads) {
+    return Invalid("search_threads", absl::StrCat("in [1, ", kMaxSearchThreads, "]"),
+                   o.search_threads);
+  }
   if (model.num_actions() < 1 || model.num_observations() < 1) {
     return absl::InvalidArgumentError("model has no actions or no observations");
   }
@@ -111,7 +115,18 @@ absl::StatusOr<std::unique_ptr<Planner>> Planner::Create(
                                                          : Recommendation::kQ;
   }
   if (absl::Status s = Validate(*model, o); !s.ok()) return s;
-  std::unique_ptr<Planner> planner(new Planner(std::move(model), o));
+  // Root parallelisation (planner/root_parallel.cc): search_threads
+  // independent trees, each with its own particles and generator and a share
+  // of the node limit.
+  const int trees = o.search_threads;
+  if (trees > 1 && o.max_nodes > 0) o.max_nodes = (o.max_nodes + trees - 1) / trees;
+  std::unique_ptr<Planner> planner(new Planner(model, o));
+  for (int i = 1; i < trees; ++i) {
+    PlannerOptions w = o;
+    w.search_threads = 1;
+    w.seed = DeriveSeed(o.seed, static_cast<uint64_t>(i));
+    planner->workers_.push_back(std::unique_ptr<Planner>(new Planner(model, w)));
+  }
   return planner;
 }
 
@@ -334,34 +349,30 @@ Planner::SimResult Planner::Simulate(State s, int32_t b, int depth, double gamma
   return {value, offer};
 }
 
-int Planner::Recommend(int32_t b) const {
-  const BeliefNode& node = beliefs_[b];
+int Planner::Recommend(const std::vector<ActionStats>& stats, double root_entropy) const {
   int64_t min_visits = 1;
   if (options_.recommendation == Recommendation::kQVisited) {
-    for (int i = 0; i < model_->num_actions(); ++i) {
-      min_visits = std::max(min_visits, (actions_[node.first_action + i].visits + 1) / 2);
-    }
+    for (const ActionStats& a : stats) min_visits = std::max(min_visits, (a.visits + 1) / 2);
   }
+  const bool by_visits =
+      options_.recommendation == Recommendation::kVisits ||
+      (options_.recommendation == Recommendation::kVisitsThenQ && root_entropy > 0);
+  // For POMCP dh and max_dh are 0, so value plus information is Q.
+  auto information = [&](const ActionStats& x) {
+    return x.q + options_.e * (x.dh + x.max_dh);
+  };
   int best = -1;
-  for (int i = 0; i < model_->num_actions(); ++i) {
-    const ActionNode& a = actions_[node.first_action + i];
+  for (int i = 0; i < static_cast<int>(stats.size()); ++i) {
+    const ActionStats& a = stats[i];
     if (a.visits < min_visits) continue;
     if (best < 0) {
       best = i;
       continue;
     }
-    const ActionNode& incumbent = actions_[node.first_action + best];
+    const ActionStats& incumbent = stats[best];
     bool better;
-    const bool by_visits =
-        options_.recommendation == Recommendation::kVisits ||
-        (options_.recommendation == Recommendation::kVisitsThenQ && node.particles.entropy() > 0);
     if (options_.recommendation == Recommendation::kValuePlusInformation) {
-      auto score = [&](int action) {
-        const ActionEntropy& x = action_entropy_[node.first_action + action];
-        return actions_[node.first_action + action].q +
-               options_.e * (Reduction(node, x) + x.max_dh);
-      };
-      better = entropy_ ? score(i) > score(best) : a.q > incumbent.q;
+      better = entropy_ ? information(a) > information(incumbent) : a.q > incumbent.q;
     } else if (by_visits) {
       better = a.visits > incumbent.visits ||
                (a.visits == incumbent.visits && a.q > incumbent.q);
@@ -383,14 +394,25 @@ void Planner::CollectStats(PlanResult* result) const {
                                           x != nullptr ? Reduction(root, *x) : 0.0,
                                           x != nullptr ? x->max_dh : 0.0});
   }
-  result->best_action = Recommend(root_);
-  result->nodes = node_count();
+  result->best_action = Recommend(result->actions, root.particles.entropy());
+  result->nodes = static_cast<int64_t>(beliefs_.size());
 }
 
 PlanResult Planner::Statistics() const {
   PlanResult result;
   CollectStats(&result);
+  if (!workers_.empty()) {
+    std::vector<PlanResult> parts = {result};
+    for (const auto& w : workers_) parts.push_back(w->Statistics());
+    result = Merge(parts);
+  }
   return result;
+}
+
+int64_t Planner::node_count() const {
+  int64_t nodes = static_cast<int64_t>(beliefs_.size());
+  for (const auto& w : workers_) nodes += w->node_count();
+  return nodes;
 }
 
 absl::StatusOr<PlanResult> Planner::Plan(const Budget& budget) {
@@ -411,7 +433,11 @@ absl::StatusOr<PlanResult> Planner::Plan(const Budget& budget) {
     return absl::InvalidArgumentError(
         "budget needs a positive simulation count, a time or a deadline");
   }
+  if (!workers_.empty()) return PlanInParallel(budget);
+  return PlanOneTree(budget);
+}
 
+PlanResult Planner::PlanOneTree(const Budget& budget) {
   using Clock = std::chrono::steady_clock;
   const Clock::time_point start = Clock::now();
   // The time limit is the budget's time or what is left before the deadline,
@@ -563,7 +589,7 @@ void Planner::SetRoot(int32_t child, ParticleCounts particles, uint64_t memory) 
   terminal_ = root_samples_.empty();
 }
 
-absl::Status Planner::Advance(int action, int observation) {
+absl::Status Planner::AdvanceOneTree(int action, int observation) {
   if (action < 0 || action >= model_->num_actions()) {
     return absl::InvalidArgumentError(absl::StrCat(
         "action ", action, " out of range [0, ", model_->num_actions(), ")"));
@@ -664,6 +690,15 @@ Planner::MemoryReport Planner::Memory() const {
     r.particle_heap_bytes += beliefs_[i].particles.HeapBytes();
   }
   r.root_sample_bytes = root_samples_.capacity() * sizeof(State);
+  for (const auto& w : workers_) {
+    const MemoryReport m = w->Memory();
+    r.belief_nodes += m.belief_nodes;
+    r.action_nodes += m.action_nodes;
+    r.node_storage_bytes += m.node_storage_bytes;
+    r.stored_particles += m.stored_particles;
+    r.particle_heap_bytes += m.particle_heap_bytes;
+    r.root_sample_bytes += m.root_sample_bytes;
+  }
   return r;
 }
 

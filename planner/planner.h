@@ -110,7 +110,8 @@ class Planner {
 
   const PlannerOptions& options() const { return options_; }
   const Model& model() const { return *model_; }
-  int64_t node_count() const { return static_cast<int64_t>(beliefs_.size()); }
+  // Belief nodes, over every tree with search_threads > 1.
+  int64_t node_count() const;
   int64_t action_node_count() const { return static_cast<int64_t>(actions_.size()); }
   // Visits of the root belief node (all simulations since it became root).
   int64_t root_visits() const { return beliefs_[root_].visits; }
@@ -181,10 +182,25 @@ class Planner {
 
   // `h` is the entropy estimate of b used by entropy shaping: H(b) once b
   // holds k_threshold particles, else its parent's estimate.
+  // One tree's search and step; Plan and Advance add the other trees'.
+  PlanResult PlanOneTree(const Budget& budget);
+  absl::Status AdvanceOneTree(int action, int observation);
+  // planner/root_parallel.cc: every tree searches in its own thread, and the
+  // root statistics are merged.
+  absl::StatusOr<PlanResult> PlanInParallel(const Budget& budget);
+  // Root statistics of several trees as one: visits add up, Q, DH and maxDH
+  // are visit-weighted means; the first part's root entropy decides ties
+  // of the recommendation rule that needs it.
+  PlanResult Merge(const std::vector<PlanResult>& parts) const;
+  // Drops the tree and makes `particles` the root (a worker tree whose own
+  // particles cannot explain an observation takes the first tree's).
+  void ResetRoot(const ParticleCounts& particles, uint64_t memory);
   SimResult Simulate(State s, int32_t b, int depth, double gamma_pow, double h);
   double Rollout(State s, uint64_t memory, int depth, double gamma_pow);
   int SelectAction(int32_t b);
-  int Recommend(int32_t b) const;
+  // The action to execute, by options_.recommendation, from the root's
+  // statistics (one tree's, or several trees' merged).
+  int Recommend(const std::vector<ActionStats>& stats, double root_entropy) const;
   double Reduction(const BeliefNode& b, const ActionEntropy& a) const;
   // The entropy term's decay at `visits` visits, without the UCB form's
   // sqrt(log N(b)) (the caller's).
@@ -216,6 +232,8 @@ class Planner {
   int max_depth_seen_ = 0;
   int64_t steps_ = 0;
   bool tree_full_ = false;
+  // The other trees of a root-parallel search (search_threads - 1 of them).
+  std::vector<std::unique_ptr<Planner>> workers_;
 };
 
 }  // namespace pomcpe

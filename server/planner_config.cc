@@ -69,6 +69,7 @@ absl::StatusOr<PlannerOptions> OptionsFromConfig(const v1::PlannerConfig& config
     o.particles = config.particles();
   }
   o.seed = config.seed() == 0 ? 1 : config.seed();
+  if (config.search_threads() != 0) o.search_threads = config.search_threads();
   return o;
 }
 
@@ -91,6 +92,7 @@ v1::PlannerConfig ConfigFromOptions(const PlannerOptions& o, const std::string& 
   if (!std::isnan(o.epsilon)) out.set_epsilon(o.epsilon);
   out.set_max_depth(o.max_depth);
   out.set_seed(o.seed);
+  out.set_search_threads(o.search_threads);
   return out;
 }
 

@@ -43,6 +43,8 @@ ABSL_FLAG(int, threads, 0, "threads serving RPCs (0: gRPC's default)");
 ABSL_FLAG(int, search_slots, 0,
           "Plans that search at once; the others wait their turn in ~1 ms slices, so "
           "deadlines hold under load (0: one per core, -1: no limit)");
+ABSL_FLAG(int, max_search_threads, 0,
+          "most threads a session's Plan may search with (planner.search_threads; 0: cores)");
 ABSL_FLAG(absl::Duration, search_slice, absl::Milliseconds(1),
           "how long a search keeps its slot while other Plans wait for one");
 ABSL_FLAG(int, v, 0, "verbosity: 1 logs one line per RPC on stderr");
@@ -67,6 +69,7 @@ int main(int argc, char** argv) {
   limits.max_nodes_per_session = absl::GetFlag(FLAGS_max_nodes_per_session);
   limits.search_slots = absl::GetFlag(FLAGS_search_slots);
   limits.search_slice = absl::GetFlag(FLAGS_search_slice);
+  limits.max_search_threads = absl::GetFlag(FLAGS_max_search_threads);
   limits.max_budget = absl::GetFlag(FLAGS_max_budget);
   limits.verbosity = absl::GetFlag(FLAGS_v);
   if (const std::string path = absl::GetFlag(FLAGS_auth_token_file); !path.empty()) {

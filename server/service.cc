@@ -235,6 +235,15 @@ grpc::Status PlannerService::CreateSession(grpc::ServerContext* context,
       OptionsFromConfig(request->planner(), limits_.max_particles);
   if (!options.ok()) return log.Done(ToGrpc(options.status()));
   options->max_nodes = limits_.max_nodes_per_session;
+  const int max_threads =
+      limits_.max_search_threads > 0
+          ? limits_.max_search_threads
+          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (options->search_threads > max_threads) {
+    return log.Done(Invalid(absl::StrCat("planner.search_threads must be in [1, ", max_threads,
+                                         "] on this server (--max_search_threads), got ",
+                                         options->search_threads)));
+  }
   // Refuse before building a planner (its particles cost time); Add checks again.
   if (absl::Status full = sessions_.CheckCapacity(); !full.ok()) return log.Done(ToGrpc(full));
   absl::StatusOr<std::unique_ptr<Planner>> planner = Planner::Create(model, *options);

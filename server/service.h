@@ -34,6 +34,9 @@ struct ServiceLimits {
   int search_slots = 0;
   // How long a search keeps its slot while others wait (cpu_slots.h).
   absl::Duration search_slice = absl::Milliseconds(1);
+  // Most threads one session's Plan may search with (planner.search_threads);
+  // 0: one per core.
+  int max_search_threads = 0;
 };
 
 class PlannerService final : public pomcpe::v1::Planner::Service {

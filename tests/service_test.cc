@@ -275,6 +275,28 @@ TEST_F(ServiceTest, TimeBudgetAndShorterDeadlineAreHonoured) {
   EXPECT_LT(TimeUtil::DurationToMilliseconds(plan.elapsed()), 300);
 }
 
+TEST_F(ServiceTest, SearchThreadsIsASessionParameterBoundedByTheServer) {
+  ServiceLimits limits;
+  limits.max_search_threads = 2;
+  Start(limits);
+  v1::CreateSessionRequest request;
+  request.set_domain("long_hallway");
+  request.mutable_planner()->set_search_threads(2);
+  v1::Session session;
+  grpc::Status s = stub_->CreateSession(Context().get(), request, &session);
+  ASSERT_TRUE(s.ok()) << s.error_message();
+  Remember(session);
+  EXPECT_EQ(session.planner().search_threads(), 2);
+  v1::PlanResponse plan;
+  ASSERT_TRUE(Plan(session.session_id(), 4000, &plan).ok());
+  EXPECT_EQ(plan.simulations(), 4000);
+  EXPECT_GE(plan.best_action(), 0);
+  request.mutable_planner()->set_search_threads(3);
+  s = stub_->CreateSession(Context().get(), request, &session);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(s.error_message(), HasSubstr("search_threads"));
+}
+
 TEST_F(ServiceTest, OneSearchSlotStillAnswersEveryConcurrentPlanWithinItsBudget) {
   // Eight Plans of 100 ms, one slot: a queue that made Plans wait for the
   // slot beyond their budgets (a plain semaphore) would take 800 ms for the
