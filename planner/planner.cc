@@ -680,7 +680,7 @@ Planner::MemoryReport Planner::Memory() const {
   r.belief_nodes = static_cast<int64_t>(beliefs_.size());
   r.action_nodes = static_cast<int64_t>(actions_.size());
   r.belief_node_bytes = sizeof(BeliefNode);
-  r.action_node_bytes = sizeof(ActionNode);
+  r.action_node_bytes = sizeof(ActionNode) + (entropy_ ? sizeof(ActionEntropy) : 0);
   r.node_storage_bytes =
       (beliefs_.capacity() + spare_beliefs_.capacity()) * sizeof(BeliefNode) +
       (actions_.capacity() + spare_actions_.capacity()) * sizeof(ActionNode) +

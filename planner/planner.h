@@ -123,7 +123,7 @@ class Planner {
     int64_t belief_nodes = 0;
     int64_t action_nodes = 0;
     size_t belief_node_bytes = 0;  // sizeof one belief node, inline counts included
-    size_t action_node_bytes = 0;  // sizeof one action node
+    size_t action_node_bytes = 0;  // sizeof one action node, POMCPe's statistics included
     size_t node_storage_bytes = 0;
     int64_t stored_particles = 0;  // particles held by all belief nodes
     size_t particle_heap_bytes = 0;
