@@ -61,6 +61,8 @@ namespace {
 
 namespace v1 = ::pomcpe::v1;
 using Clock = std::chrono::steady_clock;
+// gRPC's generated client interface for the Planner service.
+using PlannerClient = v1::Planner::StubInterface;
 
 double Percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0.0;
@@ -122,7 +124,7 @@ struct Totals {
 
 // One agent: plays episodes in its own copy of the world, asking the server
 // for each action.
-void RunSession(v1::Planner::StubInterface* stub, const pomcpe::Model& world, int index,
+void RunSession(PlannerClient* client, const pomcpe::Model& world, int index,
                 Clock::time_point stop_at, Totals* totals) {
   const absl::Duration budget = absl::Milliseconds(absl::GetFlag(FLAGS_budget_ms));
   const absl::Duration timeout = budget + absl::Seconds(30);
@@ -131,7 +133,7 @@ void RunSession(v1::Planner::StubInterface* stub, const pomcpe::Model& world, in
   pomcpe::State state = 0;
   auto start_episode = [&]() -> bool {
     v1::Session session;
-    grpc::Status s = stub->CreateSession(Context("", timeout).get(),
+    grpc::Status s = client->CreateSession(Context("", timeout).get(),
                                          SessionRequest(rng.Next() % 1000000), &session);
     if (!s.ok()) {
       totals->Error("CreateSession", s);
@@ -146,7 +148,7 @@ void RunSession(v1::Planner::StubInterface* stub, const pomcpe::Model& world, in
     v1::DeleteSessionRequest request;
     request.set_session_id(id);
     v1::DeleteSessionResponse response;
-    grpc::Status s = stub->DeleteSession(Context(token, timeout).get(), request, &response);
+    grpc::Status s = client->DeleteSession(Context(token, timeout).get(), request, &response);
     if (!s.ok()) totals->Error("DeleteSession", s);
     id.clear();
   };
@@ -159,7 +161,7 @@ void RunSession(v1::Planner::StubInterface* stub, const pomcpe::Model& world, in
         static_cast<int32_t>(absl::ToInt64Nanoseconds(budget) % 1'000'000'000));
     v1::PlanResponse response;
     const Clock::time_point sent = Clock::now();
-    grpc::Status s = stub->Plan(Context(token, timeout).get(), plan, &response);
+    grpc::Status s = client->Plan(Context(token, timeout).get(), plan, &response);
     const double wall_ms =
         std::chrono::duration<double, std::milli>(Clock::now() - sent).count();
     if (!s.ok()) {
@@ -182,7 +184,7 @@ void RunSession(v1::Planner::StubInterface* stub, const pomcpe::Model& world, in
     advance.set_action_index(response.best_action());
     advance.set_observation_index(step.observation);
     v1::AdvanceResponse advanced;
-    s = stub->Advance(Context(token, timeout).get(), advance, &advanced);
+    s = client->Advance(Context(token, timeout).get(), advance, &advanced);
     if (!s.ok()) totals->Error("Advance", s);
     state = step.next;
     if (!s.ok() || step.terminal || advanced.terminal()) end_episode();
@@ -196,13 +198,13 @@ struct Overhead {
 
 // p50 of a 1-simulation Plan over gRPC and in process, on sessions created
 // the same way.
-Overhead MeasureOverhead(v1::Planner::StubInterface* stub,
+Overhead MeasureOverhead(PlannerClient* client,
                          std::shared_ptr<const pomcpe::Model> model, int samples,
                          Totals* totals) {
   Overhead out;
   const absl::Duration timeout = absl::Seconds(10);
   v1::Session session;
-  grpc::Status s = stub->CreateSession(Context("", timeout).get(), SessionRequest(1), &session);
+  grpc::Status s = client->CreateSession(Context("", timeout).get(), SessionRequest(1), &session);
   if (!s.ok()) {
     totals->Error("CreateSession", s);
     return out;
@@ -215,14 +217,14 @@ Overhead MeasureOverhead(v1::Planner::StubInterface* stub,
     v1::PlanResponse response;
     auto context = Context(session.session_token(), timeout);
     const Clock::time_point sent = Clock::now();
-    s = stub->Plan(context.get(), plan, &response);
+    s = client->Plan(context.get(), plan, &response);
     rpc.push_back(std::chrono::duration<double, std::micro>(Clock::now() - sent).count());
     if (!s.ok()) totals->Error("Plan(1)", s);
   }
   v1::DeleteSessionRequest del;
   del.set_session_id(session.session_id());
   v1::DeleteSessionResponse deleted;
-  stub->DeleteSession(Context(session.session_token(), timeout).get(), del, &deleted);
+  client->DeleteSession(Context(session.session_token(), timeout).get(), del, &deleted);
 
   absl::StatusOr<pomcpe::PlannerOptions> options =
       pomcpe::OptionsFromConfig(SessionRequest(1).planner(), 10000000);
@@ -245,14 +247,14 @@ Overhead MeasureOverhead(v1::Planner::StubInterface* stub,
 
 // Memory of sessions that exist but do not plan: the server's RSS before,
 // with `count` sessions, and after they are deleted.
-int RunIdle(v1::Planner::StubInterface* stub, int count, int pid) {
+int RunIdle(PlannerClient* client, int count, int pid) {
   const absl::Duration timeout = absl::Seconds(30);
   const double before = ProcMiB(pid, "VmRSS");
   std::vector<std::pair<std::string, std::string>> made;
   int errors = 0;
   for (int i = 0; i < count; ++i) {
     v1::Session session;
-    grpc::Status s = stub->CreateSession(Context("", timeout).get(),
+    grpc::Status s = client->CreateSession(Context("", timeout).get(),
                                          SessionRequest(static_cast<uint64_t>(i)), &session);
     if (!s.ok()) {
       if (++errors <= 3) std::cerr << "CreateSession: " << s.error_message() << "\n";
@@ -265,7 +267,7 @@ int RunIdle(v1::Planner::StubInterface* stub, int count, int pid) {
     v1::DeleteSessionRequest request;
     request.set_session_id(id);
     v1::DeleteSessionResponse response;
-    stub->DeleteSession(Context(token, timeout).get(), request, &response);
+    client->DeleteSession(Context(token, timeout).get(), request, &response);
   }
   const double after = ProcMiB(pid, "VmRSS");
   const double per = made.empty() ? 0.0 : (with - before) * 1024.0 / made.size();
@@ -315,10 +317,10 @@ int main(int argc, char** argv) {
   grpc::ChannelArguments args;
   // One connection per session, as separate agents would have.
   args.SetInt(GRPC_ARG_USE_LOCAL_SUBCHANNEL_POOL, 1);
-  std::vector<std::unique_ptr<v1::Planner::StubInterface>> stubs;
+  std::vector<std::unique_ptr<PlannerClient>> clients;
   for (int i = 0; i < sessions; ++i) {
     args.SetInt("pomcpe.load.channel", i);  // distinct args: distinct channels
-    stubs.push_back(v1::Planner::NewStub(
+    clients.push_back(v1::Planner::NewStub(
         grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args)));
   }
   const int pid = absl::GetFlag(FLAGS_server_pid);
@@ -327,13 +329,13 @@ int main(int argc, char** argv) {
       std::cerr << "pomcpe-load: --idle_sessions needs --server_pid\n";
       return 2;
     }
-    return RunIdle(stubs[0].get(), absl::GetFlag(FLAGS_idle_sessions), pid);
+    return RunIdle(clients[0].get(), absl::GetFlag(FLAGS_idle_sessions), pid);
   }
   const double rss_before = ProcMiB(pid, "VmRSS");
   Totals totals;
   const Overhead overhead =
       absl::GetFlag(FLAGS_overhead_samples) > 0
-          ? MeasureOverhead(stubs[0].get(), model, absl::GetFlag(FLAGS_overhead_samples),
+          ? MeasureOverhead(clients[0].get(), model, absl::GetFlag(FLAGS_overhead_samples),
                             &totals)
           : Overhead();
 
@@ -341,7 +343,7 @@ int main(int argc, char** argv) {
   const Clock::time_point stop_at = start + std::chrono::seconds(absl::GetFlag(FLAGS_max_seconds));
   std::vector<std::thread> threads;
   for (int i = 0; i < sessions; ++i) {
-    threads.emplace_back(RunSession, stubs[i].get(), std::cref(*model), i, stop_at, &totals);
+    threads.emplace_back(RunSession, clients[i].get(), std::cref(*model), i, stop_at, &totals);
   }
   double rss_peak_during = 0;
   std::atomic<bool> done{false};

@@ -33,28 +33,16 @@ ParticleCounts& ParticleCounts::operator=(const ParticleCounts& other) {
   return *this;
 }
 
-ParticleCounts::ParticleCounts(ParticleCounts&& other) noexcept
-    : size_(other.size_),
-      capacity_(other.capacity_),
-      index_(std::move(other.index_)),
-      buckets_(other.buckets_),
-      total_(other.total_),
-      entropy_(other.entropy_) {
-  if (capacity_ > 1) {
-    heap_ = other.heap_;
-  } else {
-    inline_ = other.inline_;
-  }
-  other.capacity_ = 1;
-  other.size_ = 0;
-  other.buckets_ = 0;
-  other.total_ = 0;
-  other.entropy_ = 0.0;
-}
+ParticleCounts::ParticleCounts(ParticleCounts&& other) noexcept { TakeFrom(other); }
 
 ParticleCounts& ParticleCounts::operator=(ParticleCounts&& other) noexcept {
   if (this == &other) return *this;
   Release();
+  TakeFrom(other);
+  return *this;
+}
+
+void ParticleCounts::TakeFrom(ParticleCounts& other) {
   size_ = other.size_;
   capacity_ = other.capacity_;
   if (capacity_ > 1) {
@@ -71,7 +59,6 @@ ParticleCounts& ParticleCounts::operator=(ParticleCounts&& other) noexcept {
   other.buckets_ = 0;
   other.total_ = 0;
   other.entropy_ = 0.0;
-  return *this;
 }
 
 ParticleCounts::~ParticleCounts() { Release(); }

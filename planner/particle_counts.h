@@ -71,6 +71,8 @@ class ParticleCounts {
   void Insert(State s, int64_t count);
   void Rehash(uint32_t buckets);
   void Release();
+  // Takes other's storage (this holds none), leaving other empty.
+  void TakeFrom(ParticleCounts& other);
 
   union {
     Entry inline_ = {0, 0};  // capacity_ <= 1
