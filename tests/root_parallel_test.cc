@@ -136,7 +136,9 @@ TEST(RootParallel, ATreeThatCannotExplainTheObservationRestartsFromTheFirstTrees
     const double value = seen == 1 ? 1.0 : 0.0;
     EXPECT_NEAR(r->actions[0].q * (1 - 0.9), value * (1 - std::pow(0.9, 44)), 0.02)
         << "seed " << seed;
-    if (seen == 0) EXPECT_EQ(r->actions[0].q, 0.0) << "seed " << seed;
+    if (seen == 0) {
+      EXPECT_EQ(r->actions[0].q, 0.0) << "seed " << seed;
+    }
   }
 }
 
