@@ -46,6 +46,10 @@ inline double XLog1pInvOfCount(int64_t k) {
                                   : XLog1pInv(static_cast<double>(k));
 }
 
+inline double InverseOfCount(int64_t k) {
+  return k < EntropyTables::kSize ? kEntropyTables.inverse[k] : 1.0 / static_cast<double>(k);
+}
+
 // Entropy after adding one particle to a state holding `c` of the `n`
 // particles of a set whose entropy was `h` (c = 0 for a new state). For
 // counts in the tables, log1p((n - c) / (c + 1)) is taken as

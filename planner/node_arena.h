@@ -17,6 +17,7 @@
 #ifndef POMCPE_PLANNER_NODE_ARENA_H_
 #define POMCPE_PLANNER_NODE_ARENA_H_
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -67,7 +68,8 @@ class NodeArena {
       first = end;
     }
     if constexpr (kTrivial) {
-      for (size_t i = first; i < first + n; ++i) (*this)[i] = T();
+      T* run = Locate(first);  // contiguous: one lookup for the whole run
+      std::fill(run, run + n, T());
     }
     size_ = first + n;  // otherwise elements past size_ are default-constructed
     return first;

@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "planner/entropy.h"
 
 namespace pomcpe {
 namespace {
@@ -297,7 +298,7 @@ Planner::SimResult Planner::Simulate(State s, int32_t b, int depth, double gamma
       ActionEntropy& stats = action_entropy_[an];
       stats.sum_nh += static_cast<double>(particles.total()) * particles.entropy() - before;
       ++stats.child_particles;
-      stats.inv_child_particles = 1.0 / static_cast<double>(stats.child_particles);
+      stats.inv_child_particles = InverseOfCount(stats.child_particles);
     } else {
       particles.Add(step.next, /*track_entropy=*/false);
     }

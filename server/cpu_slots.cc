@@ -8,31 +8,37 @@ CpuSlots::CpuSlots(int slots, absl::Duration slice)
     : slots_(slots < 1 ? 1 : slots), slice_(slice), free_(slots_) {}
 
 bool CpuSlots::Acquire(absl::Time deadline) {
-  absl::MutexLock lock(&mu_);
+  std::unique_lock<std::mutex> lock(mu_);
   if (free_ > 0 && queue_.empty()) {
     --free_;
     return true;
   }
   const uint64_t ticket = next_ticket_++;
-  queue_.insert(ticket);
+  std::condition_variable turn;
+  queue_.emplace(ticket, &turn);
   waiting_.fetch_add(1, std::memory_order_relaxed);
-  struct Turn {
-    CpuSlots* self;
-    uint64_t ticket;
-    bool operator()() const ABSL_EXCLUSIVE_LOCKS_REQUIRED(self->mu_) {
-      return self->free_ > 0 && *self->queue_.begin() == ticket;
-    }
-  } turn{this, ticket};
-  const bool got = mu_.AwaitWithDeadline(absl::Condition(&turn), deadline);
+  auto my_turn = [&] { return free_ > 0 && queue_.begin()->first == ticket; };
+  bool got = true;
+  if (deadline == absl::InfiniteFuture()) {
+    turn.wait(lock, my_turn);
+  } else {
+    got = turn.wait_until(lock, absl::ToChronoTime(deadline), my_turn);
+  }
   queue_.erase(ticket);
   waiting_.fetch_sub(1, std::memory_order_relaxed);
   if (got) --free_;
+  WakeFirst();
   return got;
 }
 
 void CpuSlots::Release() {
-  absl::MutexLock lock(&mu_);
+  std::lock_guard<std::mutex> lock(mu_);
   ++free_;
+  WakeFirst();
+}
+
+void CpuSlots::WakeFirst() {
+  if (free_ > 0 && !queue_.empty()) queue_.begin()->second->notify_one();
 }
 
 CpuSlots::Hold::Hold(CpuSlots* slots, absl::Time deadline)

@@ -10,16 +10,20 @@
 // sleeping thread that wakes is scheduled at once; the slot it gave up kept
 // the cores busy in the meantime.
 //
-// Thread safety: every method may be called from any thread.
+// Thread safety: every method may be called from any thread. std::mutex
+// rather than absl::Mutex: Debian's Abseil is not instrumented, so TSan
+// would not see absl::Mutex order the accesses it guards.
 
 #ifndef POMCPE_SERVER_CPU_SLOTS_H_
 #define POMCPE_SERVER_CPU_SLOTS_H_
 
 #include <atomic>
+#include <condition_variable>
 #include <cstdint>
-#include <set>
+#include <map>
+#include <mutex>
 
-#include "absl/synchronization/mutex.h"
+#include "absl/time/clock.h"
 #include "absl/time/time.h"
 
 namespace pomcpe {
@@ -68,12 +72,17 @@ class CpuSlots {
   };
 
  private:
+  // With mu_ held: wakes the first waiter when a slot is free.
+  void WakeFirst();
+
   const int slots_;
   const absl::Duration slice_;
-  absl::Mutex mu_;
-  int free_ ABSL_GUARDED_BY(mu_);
-  uint64_t next_ticket_ ABSL_GUARDED_BY(mu_) = 0;
-  std::set<uint64_t> queue_ ABSL_GUARDED_BY(mu_);  // tickets of waiting callers
+  std::mutex mu_;
+  int free_;                   // guarded by mu_
+  uint64_t next_ticket_ = 0;   // guarded by mu_
+  // Waiting callers by ticket, each woken alone when it is first in line
+  // and a slot is free (no herd of 32 wakeups per handover). Guarded by mu_.
+  std::map<uint64_t, std::condition_variable*> queue_;
   std::atomic<int> waiting_{0};
 };
 
