@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <string>
 #include <thread>
 
@@ -177,12 +178,24 @@ absl::StatusOr<int> Resolve(const Model& model, bool action, bool by_name,
   return index;
 }
 
+int Cores() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
+
+// A search's should_stop hook: stop when the client cancelled; otherwise
+// offer the core to a waiting search (server/cpu_slots.h).
+std::function<bool()> StopOrYield(grpc::ServerContext* context, CpuSlots::Hold* core) {
+  return [context, core] {
+    if (context->IsCancelled()) return true;
+    core->Yield();
+    return false;
+  };
+}
+
 }  // namespace
 
 PlannerService::PlannerService(ServiceLimits limits)
     : limits_(limits), sessions_(limits.sessions) {
   int slots = limits_.search_slots;
-  if (slots == 0) slots = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (slots == 0) slots = Cores();
   if (slots > 0) search_slots_ = std::make_unique<CpuSlots>(slots, limits_.search_slice);
 }
 
@@ -235,10 +248,7 @@ grpc::Status PlannerService::CreateSession(grpc::ServerContext* context,
       OptionsFromConfig(request->planner(), limits_.max_particles);
   if (!options.ok()) return log.Done(ToGrpc(options.status()));
   options->max_nodes = limits_.max_nodes_per_session;
-  const int max_threads =
-      limits_.max_search_threads > 0
-          ? limits_.max_search_threads
-          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int max_threads = limits_.max_search_threads > 0 ? limits_.max_search_threads : Cores();
   if (options->search_threads > max_threads) {
     return log.Done(Invalid(absl::StrCat("planner.search_threads must be in [1, ", max_threads,
                                          "] on this server (--max_search_threads), got ",
@@ -295,11 +305,7 @@ grpc::Status PlannerService::Plan(grpc::ServerContext* context, const v1::PlanRe
       std::min(budget->deadline, budget->time > absl::ZeroDuration() ? arrived + budget->time
                                                                      : absl::InfiniteFuture());
   CpuSlots::Hold core(search_slots_.get(), end);
-  budget->should_stop = [context, &core] {
-    if (context->IsCancelled()) return true;
-    core.Yield();
-    return false;
-  };
+  budget->should_stop = StopOrYield(context, &core);
   absl::StatusOr<PlanResult> result = s.planner->Plan(*budget);
   if (!result.ok()) return log.Done(ToGrpc(result.status()));
   FillPlan(*s.model, *result, response);
@@ -347,11 +353,7 @@ grpc::Status PlannerService::PlanStream(grpc::ServerContext* context,
     if (slice.time <= absl::ZeroDuration()) slice.time = absl::Nanoseconds(1);
     if (total->simulations > 0) slice.simulations = total->simulations - simulations;
     slice.deadline = deadline;
-    slice.should_stop = [context, &core] {
-      if (context->IsCancelled()) return true;
-      core.Yield();
-      return false;
-    };
+    slice.should_stop = StopOrYield(context, &core);
     absl::StatusOr<PlanResult> r = s.planner->Plan(slice);
     if (!r.ok()) return log.Done(ToGrpc(r.status()));
     simulations += r->simulations;
