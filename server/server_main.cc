@@ -47,6 +47,9 @@ ABSL_FLAG(int, max_search_threads, 0,
           "most threads a session's Plan may search with (planner.search_threads; 0: cores)");
 ABSL_FLAG(absl::Duration, search_slice, absl::Milliseconds(1),
           "how long a search keeps its slot while other Plans wait for one");
+ABSL_FLAG(absl::Duration, deadline_margin, absl::Milliseconds(20),
+          "a search stops this long before the caller's deadline (or a tenth of the "
+          "time left, if less) so the answer arrives in time");
 ABSL_FLAG(int, v, 0, "verbosity: 1 logs one line per RPC on stderr");
 
 namespace {
@@ -70,6 +73,11 @@ int main(int argc, char** argv) {
   limits.search_slots = absl::GetFlag(FLAGS_search_slots);
   limits.search_slice = absl::GetFlag(FLAGS_search_slice);
   limits.max_search_threads = absl::GetFlag(FLAGS_max_search_threads);
+  limits.deadline_margin = absl::GetFlag(FLAGS_deadline_margin);
+  if (limits.deadline_margin < absl::ZeroDuration()) {
+    std::cerr << "pomcpe-server: --deadline_margin must not be negative\n";
+    return 2;
+  }
   limits.max_budget = absl::GetFlag(FLAGS_max_budget);
   limits.verbosity = absl::GetFlag(FLAGS_v);
   if (const std::string path = absl::GetFlag(FLAGS_auth_token_file); !path.empty()) {

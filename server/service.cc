@@ -150,13 +150,12 @@ absl::StatusOr<Budget> ToBudget(const v1::PlanRequest& request, const ServiceLim
 }
 
 // When the search must end for the answer to reach the caller before its
-// deadline: a little before it (10 % of the time left, at most 5 ms), which
-// leaves room to write the response.
-absl::Time Deadline(const grpc::ServerContext& context) {
+// deadline: `margin` before it, or a tenth of the time left if that is less.
+absl::Time Deadline(const grpc::ServerContext& context, absl::Duration margin) {
   const auto deadline = context.deadline();
   if (deadline == std::chrono::system_clock::time_point::max()) return absl::InfiniteFuture();
   const absl::Time end = absl::FromChrono(deadline);
-  const absl::Duration margin = std::min(absl::Milliseconds(5), (end - absl::Now()) / 10);
+  margin = std::min(margin, (end - absl::Now()) / 10);
   return end - std::max(margin, absl::ZeroDuration());
 }
 
@@ -299,7 +298,7 @@ grpc::Status PlannerService::Plan(grpc::ServerContext* context, const v1::PlanRe
   Session& s = **session;
   std::lock_guard<std::mutex> lock(s.mu);
   s.last_used = absl::Now();
-  budget->deadline = Deadline(*context);
+  budget->deadline = Deadline(*context, limits_.deadline_margin);
   budget->started = arrived;
   const absl::Time end =
       std::min(budget->deadline, budget->time > absl::ZeroDuration() ? arrived + budget->time
@@ -342,7 +341,7 @@ grpc::Status PlannerService::PlanStream(grpc::ServerContext* context,
   const absl::Time start = absl::Now();
   const absl::Time end = total->time > absl::ZeroDuration() ? start + total->time
                                                             : absl::InfiniteFuture();
-  const absl::Time deadline = Deadline(*context);
+  const absl::Time deadline = Deadline(*context, limits_.deadline_margin);
   CpuSlots::Hold core(search_slots_.get(), std::min(end, deadline));
   int64_t simulations = 0;
   PlanResult last;

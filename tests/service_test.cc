@@ -255,6 +255,12 @@ TEST_F(ServiceTest, SessionLimitIsResourceExhaustedAndSparesTheOthers) {
 }
 
 TEST_F(ServiceTest, TimeBudgetAndShorterDeadlineAreHonoured) {
+  // A margin far above the default: a loaded CI machine can hold a thread
+  // off the core for tens of milliseconds, and the test is about the rule,
+  // not about this machine's scheduler.
+  ServiceLimits limits;
+  limits.deadline_margin = absl::Milliseconds(150);
+  Start(limits);
   const std::string id = Create("k1=2,k2=2");
   v1::PlanResponse plan;
   const auto start = std::chrono::steady_clock::now();
@@ -262,17 +268,20 @@ TEST_F(ServiceTest, TimeBudgetAndShorterDeadlineAreHonoured) {
   // Loose on purpose: the benchmark issue measures overshoot precisely.
   EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::milliseconds(1000));
   EXPECT_GT(plan.simulations(), 1);
-  // A 5 s budget under a 300 ms deadline: the answer arrives in time, with
-  // the best action found so far.
+  EXPECT_FALSE(plan.stopped_early());  // the budget came first, not the deadline
+  // A 5 s budget under a 1.5 s deadline: the search stops the margin before
+  // the deadline and the answer, the best action found so far, arrives in time.
   v1::PlanRequest request;
   request.set_session_id(id);
   request.mutable_time_budget()->set_seconds(5);
-  auto context = Context(std::chrono::milliseconds(300));
+  auto context = Context(std::chrono::milliseconds(1500));
   grpc::Status s = stub_->Plan(context.get(), request, &plan);
   ASSERT_TRUE(s.ok()) << s.error_message();
   EXPECT_TRUE(plan.stopped_early());
   EXPECT_GE(plan.best_action(), 0);
-  EXPECT_LT(TimeUtil::DurationToMilliseconds(plan.elapsed()), 300);
+  const int64_t elapsed_ms = TimeUtil::DurationToMilliseconds(plan.elapsed());
+  EXPECT_LT(elapsed_ms, 1500);
+  EXPECT_GT(elapsed_ms, 500);  // it searched until near the deadline, not just once
 }
 
 TEST_F(ServiceTest, SearchThreadsIsASessionParameterBoundedByTheServer) {
