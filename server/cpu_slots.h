@@ -43,7 +43,9 @@ class CpuSlots {
   void Release();
 
   // True when some caller is waiting in Acquire.
-  bool contended() const { return waiting_.load(std::memory_order_relaxed) > 0; }
+  bool contended() const { return waiting() > 0; }
+  // How many callers wait in Acquire.
+  int waiting() const { return waiting_.load(std::memory_order_relaxed); }
   int slots() const { return slots_; }
   absl::Duration slice() const { return slice_; }
 

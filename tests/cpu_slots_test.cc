@@ -64,13 +64,15 @@ TEST(CpuSlots, YieldHandsTheSlotToTheWaiterInArrivalOrder) {
     CpuSlots::Hold hold(&slots, absl::InfiniteFuture());
     second_turn = order.fetch_add(1);
   });
-  while (!slots.contended()) absl::SleepFor(absl::Microseconds(50));
+  // Each waiter is seen in the queue before the next starts, so the order is
+  // the arrival order however slowly a loaded machine schedules them.
+  while (slots.waiting() < 1) absl::SleepFor(absl::Microseconds(50));
   std::thread third([&] {
-    absl::SleepFor(absl::Milliseconds(5));  // queues after `second`
     CpuSlots::Hold hold(&slots, absl::InfiniteFuture());
     third_turn = order.fetch_add(1);
   });
-  absl::SleepFor(absl::Milliseconds(20));
+  while (slots.waiting() < 2) absl::SleepFor(absl::Microseconds(50));
+  absl::SleepFor(slots.slice());  // held a whole slice: Yield hands it over
   first.Yield();  // to `second`, then back in line behind `third`
   second.join();
   third.join();
