@@ -16,7 +16,8 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 start_server() {
   "$bin/pomcpe-server" --address=127.0.0.1:0 "$@" >"$tmp/server.out" 2>"$tmp/server.err" &
   server_pid=$!
-  for _ in $(seq 100); do [ -s "$tmp/server.out" ] && break; sleep 0.05; done
+  # Up to 20 s: a sanitizer build on a loaded machine starts slowly.
+  for _ in $(seq 400); do [ -s "$tmp/server.out" ] && break; sleep 0.05; done
   address=$(head -n1 "$tmp/server.out" | sed -n 's/^listening on //p')
   [ -n "$address" ] || fail "server printed no address: $(cat "$tmp/server.out" "$tmp/server.err")"
 }
