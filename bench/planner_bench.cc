@@ -11,11 +11,15 @@
 //   build/bin/pomcpe-bench --benchmark_filter='BM_Plan' --benchmark_repetitions=5
 //     --benchmark_report_aggregates_only=true
 //
+//   build/bin/pomcpe-bench --benchmark_filter='BM_PairedStepCost'
+//
 // Counters: sims/s and steps/s (generative-model calls, tree and rollout
 // alike), steps/sim, s/step (the time per model call, the figure POMCPe's
 // bookkeeping is held to), and for the tree after one Plan: nodes, bytes per
 // belief node (with its action nodes) and heap bytes per stored particle.
 
+#include <algorithm>
+#include <chrono>
 #include <memory>
 #include <string>
 #include <vector>
@@ -98,6 +102,12 @@ std::unique_ptr<Planner> AdvancedPlanner(const std::shared_ptr<const Model>& mod
   return planner;
 }
 
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
+}
+
 void ReportTree(benchmark::State& state, const Planner& planner) {
   const Planner::MemoryReport m = planner.Memory();
   const double actions = static_cast<double>(planner.model().num_actions());
@@ -147,6 +157,64 @@ void BM_Plan(benchmark::State& state, Domain domain, Algorithm algorithm, bool r
       Counter(static_cast<double>(steps), Counter::kIsRate | Counter::kInvert);
   state.counters["steps/sim"] = sims > 0 ? static_cast<double>(steps) / sims : 0.0;
   if (last != nullptr) ReportTree(state, *last);
+}
+
+// POMCPe's cost per model step over POMCP's, measured in pairs: each
+// iteration runs one POMCP and one POMCPe search of kSimulations (from the
+// same kind of root, in alternating order) and the counter is the median of
+// the per-pair ratios of time per model step. This VM's speed drifts by 20 %
+// and more between runs of a second (BM_Plan's repetitions of the two
+// algorithms disagree by that much even when interleaved); two searches
+// 20 ms apart see the same machine, so the ratio of a pair is the cost.
+void BM_PairedStepCost(benchmark::State& state, Domain domain, bool reused) {
+  const std::shared_ptr<const Model> model = Load(domain);
+  if (model == nullptr) {
+    state.SkipWithError("model failed to load");
+    return;
+  }
+  using Clock = std::chrono::steady_clock;
+  std::vector<double> ratios, pomcp_ns, pomcpe_ns, pomcp_steps, pomcpe_steps;
+  int64_t pair = 0;
+  for (auto _ : state) {
+    std::unique_ptr<Planner> planners[2];
+    const Algorithm algorithms[2] = {Algorithm::kPomcp, Algorithm::kPomcpe};
+    for (int i = 0; i < 2; ++i) {
+      planners[i] = reused ? AdvancedPlanner(model, algorithms[i])
+                           : NewPlanner(model, algorithms[i]);
+    }
+    if (planners[0] == nullptr || planners[1] == nullptr) {
+      state.SkipWithError("planner setup failed");
+      break;
+    }
+    double ns_per_step[2] = {0, 0}, steps_per_sim[2] = {0, 0};
+    for (int k = 0; k < 2; ++k) {
+      const int i = (pair + k) % 2;  // alternate which goes first
+      Budget budget;
+      budget.simulations = kSimulations;
+      const Clock::time_point start = Clock::now();
+      absl::StatusOr<PlanResult> plan = planners[i]->Plan(budget);
+      const double ns = std::chrono::duration<double, std::nano>(Clock::now() - start).count();
+      if (!plan.ok() || plan->model_steps == 0) {
+        state.SkipWithError("search failed");
+        return;
+      }
+      ns_per_step[i] = ns / static_cast<double>(plan->model_steps);
+      steps_per_sim[i] = static_cast<double>(plan->model_steps) /
+                         static_cast<double>(plan->simulations);
+    }
+    ++pair;
+    ratios.push_back(ns_per_step[1] / ns_per_step[0]);
+    pomcp_ns.push_back(ns_per_step[0]);
+    pomcpe_ns.push_back(ns_per_step[1]);
+    pomcp_steps.push_back(steps_per_sim[0]);
+    pomcpe_steps.push_back(steps_per_sim[1]);
+  }
+  if (ratios.empty()) return;
+  state.counters["pomcpe/pomcp"] = Median(ratios);
+  state.counters["pomcp_ns/step"] = Median(pomcp_ns);
+  state.counters["pomcpe_ns/step"] = Median(pomcpe_ns);
+  state.counters["pomcp_steps/sim"] = Median(pomcp_steps);
+  state.counters["pomcpe_steps/sim"] = Median(pomcpe_steps);
 }
 
 // The O(1) entropy update of Proposition 1 on a skewed multiset, against the
@@ -232,6 +300,17 @@ void RegisterAll() {
             ->Unit(benchmark::kMillisecond)
             ->MeasureProcessCPUTime()
             ->UseRealTime();
+      }
+      if (algorithm == Algorithm::kPomcp) {
+        for (bool reused : {false, true}) {
+          benchmark::RegisterBenchmark((std::string("BM_PairedStepCost/") + d.label +
+                                        (reused ? "/reused" : "/fresh"))
+                                           .c_str(),
+                                       BM_PairedStepCost, d, reused)
+              ->Unit(benchmark::kMillisecond)
+              // Pairs, not time: a reused pair's setup is six more searches.
+              ->Iterations(reused ? 15 : 31);
+        }
       }
       for (int64_t searched : {int64_t{200}, kSimulations}) {
         benchmark::RegisterBenchmark((std::string("BM_AdvanceWithTopUp/") + label + "/" +
