@@ -74,6 +74,8 @@ struct VisitTables {
   }
 };
 const VisitTables kVisitTables;
+// The linear decay's table is kEntropyTables.inverse.
+static_assert(VisitTables::kSize == EntropyTables::kSize);
 
 double SqrtLog(int64_t n) {
   return n < VisitTables::kSize ? kVisitTables.sqrt_log[n]
@@ -143,6 +145,16 @@ Planner::Planner(std::shared_ptr<const Model> model, const PlannerOptions& optio
       action_entropy_(ActionBlockLog2(num_actions_)),
       spare_actions_(ActionBlockLog2(num_actions_)),
       spare_action_entropy_(ActionBlockLog2(num_actions_)) {
+  switch (options_.entropy_decay) {
+    case EntropyDecay::kUcb:
+      decay_table_ = kVisitTables.inv_sqrt;
+      break;
+    case EntropyDecay::kLinear:
+      decay_table_ = kEntropyTables.inverse;  // 1 / n, and 0 at n = 0
+      break;
+    default:
+      decay_table_ = kVisitTables.inv_sqrt_log1p;
+  }
   ParticleCounts initial;
   for (int i = 0; i < options_.particles; ++i) {
     initial.Add(model_->SampleInitialState(rng_), /*track_entropy=*/false);
@@ -166,27 +178,29 @@ int32_t Planner::FindChild(const ActionNode& a, int observation) const {
 
 double Planner::Reduction(const BeliefNode& b, const ActionEntropy& a) const {
   // n DH = n H(b) - sum_i n_i H(b_i), and the gate's margin times n is
-  // z (m_b - 1) / 2, so the only division is the one cached in a.
+  // z (m_b - 1) / 2, so the only division is by n (tabulated).
   const double n_dh = static_cast<double>(a.child_particles) * b.particles.entropy() - a.sum_nh;
   if (options_.entropy_gate > 0) {
     const double n_bias =
         options_.entropy_gate * static_cast<double>(b.particles.distinct() - 1) / 2.0;
-    if (options_.entropy_gate_hard) return n_dh > n_bias ? n_dh * a.inv_child_particles : 0.0;
-    return n_dh > n_bias ? (n_dh - n_bias) * a.inv_child_particles : 0.0;
+    if (options_.entropy_gate_hard) {
+      return n_dh > n_bias ? n_dh * InverseOfCount(a.child_particles) : 0.0;
+    }
+    return n_dh > n_bias ? (n_dh - n_bias) * InverseOfCount(a.child_particles) : 0.0;
   }
-  return n_dh * a.inv_child_particles;
+  return n_dh * InverseOfCount(a.child_particles);
 }
 
 double Planner::EntropyDecayAt(int64_t visits) const {
+  if (visits < VisitTables::kSize) return decay_table_[visits];
   const double n = static_cast<double>(visits);
   switch (options_.entropy_decay) {
     case EntropyDecay::kUcb:
-      return InvSqrt(visits);
+      return 1.0 / std::sqrt(n);
     case EntropyDecay::kLinear:
       return 1.0 / n;
     default:
-      return visits < VisitTables::kSize ? kVisitTables.inv_sqrt_log1p[visits]
-                                         : 1.0 / std::sqrt(std::log(n + 1.0));
+      return 1.0 / std::sqrt(std::log(n + 1.0));
   }
 }
 
@@ -221,7 +235,8 @@ int Planner::SelectAction(int32_t b) {
       if (entropy != nullptr) {
         const ActionEntropy& x = entropy[i];
         const double n_dh = static_cast<double>(x.child_particles) * h - x.sum_nh;
-        const double dh = n_dh > threshold ? (n_dh - subtract) * x.inv_child_particles : 0.0;
+        const double dh =
+            n_dh > threshold ? (n_dh - subtract) * InverseOfCount(x.child_particles) : 0.0;
         score += entropy_scale * (dh + x.max_dh) * x.decay;
       }
     }
@@ -298,7 +313,6 @@ Planner::SimResult Planner::Simulate(State s, int32_t b, int depth, double gamma
       ActionEntropy& stats = action_entropy_[an];
       stats.sum_nh += static_cast<double>(particles.total()) * particles.entropy() - before;
       ++stats.child_particles;
-      stats.inv_child_particles = InverseOfCount(stats.child_particles);
     } else {
       particles.Add(step.next, /*track_entropy=*/false);
     }
@@ -579,8 +593,6 @@ void Planner::SetRoot(int32_t child, ParticleCounts particles, uint64_t memory) 
       a.sum_nh += static_cast<double>(p.total()) * p.entropy();
       a.child_particles += p.total();
     }
-    a.inv_child_particles =
-        a.child_particles > 0 ? 1.0 / static_cast<double>(a.child_particles) : 0.0;
   }
   root_samples_.clear();
   for (const ParticleCounts::Entry& e : beliefs_[0].particles.entries()) {

@@ -160,10 +160,10 @@ class Planner {
     double sum_nh = 0;  // sum_i n_i H(b_i) over the children
     double max_dh = 0;
     double decay = 0;   // the entropy term's decay at the current visits
-    // 1 / n_a (0 while n_a = 0), set when n_a changes: DH(b, a) is then a
-    // multiplication, where selection would otherwise divide once per action.
-    double inv_child_particles = 0;
-    int64_t child_particles = 0;  // n_a = sum_i n_i
+    // n_a = sum_i n_i. Not 1 / n_a as well: selection needs it only for the
+    // few actions the gate lets through, and 32 bytes per action rather than
+    // 40 is less for every selection to read.
+    int64_t child_particles = 0;
   };
   struct BeliefNode {
     ParticleCounts particles;
@@ -214,6 +214,9 @@ class Planner {
   PlannerOptions options_;
   bool entropy_ = false;  // POMCPe bookkeeping on
   bool rollout_knowledge_ = false;  // the model keeps rollout memory
+  // EntropyDecayAt's values below VisitTables::kSize, for the chosen form
+  // (looked up once, not switched on at every visit).
+  const double* decay_table_ = nullptr;
   int num_actions_;  // the model's, read once: a virtual call per selection adds up
   double gamma_;
   Rng rng_;

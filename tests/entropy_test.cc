@@ -82,8 +82,8 @@ TEST(EntropyUpdate, TabulatedCountsAgreeWithLibmOnBothSidesOfTheTable) {
   };
   const int64_t edge = EntropyTables::kSize;
   for (int64_t n : {int64_t{1}, int64_t{2}, int64_t{17}, int64_t{1000}, edge - 2, edge - 1, edge,
-                    edge + 1, int64_t{100000}}) {
-    for (int64_t c : {int64_t{0}, int64_t{1}, n / 2, n - 1, n}) {
+                    edge + 1, int64_t{100000}, int64_t{123456789}}) {
+    for (int64_t c : {int64_t{0}, int64_t{1}, edge - 2, edge - 1, edge, n / 2, n - 1, n}) {
       if (c > n) continue;
       const double h = 0.3;
       const double want = reference(h, n, c);
@@ -91,6 +91,14 @@ TEST(EntropyUpdate, TabulatedCountsAgreeWithLibmOnBothSidesOfTheTable) {
           << "n=" << n << " c=" << c;
     }
   }
+}
+
+TEST(EntropyUpdate, SeriesBeyondTheTableMatchesLibm) {
+  for (double x : {4096.0, 4097.0, 5000.0, 65535.0, 1e6, 123456789.0, 1e12}) {
+    const double want = x * std::log1p(1.0 / x);
+    EXPECT_NEAR(XLog1pInvLarge(x), want, 4e-16) << "x=" << x;
+  }
+  EXPECT_EQ(XLog1pInvOfCount(EntropyTables::kSize), XLog1pInvLarge(EntropyTables::kSize));
 }
 
 TEST(EntropyUpdate, ThesisFormulaReproducesItsOwnBaseCases) {
