@@ -3,7 +3,7 @@
 // pomcpe-load: N concurrent sessions against a running server, each looping
 // Plan(time budget) / Advance for R rounds, as remote agents would. Reports
 //  - deadline overshoot: p50 / p99 / max of (a Plan's wall time at the
-//    client - its budget);
+//    client - its budget), and the p50 / p99 wall time of an Advance;
 //  - RPC overhead: the p50 wall time of a 1-simulation Plan over gRPC minus
 //    the p50 of the same Plan in this process (same domain, options, seed);
 //  - throughput (Plans and simulations per second), errors by status code,
@@ -112,6 +112,7 @@ struct Totals {
   absl::Mutex mu;
   std::vector<double> overshoot_ms ABSL_GUARDED_BY(mu);
   std::vector<double> search_overshoot_ms ABSL_GUARDED_BY(mu);  // the server's own elapsed
+  std::vector<double> advance_ms ABSL_GUARDED_BY(mu);  // an Advance's wall time
   int64_t plans ABSL_GUARDED_BY(mu) = 0;
   int64_t simulations ABSL_GUARDED_BY(mu) = 0;
   std::map<std::string, int64_t> errors ABSL_GUARDED_BY(mu);
@@ -184,8 +185,15 @@ void RunSession(PlannerClient* client, const pomcpe::Model& world, int index,
     advance.set_action_index(response.best_action());
     advance.set_observation_index(step.observation);
     v1::AdvanceResponse advanced;
+    const Clock::time_point advance_sent = Clock::now();
     s = client->Advance(Context(token, timeout).get(), advance, &advanced);
-    if (!s.ok()) totals->Error("Advance", s);
+    if (!s.ok()) {
+      totals->Error("Advance", s);
+    } else {
+      absl::MutexLock lock(&totals->mu);
+      totals->advance_ms.push_back(
+          std::chrono::duration<double, std::milli>(Clock::now() - advance_sent).count());
+    }
     state = step.next;
     if (!s.ok() || step.terminal || advanced.terminal()) end_episode();
   }
@@ -373,32 +381,35 @@ int main(int argc, char** argv) {
                          ? 0.0
                          : *std::max_element(totals.overshoot_ms.begin(),
                                              totals.overshoot_ms.end());
+  const double advance_p50 = Percentile(totals.advance_ms, 0.5);
+  const double advance_p99 = Percentile(totals.advance_ms, 0.99);
   const double overhead_us = overhead.rpc_us - overhead.in_process_us;
   if (absl::GetFlag(FLAGS_json)) {
     std::cout << absl::StrFormat(
         "{\"sessions\": %d, \"rounds\": %d, \"budget_ms\": %d, \"domain\": \"%s\", "
         "\"plans\": %d, \"errors\": %d, \"overshoot_p50_ms\": %.3f, \"overshoot_p99_ms\": %.3f, "
         "\"overshoot_max_ms\": %.3f, \"search_overshoot_p50_ms\": %.3f, "
-        "\"search_overshoot_p99_ms\": %.3f, \"plans_per_sec\": %.1f, \"sims_per_sec\": %.0f, "
+        "\"search_overshoot_p99_ms\": %.3f, \"advance_p50_ms\": %.3f, "
+        "\"advance_p99_ms\": %.3f, \"plans_per_sec\": %.1f, \"sims_per_sec\": %.0f, "
         "\"rpc_plan1_p50_us\": %.1f, \"in_process_plan1_p50_us\": %.1f, "
         "\"rpc_overhead_p50_us\": %.1f, \"server_rss_before_mib\": %.1f, "
         "\"server_rss_peak_mib\": %.1f, \"server_rss_after_mib\": %.1f, \"seconds\": %.2f}\n",
         sessions, absl::GetFlag(FLAGS_rounds), absl::GetFlag(FLAGS_budget_ms),
         absl::GetFlag(FLAGS_domain), totals.plans, errors, p50, p99, max, search_p50, search_p99,
-        static_cast<double>(totals.plans) / seconds,
+        advance_p50, advance_p99, static_cast<double>(totals.plans) / seconds,
         static_cast<double>(totals.simulations) / seconds, overhead.rpc_us,
         overhead.in_process_us, overhead_us, rss_before, rss_peak_during, rss_after, seconds);
   } else {
     std::cout << absl::StrFormat(
-        "%8s %6s %6s %6s %6s  %9s %9s %9s %10s  %8s %10s  %9s  %s\n", "sessions", "rounds",
-        "budget", "plans", "errors", "over p50", "over p99", "over max", "search p99", "plans/s",
-        "sims/s",
+        "%8s %6s %6s %6s %6s  %9s %9s %9s %10s %11s  %8s %10s  %9s  %s\n", "sessions",
+        "rounds", "budget", "plans", "errors", "over p50", "over p99", "over max", "search p99",
+        "advance p99", "plans/s", "sims/s",
         "rpc ovh", "server RSS MiB before/peak/after");
     std::cout << absl::StrFormat(
-        "%8d %6d %4dms %6d %6d  %7.3fms %7.3fms %7.3fms %8.3fms  %8.1f %10.0f  %7.1fus  "
+        "%8d %6d %4dms %6d %6d  %7.3fms %7.3fms %7.3fms %8.3fms %9.3fms  %8.1f %10.0f  %7.1fus  "
         "%.1f / %.1f / %.1f\n",
         sessions, absl::GetFlag(FLAGS_rounds), absl::GetFlag(FLAGS_budget_ms), totals.plans,
-        errors, p50, p99, max, search_p99, static_cast<double>(totals.plans) / seconds,
+        errors, p50, p99, max, search_p99, advance_p99, static_cast<double>(totals.plans) / seconds,
         static_cast<double>(totals.simulations) / seconds, overhead_us, rss_before,
         rss_peak_during, rss_after);
     if (overhead.rpc_us > 0) {

@@ -7,13 +7,13 @@ namespace pomcpe {
 CpuSlots::CpuSlots(int slots, absl::Duration slice)
     : slots_(slots < 1 ? 1 : slots), slice_(slice), free_(slots_) {}
 
-bool CpuSlots::Acquire(absl::Time deadline) {
+bool CpuSlots::Acquire(absl::Time deadline, bool urgent) {
   std::unique_lock<std::mutex> lock(mu_);
   if (free_ > 0 && queue_.empty()) {
     --free_;
     return true;
   }
-  const uint64_t ticket = next_ticket_++;
+  const uint64_t ticket = urgent ? next_urgent_++ : next_ticket_++;
   std::condition_variable turn;
   queue_.emplace(ticket, &turn);
   waiting_.fetch_add(1, std::memory_order_relaxed);
@@ -41,9 +41,9 @@ void CpuSlots::WakeFirst() {
   if (free_ > 0 && !queue_.empty()) queue_.begin()->second->notify_one();
 }
 
-CpuSlots::Hold::Hold(CpuSlots* slots, absl::Time deadline)
+CpuSlots::Hold::Hold(CpuSlots* slots, absl::Time deadline, bool urgent)
     : slots_(slots), deadline_(deadline) {
-  if (slots_ != nullptr) held_ = slots_->Acquire(deadline_);
+  if (slots_ != nullptr) held_ = slots_->Acquire(deadline_, urgent);
   since_ = absl::Now();
 }
 

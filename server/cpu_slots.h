@@ -38,8 +38,10 @@ class CpuSlots {
   CpuSlots& operator=(const CpuSlots&) = delete;
 
   // Waits, first come first served, for a free slot until `deadline`; true
-  // when a slot was taken (the caller must Release it).
-  bool Acquire(absl::Time deadline);
+  // when a slot was taken (the caller must Release it). An `urgent` caller
+  // (short work someone waits on, such as Advance) goes ahead of every
+  // non-urgent waiter, so it waits one slice at most, not a turn of the queue.
+  bool Acquire(absl::Time deadline, bool urgent = false);
   void Release();
 
   // True when some caller is waiting in Acquire.
@@ -55,7 +57,7 @@ class CpuSlots {
     // Acquires a slot of `slots` (nullptr: no admission control) waiting
     // until `deadline` at most; without one the search runs anyway (it owes
     // its caller one simulation), it just does not hold a slot.
-    Hold(CpuSlots* slots, absl::Time deadline);
+    Hold(CpuSlots* slots, absl::Time deadline, bool urgent = false);
     ~Hold();
     Hold(const Hold&) = delete;
     Hold& operator=(const Hold&) = delete;
@@ -81,7 +83,9 @@ class CpuSlots {
   const absl::Duration slice_;
   std::mutex mu_;
   int free_;                   // guarded by mu_
-  uint64_t next_ticket_ = 0;   // guarded by mu_
+  // Urgent tickets count up from 0, the others from 2^62: the queue's order.
+  uint64_t next_urgent_ = 0;                 // guarded by mu_
+  uint64_t next_ticket_ = uint64_t{1} << 62;  // guarded by mu_
   // Waiting callers by ticket, each woken alone when it is first in line
   // and a slot is free (no herd of 32 wakeups per handover). Guarded by mu_.
   std::map<uint64_t, std::condition_variable*> queue_;

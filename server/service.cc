@@ -397,6 +397,13 @@ grpc::Status PlannerService::Advance(grpc::ServerContext* context, const v1::Adv
   if (!observation.ok()) return log.Done(ToGrpc(observation.status()));
   std::lock_guard<std::mutex> lock(s.mu);
   s.last_used = absl::Now();
+  // Advance moves the kept subtree and tops the root up, milliseconds on a
+  // big tree: under admission control it is CPU work like a search, and
+  // takes a slot rather than running beside two searches on two cores. It
+  // goes ahead of the waiting searches (urgent): an agent waits on it, and
+  // behind 32 searches' turns it took 17 ms at p50 (docs/performance.md).
+  CpuSlots::Hold core(search_slots_.get(), Deadline(*context, limits_.deadline_margin),
+                      /*urgent=*/true);
   if (absl::Status st = s.planner->Advance(*action, *observation); !st.ok()) {
     return log.Done(ToGrpc(st));
   }

@@ -81,6 +81,31 @@ TEST(CpuSlots, YieldHandsTheSlotToTheWaiterInArrivalOrder) {
   EXPECT_TRUE(first.held());
 }
 
+TEST(CpuSlots, AnUrgentWaiterGoesAheadOfTheQueue) {
+  CpuSlots slots(1);
+  CpuSlots::Hold first(&slots, absl::InfiniteFuture());
+  ASSERT_TRUE(first.held());
+  std::atomic<int> order{0};
+  int search_turn = -1, urgent_turn = -1;
+  std::thread search([&] {
+    CpuSlots::Hold hold(&slots, absl::InfiniteFuture());
+    search_turn = order.fetch_add(1);
+  });
+  while (slots.waiting() < 1) absl::SleepFor(absl::Microseconds(50));
+  std::thread urgent([&] {
+    CpuSlots::Hold hold(&slots, absl::InfiniteFuture(), /*urgent=*/true);
+    urgent_turn = order.fetch_add(1);
+  });
+  while (slots.waiting() < 2) absl::SleepFor(absl::Microseconds(50));
+  absl::SleepFor(slots.slice());
+  first.Yield();  // to the urgent waiter, though it came second
+  urgent.join();
+  search.join();
+  EXPECT_EQ(urgent_turn, 0);
+  EXPECT_EQ(search_turn, 1);
+  EXPECT_TRUE(first.held());
+}
+
 TEST(CpuSlots, NoSlotsMeansNoAdmissionControl) {
   CpuSlots::Hold hold(nullptr, absl::InfiniteFuture());
   EXPECT_FALSE(hold.held());
