@@ -145,6 +145,7 @@ Planner::Planner(std::shared_ptr<const Model> model, const PlannerOptions& optio
       action_entropy_(ActionBlockLog2(num_actions_)),
       spare_actions_(ActionBlockLog2(num_actions_)),
       spare_action_entropy_(ActionBlockLog2(num_actions_)) {
+  offer_per_level_ = options_.entropy_discount * (options_.entropy_gamma_discount ? gamma_ : 1.0);
   switch (options_.entropy_decay) {
     case EntropyDecay::kUcb:
       decay_table_ = kVisitTables.inv_sqrt;
@@ -176,7 +177,7 @@ int32_t Planner::FindChild(const ActionNode& a, int observation) const {
   return -1;
 }
 
-double Planner::Reduction(const BeliefNode& b, const ActionEntropy& a) const {
+inline double Planner::Reduction(const BeliefNode& b, const ActionEntropy& a) const {
   // n DH = n H(b) - sum_i n_i H(b_i), and the gate's margin times n is
   // z (m_b - 1) / 2, so the only division is by n (tabulated).
   const double n_dh = static_cast<double>(a.child_particles) * b.particles.entropy() - a.sum_nh;
@@ -351,15 +352,14 @@ Planner::SimResult Planner::Simulate(State s, int32_t b, int depth, double gamma
   double offer = 0.0;
   if (entropy_) {
     ActionEntropy& stats = action_entropy_[an];
-    stats.decay = EntropyDecayAt(action.visits);
+    stats.decay = action.visits < VisitTables::kSize ? decay_table_[action.visits]
+                                                     : EntropyDecayAt(action.visits);
     stats.max_dh = std::max(stats.max_dh, below);
     double candidate = below;
     if (stats.child_particles >= options_.k_threshold) {
       candidate = std::max(candidate, Reduction(node, stats));
     }
-    double per_level = options_.entropy_discount;
-    if (options_.entropy_gamma_discount) per_level *= gamma_;
-    offer = per_level * candidate;
+    offer = offer_per_level_ * candidate;
   }
   return {value, offer};
 }

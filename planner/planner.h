@@ -217,6 +217,9 @@ class Planner {
   // EntropyDecayAt's values below VisitTables::kSize, for the chosen form
   // (looked up once, not switched on at every visit).
   const double* decay_table_ = nullptr;
+  // What a reduction is worth one level up: entropy_discount, times gamma
+  // with entropy_gamma_discount.
+  double offer_per_level_ = 0.0;
   int num_actions_;  // the model's, read once: a virtual call per selection adds up
   double gamma_;
   Rng rng_;
