@@ -12,6 +12,7 @@
 //     --benchmark_report_aggregates_only=true
 //
 //   build/bin/pomcpe-bench --benchmark_filter='BM_PairedStepCost'
+//   build/bin/pomcpe-bench --benchmark_filter='BM_SearchThreadsScaling'
 //
 // Counters: sims/s and steps/s (generative-model calls, tree and rollout
 // alike), steps/sim, s/step (the time per model call, the figure POMCPe's
@@ -70,9 +71,14 @@ PlannerOptions Options(Algorithm algorithm) {
 }
 
 std::unique_ptr<Planner> NewPlanner(const std::shared_ptr<const Model>& model,
-                                    Algorithm algorithm) {
-  absl::StatusOr<std::unique_ptr<Planner>> p = Planner::Create(model, Options(algorithm));
+                                    const PlannerOptions& options) {
+  absl::StatusOr<std::unique_ptr<Planner>> p = Planner::Create(model, options);
   return p.ok() ? *std::move(p) : nullptr;
+}
+
+std::unique_ptr<Planner> NewPlanner(const std::shared_ptr<const Model>& model,
+                                    Algorithm algorithm) {
+  return NewPlanner(model, Options(algorithm));
 }
 
 // A planner three real steps into an episode, each after a search of
@@ -82,8 +88,8 @@ std::unique_ptr<Planner> NewPlanner(const std::shared_ptr<const Model>& model,
 // measures the search and not the first touch of fresh pages (which made a
 // one-step setup 2.5x slower on RockSample on this VM).
 std::unique_ptr<Planner> AdvancedPlanner(const std::shared_ptr<const Model>& model,
-                                         Algorithm algorithm) {
-  std::unique_ptr<Planner> planner = NewPlanner(model, algorithm);
+                                         const PlannerOptions& options) {
+  std::unique_ptr<Planner> planner = NewPlanner(model, options);
   if (planner == nullptr) return nullptr;
   Rng world(7);
   State s = model->SampleInitialState(world);
@@ -100,6 +106,11 @@ std::unique_ptr<Planner> AdvancedPlanner(const std::shared_ptr<const Model>& mod
     s = r.next;
   }
   return planner;
+}
+
+std::unique_ptr<Planner> AdvancedPlanner(const std::shared_ptr<const Model>& model,
+                                         Algorithm algorithm) {
+  return AdvancedPlanner(model, Options(algorithm));
 }
 
 double Median(std::vector<double> v) {
@@ -217,6 +228,82 @@ void BM_PairedStepCost(benchmark::State& state, Domain domain, bool reused) {
   state.counters["pomcpe_steps/sim"] = Median(pomcpe_steps);
 }
 
+// Three steps of an episode for both planners: each searches kSimulations,
+// the first one's action is taken, and both advance by its observation.
+bool SameSteps(const Model& model, Planner* first, Planner* second) {
+  Rng world(7);
+  State s = model.SampleInitialState(world);
+  for (int step = 0; step < 3; ++step) {
+    Budget budget;
+    budget.simulations = kSimulations;
+    absl::StatusOr<PlanResult> plan = first->Plan(budget);
+    if (!plan.ok() || !second->Plan(budget).ok()) return false;
+    const StepResult r = model.Step(s, plan->best_action, world);
+    if (r.terminal || !first->Advance(plan->best_action, r.observation).ok() ||
+        !second->Advance(plan->best_action, r.observation).ok() || first->terminal() ||
+        second->terminal()) {
+      return false;
+    }
+    s = r.next;
+  }
+  return true;
+}
+
+// search_threads=2 against 1, in pairs: each iteration gives a one-tree
+// planner and a two-tree planner (POMCPe, fresh or three steps in) the same
+// 20 ms and counts their simulations and model steps; the counter is the median of the
+// per-pair ratios (the target is >= 1.8 on 2 cores).
+void BM_SearchThreadsScaling(benchmark::State& state, Domain domain, bool reused) {
+  const std::shared_ptr<const Model> model = Load(domain);
+  if (model == nullptr) {
+    state.SkipWithError("model failed to load");
+    return;
+  }
+  std::vector<double> ratios, step_ratios, one, two;
+  int64_t pair = 0;
+  for (auto _ : state) {
+    std::unique_ptr<Planner> planners[2];
+    for (int i = 0; i < 2; ++i) {
+      PlannerOptions o = Options(Algorithm::kPomcpe);
+      o.search_threads = i + 1;
+      planners[i] = NewPlanner(model, o);
+    }
+    // Reused: both take the same three steps (the one-tree planner's
+    // actions), so that both search the same belief; steps of their own
+    // would put them in different places, with rollouts of different length.
+    if (reused && !SameSteps(*model, planners[0].get(), planners[1].get())) {
+      planners[0].reset();
+    }
+    if (planners[0] == nullptr || planners[1] == nullptr) {
+      state.SkipWithError("planner setup failed");
+      return;
+    }
+    double sims[2] = {0, 0}, steps[2] = {0, 0};
+    for (int k = 0; k < 2; ++k) {
+      const int i = (pair + k) % 2;
+      Budget budget;
+      budget.time = absl::Milliseconds(20);
+      absl::StatusOr<PlanResult> plan = planners[i]->Plan(budget);
+      if (!plan.ok()) {
+        state.SkipWithError("search failed");
+        return;
+      }
+      sims[i] = static_cast<double>(plan->simulations);
+      steps[i] = static_cast<double>(plan->model_steps);
+    }
+    ++pair;
+    ratios.push_back(sims[1] / sims[0]);
+    step_ratios.push_back(steps[1] / steps[0]);
+    one.push_back(sims[0] / 0.020);
+    two.push_back(sims[1] / 0.020);
+  }
+  if (ratios.empty()) return;
+  state.counters["2/1"] = Median(ratios);
+  state.counters["2/1_steps"] = Median(step_ratios);
+  state.counters["sims/s_1"] = Median(one);
+  state.counters["sims/s_2"] = Median(two);
+}
+
 // The O(1) entropy update of Proposition 1 on a skewed multiset, against the
 // same additions without it.
 void BM_ParticleAdd(benchmark::State& state, bool track_entropy) {
@@ -322,6 +409,16 @@ void RegisterAll() {
             // a fixed count keeps the wall time of the long setup bounded.
             ->Iterations(searched > 1000 ? 40 : 2000);
       }
+    }
+  }
+  for (const Domain& d : Domains()) {
+    for (bool reused : {false, true}) {
+      benchmark::RegisterBenchmark((std::string("BM_SearchThreadsScaling/") + d.label +
+                                    (reused ? "/reused" : "/fresh"))
+                                       .c_str(),
+                                   BM_SearchThreadsScaling, d, reused)
+          ->Unit(benchmark::kMillisecond)
+          ->Iterations(reused ? 11 : 25);
     }
   }
   benchmark::RegisterBenchmark("BM_ParticleAdd/entropy", BM_ParticleAdd, true);
