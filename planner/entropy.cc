@@ -7,7 +7,7 @@ namespace pomcpe {
 EntropyTables::EntropyTables() {
   for (int64_t k = 0; k < kSize; ++k) {
     const double x = static_cast<double>(k);
-    rows[k] = Row{XLog1pInv(x), std::log(x + 1.0), 1.0 / (x + 1.0), 0.0};
+    count_term[k] = CountTermFromLibm(x);
     inverse[k] = k > 0 ? 1.0 / x : 0.0;
   }
 }

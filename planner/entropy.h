@@ -11,12 +11,14 @@
 //
 // As written it subtracts nearly equal logarithms of large numbers, and drifts
 // on skewed sets (relative error 1.8e-6 after 10^7 additions with one rare
-// particle). The same identity rearranged with log1p,
+// particle). Multiplied through by n + 1 it says that n H, which is
+// n log n - sum_s c(s) log c(s), grows by
 //
-//   H_{n+1} = [n H_n - c log1p(1/c) + n log1p(1/n) + log1p((n-c)/(c+1))] / (n+1),
+//   F(n) - F(c),   F(k) = (k+1) log(k+1) - k log k = log(k+1) + k log1p(1/k),
 //
-// computes each term without cancellation, and for a one-state set (c = n)
-// the first two terms are the same expression, so H stays exactly 0.
+// whose terms are positive and free of cancellation, so a set keeps n H
+// (ParticleCounts::nh) and adds one difference per particle: no division,
+// one table value per count, and exactly 0 for a one-state set (c = n).
 
 #ifndef POMCPE_PLANNER_ENTROPY_H_
 #define POMCPE_PLANNER_ENTROPY_H_
@@ -39,60 +41,47 @@ inline double XLog1pInvLarge(double x) {
   return 1.0 - t * (0.5 - t * (1.0 / 3.0 - t * (0.25 - t * 0.2)));
 }
 
-// The update's functions of small counts, tabulated: the update runs once
-// per tree step of every POMCPe simulation, and libm's logarithms were most
-// of what POMCPe's bookkeeping cost over POMCP's (bench/planner_bench.cc).
-// One row per count k holds what an update reads for k (as n or as c), so an
-// update reads two rows, not five scattered entries.
+// (k + 1) log(k + 1) - k log k, the change in sum_s c(s) log c(s) when a
+// state's count goes from k to k + 1, written as log(k + 1) + k log1p(1/k)
+// (two positive terms: no cancellation).
+inline double CountTermFromLibm(double k) { return std::log(k + 1.0) + XLog1pInv(k); }
+
+// Tables of small counts: the update runs once per tree step of every
+// POMCPe simulation. One 8-byte value per count: the profile showed the
+// update's time in cache misses on its tables (five, then one of 32-byte
+// rows, 128 KiB), and 32 KiB of them mostly stays in the cache.
 struct EntropyTables {
   static constexpr int64_t kSize = 4096;
-  struct alignas(32) Row {
-    double xlog1p_inv;    // XLog1pInv(k), computed by that function
-    double log_next;      // log(k + 1)
-    double inverse_next;  // 1 / (k + 1)
-    double unused;        // rows of 32 bytes do not straddle cache lines
-  };
-  Row rows[kSize];
-  double inverse[kSize];  // 1 / k; inverse[0] = 0 (nothing to divide)
+  double count_term[kSize];  // CountTermFromLibm(k)
+  double inverse[kSize];     // 1 / k; inverse[0] = 0 (nothing to divide)
   EntropyTables();
 };
 extern const EntropyTables kEntropyTables;
 
-inline double XLog1pInvOfCount(int64_t k) {
-  return k < EntropyTables::kSize ? kEntropyTables.rows[k].xlog1p_inv
-                                  : XLog1pInvLarge(static_cast<double>(k));
+inline double CountTerm(int64_t k) {
+  if (k < EntropyTables::kSize) return kEntropyTables.count_term[k];
+  const double x = static_cast<double>(k);
+  return std::log(x + 1.0) + XLog1pInvLarge(x);
 }
 
 inline double InverseOfCount(int64_t k) {
   return k < EntropyTables::kSize ? kEntropyTables.inverse[k] : 1.0 / static_cast<double>(k);
 }
 
+// How much n H grows when one particle is added to a state holding `c` of the
+// `n` particles (c = 0 for a new state). With n H = n log n - sum_s c(s) log c(s)
+// the change is CountTerm(n) - CountTerm(c): Proposition 1 multiplied
+// through by n + 1, with no division and one table value per count. It is
+// exactly 0 when c = n (a one-state set stays at H = 0). Each term is within
+// an ulp or two of the exact value (~2e-15 absolute for counts below 10^6),
+// which n H, the sum of these terms, does not notice.
+inline double NhIncrease(int64_t n, int64_t c) { return CountTerm(n) - CountTerm(c); }
+
 // Entropy after adding one particle to a state holding `c` of the `n`
-// particles of a set whose entropy was `h` (c = 0 for a new state).
-// log1p((n - c) / (c + 1)) is taken as log(n + 1) - log(c + 1) when c is in
-// the tables (n too, or by one libm log): each logarithm is correctly
-// rounded, so the difference is within a few ulps of log(n + 1) (~1e-15
-// absolute) of the exact value, which the sum, of order n H, does not
-// notice; and it is exactly 0 when c = n.
+// particles of a set whose entropy was `h`.
 inline double EntropyAfterAdd(double h, int64_t n, int64_t c) {
-  const double dn = static_cast<double>(n), dc = static_cast<double>(c);
-  double next;
-  if (n < EntropyTables::kSize) {  // and so c <= n is too
-    const EntropyTables::Row& rn = kEntropyTables.rows[n];
-    const EntropyTables::Row& rc = kEntropyTables.rows[c];
-    next = (dn * h - rc.xlog1p_inv + rn.xlog1p_inv + (rn.log_next - rc.log_next)) *
-           rn.inverse_next;
-  } else {
-    double x_c, ratio_log;
-    if (c < EntropyTables::kSize) {
-      x_c = kEntropyTables.rows[c].xlog1p_inv;
-      ratio_log = std::log(dn + 1.0) - kEntropyTables.rows[c].log_next;
-    } else {
-      x_c = XLog1pInvLarge(dc);
-      ratio_log = std::log1p((dn - dc) / (dc + 1.0));
-    }
-    next = (dn * h - x_c + XLog1pInvLarge(dn) + ratio_log) / (dn + 1.0);
-  }
+  const double next = (static_cast<double>(n) * h + NhIncrease(n, c)) /
+                      (static_cast<double>(n) + 1.0);
   return next > 0 ? next : 0.0;
 }
 

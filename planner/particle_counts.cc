@@ -15,7 +15,7 @@ ParticleCounts::ParticleCounts(const ParticleCounts& other)
       capacity_(other.size_ > 1 ? other.size_ : 1),
       buckets_(other.buckets_),
       total_(other.total_),
-      entropy_(other.entropy_) {
+      nh_(other.nh_) {
   if (capacity_ > 1) {
     heap_ = new Entry[capacity_];
     std::memcpy(heap_, other.data(), size_ * sizeof(Entry));
@@ -53,12 +53,12 @@ void ParticleCounts::TakeFrom(ParticleCounts& other) {
   index_ = std::move(other.index_);
   buckets_ = other.buckets_;
   total_ = other.total_;
-  entropy_ = other.entropy_;
+  nh_ = other.nh_;
   other.capacity_ = 1;
   other.size_ = 0;
   other.buckets_ = 0;
   other.total_ = 0;
-  other.entropy_ = 0.0;
+  other.nh_ = 0.0;
 }
 
 ParticleCounts::~ParticleCounts() { Release(); }
@@ -124,7 +124,7 @@ void ParticleCounts::Insert(State s, int64_t count) {
 int64_t ParticleCounts::Add(State s, bool track_entropy) {
   int64_t* count = Find(s);
   const int64_t before = count ? *count : 0;
-  if (track_entropy) entropy_ = EntropyAfterAdd(entropy_, total_, before);
+  if (track_entropy) nh_ += NhIncrease(total_, before);
   if (count) {
     ++*count;
   } else {
@@ -132,6 +132,14 @@ int64_t ParticleCounts::Add(State s, bool track_entropy) {
   }
   ++total_;
   return before;
+}
+
+double ParticleCounts::AddTracked(State s) {
+  const int64_t n = total_;
+  const int64_t before = Add(s, /*track_entropy=*/false);
+  const double increase = NhIncrease(n, before);
+  nh_ += increase;
+  return increase;
 }
 
 void ParticleCounts::AddMany(State s, int64_t n) {

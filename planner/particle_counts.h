@@ -43,6 +43,9 @@ class ParticleCounts {
   // Adds one particle of `s`; returns how many particles of `s` there were
   // before. Updates entropy() in O(1) when `track_entropy`.
   int64_t Add(State s, bool track_entropy);
+  // Adds one particle of `s`, updating entropy(), and returns how much
+  // nh() grew (planner/entropy.h, NhIncrease).
+  double AddTracked(State s);
 
   // Adds `count` particles of `s` at once (entropy not updated; call
   // RecomputeEntropy()).
@@ -50,13 +53,19 @@ class ParticleCounts {
 
   int64_t total() const { return total_; }
   int64_t distinct() const { return size_; }
-  double entropy() const { return entropy_; }
+  // n H: what the update keeps (it needs no division), and what a parent's
+  // sum of its children's n_i H_i adds up.
+  double nh() const { return nh_; }
+  double entropy() const {
+    const double h = total_ > 0 ? nh_ / static_cast<double>(total_) : 0.0;
+    return h > 0 ? h : 0.0;
+  }
   // In insertion order.
   absl::Span<const Entry> entries() const { return absl::Span<const Entry>(data(), size_); }
 
   // The entropy from its definition over the current counts.
   double ComputeEntropy() const;
-  void RecomputeEntropy() { entropy_ = ComputeEntropy(); }
+  void RecomputeEntropy() { nh_ = static_cast<double>(total_) * ComputeEntropy(); }
 
   // Bytes held on the heap, for memory reports.
   size_t HeapBytes() const {
@@ -83,7 +92,7 @@ class ParticleCounts {
   std::unique_ptr<int32_t[]> index_;  // entry index + 1 per bucket, 0 = empty
   uint32_t buckets_ = 0;
   int64_t total_ = 0;
-  double entropy_ = 0.0;
+  double nh_ = 0.0;  // total_ times the entropy
 };
 
 }  // namespace pomcpe

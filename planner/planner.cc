@@ -309,10 +309,8 @@ Planner::SimResult Planner::Simulate(State s, int32_t b, int depth, double gamma
   if (child >= 0) {
     ParticleCounts& particles = beliefs_[child].particles;
     if (entropy_) {
-      const double before = static_cast<double>(particles.total()) * particles.entropy();
-      particles.Add(step.next, /*track_entropy=*/true);
       ActionEntropy& stats = action_entropy_[an];
-      stats.sum_nh += static_cast<double>(particles.total()) * particles.entropy() - before;
+      stats.sum_nh += particles.AddTracked(step.next);
       ++stats.child_particles;
     } else {
       particles.Add(step.next, /*track_entropy=*/false);
@@ -590,7 +588,7 @@ void Planner::SetRoot(int32_t child, ParticleCounts particles, uint64_t memory) 
     const int32_t first_child = actions_[beliefs_[0].first_action + i].first_child;
     for (int32_t c = first_child; c >= 0; c = beliefs_[c].next_sibling) {
       const ParticleCounts& p = beliefs_[c].particles;
-      a.sum_nh += static_cast<double>(p.total()) * p.entropy();
+      a.sum_nh += p.nh();
       a.child_particles += p.total();
     }
   }

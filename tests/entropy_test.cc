@@ -98,7 +98,10 @@ TEST(EntropyUpdate, SeriesBeyondTheTableMatchesLibm) {
     const double want = x * std::log1p(1.0 / x);
     EXPECT_NEAR(XLog1pInvLarge(x), want, 4e-16) << "x=" << x;
   }
-  EXPECT_EQ(XLog1pInvOfCount(EntropyTables::kSize), XLog1pInvLarge(EntropyTables::kSize));
+  for (int64_t k : {EntropyTables::kSize - 1, EntropyTables::kSize, int64_t{1} << 20}) {
+    const double want = CountTermFromLibm(static_cast<double>(k));
+    EXPECT_NEAR(CountTerm(k), want, 1e-15 * want) << "k=" << k;
+  }
 }
 
 TEST(EntropyUpdate, ThesisFormulaReproducesItsOwnBaseCases) {
