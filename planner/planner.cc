@@ -145,6 +145,7 @@ Planner::Planner(std::shared_ptr<const Model> model, const PlannerOptions& optio
       action_entropy_(ActionBlockLog2(num_actions_)),
       spare_actions_(ActionBlockLog2(num_actions_)),
       spare_action_entropy_(ActionBlockLog2(num_actions_)) {
+  shaping_ = entropy_ && options_.shaping > 0;
   offer_per_level_ = options_.entropy_discount * (options_.entropy_gamma_discount ? gamma_ : 1.0);
   switch (options_.entropy_decay) {
     case EntropyDecay::kUcb:
@@ -320,13 +321,15 @@ Planner::SimResult Planner::Simulate(State s, int32_t b, int depth, double gamma
   // Potential-based shaping with potential -w H: the step earns
   // w (H(b) - gamma H(child)), which rewards resolving uncertainty sooner and
   // telescopes along the path to w (H(root) - gamma^L H(leaf)).
-  double h_child = h;
-  if (child >= 0 && beliefs_[child].particles.total() >= options_.k_threshold) {
-    h_child = beliefs_[child].particles.entropy();
+  // Only shaping reads H along the path (a division per read): without it
+  // the entropy is not computed here at all.
+  double h_child = h, shaping = 0.0;
+  if (shaping_) {
+    if (child >= 0 && beliefs_[child].particles.total() >= options_.k_threshold) {
+      h_child = beliefs_[child].particles.entropy();
+    }
+    shaping = options_.shaping * (h - gamma_ * h_child);
   }
-  const double shaping = entropy_ && options_.shaping > 0
-                             ? options_.shaping * (h - gamma_ * h_child)
-                             : 0.0;
 
   double future = 0.0, below = 0.0;
   if (!step.terminal) {
@@ -485,7 +488,7 @@ PlanResult Planner::PlanOneTree(const Budget& budget) {
   int64_t done = 0;
   while (true) {
     const State s = root_samples_[rng_.Uniform(n)];
-    Simulate(s, root_, 0, 1.0, beliefs_[root_].particles.entropy());
+    Simulate(s, root_, 0, 1.0, shaping_ ? beliefs_[root_].particles.entropy() : 0.0);
     ++done;
     if (budget.simulations > 0 && done >= budget.simulations) break;
     if (budget.cancel != nullptr && budget.cancel->load(std::memory_order_relaxed)) {

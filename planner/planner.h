@@ -220,6 +220,7 @@ class Planner {
   // What a reduction is worth one level up: entropy_discount, times gamma
   // with entropy_gamma_discount.
   double offer_per_level_ = 0.0;
+  bool shaping_ = false;  // POMCPe with options_.shaping > 0
   int num_actions_;  // the model's, read once: a virtual call per selection adds up
   double gamma_;
   Rng rng_;
