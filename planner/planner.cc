@@ -178,10 +178,10 @@ int32_t Planner::FindChild(const ActionNode& a, int observation) const {
   return -1;
 }
 
-inline double Planner::Reduction(const BeliefNode& b, const ActionEntropy& a) const {
+inline double Planner::Reduction(const BeliefNode& b, const ActionEntropy& a, double h) const {
   // n DH = n H(b) - sum_i n_i H(b_i), and the gate's margin times n is
   // z (m_b - 1) / 2, so the only division is by n (tabulated).
-  const double n_dh = static_cast<double>(a.child_particles) * b.particles.entropy() - a.sum_nh;
+  const double n_dh = static_cast<double>(a.child_particles) * h - a.sum_nh;
   if (options_.entropy_gate > 0) {
     const double n_bias =
         options_.entropy_gate * static_cast<double>(b.particles.distinct() - 1) / 2.0;
@@ -206,7 +206,7 @@ double Planner::EntropyDecayAt(int64_t visits) const {
   }
 }
 
-int Planner::SelectAction(int32_t b) {
+int Planner::SelectAction(int32_t b, double h) {
   const BeliefNode& node = beliefs_[b];
   const double sqrt_log_n = SqrtLog(std::max<int64_t>(node.visits, 1));
   const double exploration = options_.c * sqrt_log_n;
@@ -215,7 +215,6 @@ int Planner::SelectAction(int32_t b) {
       options_.e * (options_.entropy_decay == EntropyDecay::kUcb ? sqrt_log_n : 1.0);
   // Reduction() with its per-node part hoisted: n_a DH counts above
   // `threshold`, less `subtract` (the gate's margin, or nothing).
-  const double h = node.particles.entropy();
   double threshold = -kInfinity, subtract = 0.0;
   if (options_.entropy_gate > 0) {
     threshold = options_.entropy_gate * static_cast<double>(node.particles.distinct() - 1) / 2.0;
@@ -284,7 +283,10 @@ Planner::SimResult Planner::Simulate(State s, int32_t b, int depth, double gamma
     return {Rollout(s, beliefs_[b].memory, depth, gamma_pow), 0.0};
   }
 
-  const int a = SelectAction(b);
+  // H(b) is fixed while this simulation is below b (its particle went in
+  // before): read once for the selection and the backup (a division).
+  const double hb = entropy_ ? beliefs_[b].particles.entropy() : 0.0;
+  const int a = SelectAction(b, hb);
   const int32_t an = beliefs_[b].first_action + a;
   const StepResult step = model_->Step(s, a, rng_);
   ++steps_;
@@ -358,7 +360,7 @@ Planner::SimResult Planner::Simulate(State s, int32_t b, int depth, double gamma
     stats.max_dh = std::max(stats.max_dh, below);
     double candidate = below;
     if (stats.child_particles >= options_.k_threshold) {
-      candidate = std::max(candidate, Reduction(node, stats));
+      candidate = std::max(candidate, Reduction(node, stats, hb));
     }
     offer = offer_per_level_ * candidate;
   }
@@ -407,7 +409,7 @@ void Planner::CollectStats(PlanResult* result) const {
     const ActionNode& a = actions_[root.first_action + i];
     const ActionEntropy* x = entropy_ ? &action_entropy_[root.first_action + i] : nullptr;
     result->actions.push_back(ActionStats{i, a.visits, a.q,
-                                          x != nullptr ? Reduction(root, *x) : 0.0,
+                                          x != nullptr ? Reduction(root, *x, root.particles.entropy()) : 0.0,
                                           x != nullptr ? x->max_dh : 0.0});
   }
   result->best_action = Recommend(result->actions, root.particles.entropy());

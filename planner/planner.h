@@ -197,11 +197,13 @@ class Planner {
   void ResetRoot(const ParticleCounts& particles, uint64_t memory);
   SimResult Simulate(State s, int32_t b, int depth, double gamma_pow, double h);
   double Rollout(State s, uint64_t memory, int depth, double gamma_pow);
-  int SelectAction(int32_t b);
+  // `h` is H(b) (unused by POMCP).
+  int SelectAction(int32_t b, double h);
   // The action to execute, by options_.recommendation, from the root's
   // statistics (one tree's, or several trees' merged).
   int Recommend(const std::vector<ActionStats>& stats, double root_entropy) const;
-  double Reduction(const BeliefNode& b, const ActionEntropy& a) const;
+  // DH(b, a) through the gate; `h` is H(b).
+  double Reduction(const BeliefNode& b, const ActionEntropy& a, double h) const;
   // The entropy term's decay at `visits` visits, without the UCB form's
   // sqrt(log N(b)) (the caller's).
   double EntropyDecayAt(int64_t visits) const;
