@@ -388,17 +388,6 @@ void RegisterAll() {
             ->MeasureProcessCPUTime()
             ->UseRealTime();
       }
-      if (algorithm == Algorithm::kPomcp) {
-        for (bool reused : {false, true}) {
-          benchmark::RegisterBenchmark((std::string("BM_PairedStepCost/") + d.label +
-                                        (reused ? "/reused" : "/fresh"))
-                                           .c_str(),
-                                       BM_PairedStepCost, d, reused)
-              ->Unit(benchmark::kMillisecond)
-              // Pairs, not time: a reused pair's setup is six more searches.
-              ->Iterations(reused ? 15 : 31);
-        }
-      }
       for (int64_t searched : {int64_t{200}, kSimulations}) {
         benchmark::RegisterBenchmark((std::string("BM_AdvanceWithTopUp/") + label + "/" +
                                       d.label + "/after_" + std::to_string(searched))
@@ -411,11 +400,16 @@ void RegisterAll() {
       }
     }
   }
+  // The paired benchmarks count pairs, not time: a reused pair's setup is
+  // six more searches.
   for (const Domain& d : Domains()) {
     for (bool reused : {false, true}) {
-      benchmark::RegisterBenchmark((std::string("BM_SearchThreadsScaling/") + d.label +
-                                    (reused ? "/reused" : "/fresh"))
-                                       .c_str(),
+      const std::string root = std::string(d.label) + (reused ? "/reused" : "/fresh");
+      benchmark::RegisterBenchmark(("BM_PairedStepCost/" + root).c_str(), BM_PairedStepCost, d,
+                                   reused)
+          ->Unit(benchmark::kMillisecond)
+          ->Iterations(reused ? 15 : 31);
+      benchmark::RegisterBenchmark(("BM_SearchThreadsScaling/" + root).c_str(),
                                    BM_SearchThreadsScaling, d, reused)
           ->Unit(benchmark::kMillisecond)
           ->Iterations(reused ? 11 : 25);
