@@ -26,11 +26,7 @@ class ServiceFaultsTest : public ServerFixture {
     request.set_domain("long_hallway");
     request.set_params("k1=2,k2=2");
     request.mutable_planner()->set_seed(9);
-    v1::Session session;
-    grpc::Status s = stub_->CreateSession(Context().get(), request, &session);
-    EXPECT_TRUE(s.ok()) << s.error_message();
-    Remember(session);
-    return session.session_id();
+    return CreateSession(request).session_id();
   }
   v1::PlanRequest Long(const std::string& id) {
     v1::PlanRequest request;

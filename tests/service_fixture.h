@@ -60,6 +60,15 @@ class ServerFixture : public ::testing::Test {
     std::lock_guard<std::mutex> lock(tokens_mu_);
     if (!session.session_token().empty()) tokens_.push_back(session.session_token());
   }
+  // Creates a session that must succeed (a failure is reported, and the
+  // Session returned is empty), and remembers its token.
+  pomcpe::v1::Session CreateSession(const pomcpe::v1::CreateSessionRequest& request) {
+    pomcpe::v1::Session session;
+    grpc::Status s = stub_->CreateSession(Context().get(), request, &session);
+    EXPECT_TRUE(s.ok()) << s.error_message();
+    Remember(session);
+    return session;
+  }
 
   std::mutex tokens_mu_;
   std::vector<std::string> tokens_;

@@ -42,11 +42,7 @@ class ServiceTest : public ServerFixture {
     request.set_params(params);
     request.mutable_planner()->set_seed(seed);
     request.mutable_planner()->set_algorithm(algorithm);
-    v1::Session session;
-    grpc::Status s = stub_->CreateSession(Context().get(), request, &session);
-    EXPECT_TRUE(s.ok()) << s.error_message();
-    Remember(session);
-    return session.session_id();
+    return CreateSession(request).session_id();
   }
 
   grpc::Status Plan(const std::string& id, int64_t sims, v1::PlanResponse* out,
@@ -291,17 +287,15 @@ TEST_F(ServiceTest, SearchThreadsIsASessionParameterBoundedByTheServer) {
   v1::CreateSessionRequest request;
   request.set_domain("long_hallway");
   request.mutable_planner()->set_search_threads(2);
-  v1::Session session;
-  grpc::Status s = stub_->CreateSession(Context().get(), request, &session);
-  ASSERT_TRUE(s.ok()) << s.error_message();
-  Remember(session);
+  v1::Session session = CreateSession(request);
+  ASSERT_FALSE(session.session_id().empty());
   EXPECT_EQ(session.planner().search_threads(), 2);
   v1::PlanResponse plan;
   ASSERT_TRUE(Plan(session.session_id(), 4000, &plan).ok());
   EXPECT_EQ(plan.simulations(), 4000);
   EXPECT_GE(plan.best_action(), 0);
   request.mutable_planner()->set_search_threads(3);
-  s = stub_->CreateSession(Context().get(), request, &session);
+  grpc::Status s = stub_->CreateSession(Context().get(), request, &session);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_THAT(s.error_message(), HasSubstr("search_threads"));
 }
