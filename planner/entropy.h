@@ -78,7 +78,8 @@ inline double InverseOfCount(int64_t k) {
 inline double NhIncrease(int64_t n, int64_t c) { return CountTerm(n) - CountTerm(c); }
 
 // Entropy after adding one particle to a state holding `c` of the `n`
-// particles of a set whose entropy was `h`.
+// particles of a set whose entropy was `h`: the update in terms of H, for
+// tests and benchmarks (the planner keeps n H and calls NhIncrease).
 inline double EntropyAfterAdd(double h, int64_t n, int64_t c) {
   const double next = (static_cast<double>(n) * h + NhIncrease(n, c)) /
                       (static_cast<double>(n) + 1.0);
@@ -86,7 +87,7 @@ inline double EntropyAfterAdd(double h, int64_t n, int64_t c) {
 }
 
 // Proposition 1 exactly as the thesis writes it; kept for the numerics test
-// that shows why EntropyAfterAdd is used instead.
+// that shows why the n H form is used instead.
 inline double ThesisEntropyAfterAdd(double h, int64_t n, int64_t c) {
   const double dn = static_cast<double>(n), dc = static_cast<double>(c);
   const double clogc = c > 0 ? dc * (std::log(dc + 1) - std::log(dc)) : 0.0;
