@@ -249,11 +249,13 @@ bool SameSteps(const Model& model, Planner* first, Planner* second) {
   return true;
 }
 
-// search_threads=2 against 1, in pairs: each iteration gives a one-tree
-// planner and a two-tree planner (POMCPe, fresh or three steps in) the same
-// 20 ms and counts their simulations and model steps; the counter is the median of the
-// per-pair ratios (the target is >= 1.8 on 2 cores).
-void BM_SearchThreadsScaling(benchmark::State& state, Domain domain, bool reused) {
+// search_threads=2 against 1, in pairs: each iteration gives a one-thread
+// planner and a two-thread planner (POMCPe, fresh or three steps in; two
+// trees or one shared tree) the same 20 ms and counts their simulations and
+// model steps; the counter is the median of the per-pair ratios (the target
+// is >= 1.8 on 2 cores).
+void BM_SearchThreadsScaling(benchmark::State& state, Domain domain, bool reused,
+                             ParallelSearch parallel) {
   const std::shared_ptr<const Model> model = Load(domain);
   if (model == nullptr) {
     state.SkipWithError("model failed to load");
@@ -266,6 +268,7 @@ void BM_SearchThreadsScaling(benchmark::State& state, Domain domain, bool reused
     for (int i = 0; i < 2; ++i) {
       PlannerOptions o = Options(Algorithm::kPomcpe);
       o.search_threads = i + 1;
+      o.parallel_search = parallel;
       planners[i] = NewPlanner(model, o);
     }
     // Reused: both take the same three steps (the one-tree planner's
@@ -409,10 +412,13 @@ void RegisterAll() {
                                    reused)
           ->Unit(benchmark::kMillisecond)
           ->Iterations(reused ? 15 : 31);
-      benchmark::RegisterBenchmark(("BM_SearchThreadsScaling/" + root).c_str(),
-                                   BM_SearchThreadsScaling, d, reused)
-          ->Unit(benchmark::kMillisecond)
-          ->Iterations(reused ? 11 : 25);
+      for (ParallelSearch parallel : {ParallelSearch::kRootTrees, ParallelSearch::kSharedTree}) {
+        benchmark::RegisterBenchmark(
+            ("BM_SearchThreadsScaling/" + root + "/" + ParallelSearchName(parallel)).c_str(),
+            BM_SearchThreadsScaling, d, reused, parallel)
+            ->Unit(benchmark::kMillisecond)
+            ->Iterations(reused ? 11 : 25);
+      }
     }
   }
   benchmark::RegisterBenchmark("BM_ParticleAdd/entropy", BM_ParticleAdd, true);

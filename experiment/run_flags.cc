@@ -35,7 +35,12 @@ ABSL_FLAG(std::optional<double>, shaping, std::nullopt,
           "weight of potential-based entropy shaping (0 = off)");
 ABSL_FLAG(int, particles, 1000, "root particles");
 ABSL_FLAG(int, search_threads, 1,
-          "threads per Plan: root-parallel trees whose root statistics are merged (1: one tree)");
+          "threads per Plan (1: one tree, one thread)");
+ABSL_FLAG(std::string, parallel_search, "root_trees",
+          "how search_threads > 1 share a Plan: root_trees (independent trees, root statistics "
+          "merged) or shared_tree (one tree, one lock, virtual loss)");
+ABSL_FLAG(double, virtual_loss, 1.0,
+          "shared_tree: a simulation in flight counts as a visit returning Q - virtual_loss * c");
 ABSL_FLAG(int64_t, sims_per_step, 10000, "simulations per step (0: time only)");
 ABSL_FLAG(double, time_per_step_ms, 0, "planning time per step in ms (0: simulations only)");
 ABSL_FLAG(int, episodes, 100, "episodes per configuration");
@@ -55,6 +60,10 @@ absl::StatusOr<ExperimentConfig> ExperimentConfigFromFlags() {
   base.seed = absl::GetFlag(FLAGS_seed);
   base.planner.particles = absl::GetFlag(FLAGS_particles);
   base.planner.search_threads = absl::GetFlag(FLAGS_search_threads);
+  absl::StatusOr<ParallelSearch> parallel = ParseParallelSearch(absl::GetFlag(FLAGS_parallel_search));
+  if (!parallel.ok()) return parallel.status();
+  base.planner.parallel_search = *parallel;
+  base.planner.virtual_loss = absl::GetFlag(FLAGS_virtual_loss);
 
   // The variant first, then every flag given explicitly on top of it.
   std::vector<std::pair<std::string, std::string>> settings = {

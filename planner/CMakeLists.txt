@@ -3,6 +3,7 @@ add_library(pomcpe_planner
   options.cc
   particle_counts.cc
   planner.cc
-  root_parallel.cc)
+  root_parallel.cc
+  shared_tree.cc)
 target_link_libraries(pomcpe_planner PUBLIC pomcpe_model absl::status absl::statusor
   absl::strings absl::time absl::span Threads::Threads)

@@ -50,6 +50,8 @@ constexpr std::pair<Recommendation, const char*> kRecommendations[] = {
     {Recommendation::kQVisited, "q_visited"},
     {Recommendation::kVisitsThenQ, "visits_then_q"},
     {Recommendation::kValuePlusInformation, "value_plus_information"}};
+constexpr std::pair<ParallelSearch, const char*> kParallelSearches[] = {
+    {ParallelSearch::kRootTrees, "root_trees"}, {ParallelSearch::kSharedTree, "shared_tree"}};
 
 template <typename Enum, size_t N>
 const char* NameOf(const std::pair<Enum, const char*> (&table)[N], Enum value) {
@@ -80,6 +82,10 @@ absl::StatusOr<EntropyDecay> ParseEntropyDecay(absl::string_view name) {
 const char* RecommendationName(Recommendation r) { return NameOf(kRecommendations, r); }
 absl::StatusOr<Recommendation> ParseRecommendation(absl::string_view name) {
   return Parse(kRecommendations, "recommendation", name);
+}
+const char* ParallelSearchName(ParallelSearch p) { return NameOf(kParallelSearches, p); }
+absl::StatusOr<ParallelSearch> ParseParallelSearch(absl::string_view name) {
+  return Parse(kParallelSearches, "parallel_search", name);
 }
 
 }  // namespace pomcpe

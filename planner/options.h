@@ -50,6 +50,16 @@ enum class Recommendation {
   kValuePlusInformation,
 };
 
+// How search_threads > 1 share the work of one Plan.
+enum class ParallelSearch {
+  // Root parallelisation: independent trees, root statistics merged.
+  // Reproducible with a simulation budget.
+  kRootTrees,
+  // Tree parallelisation: the threads grow one tree under one lock, with
+  // virtual loss. Deeper than several small trees, but not reproducible.
+  kSharedTree,
+};
+
 // Field defaults are the "default" variant: the POMCPe form chosen from the
 // measurements in docs/pomcpe.md. ApplyVariant("thesis") gives SPEC section 1
 // exactly (lambda = 1, no gate, log decay, argmax Q).
@@ -117,6 +127,13 @@ struct PlannerOptions {
   // budget (split evenly over the trees) every setting gives the same results
   // on every run; 1 is the single-tree search, unchanged bit for bit.
   int search_threads = 1;
+  // How those threads share the work (docs/performance.md compares the two).
+  ParallelSearch parallel_search = ParallelSearch::kRootTrees;
+  // Shared tree only: a simulation in flight counts at once as a visit of
+  // each action node on its path that returned Q - virtual_loss * c, so that
+  // the other threads' UCB1 turns elsewhere until its result replaces it.
+  // >= 0; 0 counts the visit without the loss.
+  double virtual_loss = 1.0;
 };
 
 inline constexpr int kMaxSearchThreads = 64;
@@ -136,6 +153,9 @@ const char* EntropyDecayName(EntropyDecay decay);
 absl::StatusOr<EntropyDecay> ParseEntropyDecay(absl::string_view name);
 const char* RecommendationName(Recommendation recommendation);
 absl::StatusOr<Recommendation> ParseRecommendation(absl::string_view name);
+// "root_trees", "shared_tree".
+const char* ParallelSearchName(ParallelSearch parallel);
+absl::StatusOr<ParallelSearch> ParseParallelSearch(absl::string_view name);
 
 
 // When to stop a Plan call; whichever limit is reached first ends it. At

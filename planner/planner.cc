@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "planner/budget_loop.h"
 #include "planner/entropy.h"
 
 namespace pomcpe {
@@ -49,6 +50,7 @@ absl::Status Validate(const Model& model, const PlannerOptions& o) {
     return Invalid("search_threads", absl::StrCat("in [1, ", kMaxSearchThreads, "]"),
                    o.search_threads);
   }
+  if (!(o.virtual_loss >= 0)) return Invalid("virtual_loss", ">= 0", o.virtual_loss);
   if (model.num_actions() < 1 || model.num_observations() < 1) {
     return absl::InvalidArgumentError("model has no actions or no observations");
   }
@@ -118,6 +120,14 @@ absl::StatusOr<std::unique_ptr<Planner>> Planner::Create(
                                                          : Recommendation::kQ;
   }
   if (absl::Status s = Validate(*model, o); !s.ok()) return s;
+  if (o.search_threads > 1 && o.parallel_search == ParallelSearch::kSharedTree) {
+    // planner/shared_tree.cc: one tree, search_threads generators.
+    std::unique_ptr<Planner> planner(new Planner(model, o));
+    for (int i = 1; i < o.search_threads; ++i) {
+      planner->helpers_.emplace_back(DeriveSeed(o.seed, static_cast<uint64_t>(i)));
+    }
+    return planner;
+  }
   // Root parallelisation (planner/root_parallel.cc): search_threads
   // independent trees, each with its own particles and generator and a share
   // of the node limit.
@@ -146,6 +156,7 @@ Planner::Planner(std::shared_ptr<const Model> model, const PlannerOptions& optio
       spare_actions_(ActionBlockLog2(num_actions_)),
       spare_action_entropy_(ActionBlockLog2(num_actions_)) {
   shaping_ = entropy_ && options_.shaping > 0;
+  virtual_loss_ = options_.virtual_loss * options_.c;
   offer_per_level_ = options_.entropy_discount * (options_.entropy_gamma_discount ? gamma_ : 1.0);
   switch (options_.entropy_decay) {
     case EntropyDecay::kUcb:
@@ -164,6 +175,8 @@ Planner::Planner(std::shared_ptr<const Model> model, const PlannerOptions& optio
   beliefs_.push_back();
   SetRoot(0, std::move(initial), model_->InitialMemory());
 }
+
+double Planner::InvSqrtOfVisits(int64_t visits) { return InvSqrt(visits); }
 
 void Planner::Expand(int32_t b) {
   // Both arrays grow by the same runs, so their indices stay aligned.
@@ -206,7 +219,7 @@ double Planner::EntropyDecayAt(int64_t visits) const {
   }
 }
 
-int Planner::SelectAction(int32_t b, double h) {
+int Planner::SelectAction(int32_t b, double h, Rng& rng) const {
   const BeliefNode& node = beliefs_[b];
   const double sqrt_log_n = SqrtLog(std::max<int64_t>(node.visits, 1));
   const double exploration = options_.c * sqrt_log_n;
@@ -245,23 +258,24 @@ int Planner::SelectAction(int32_t b, double h) {
       best = score;
       choice = i;
       ties = 1;
-    } else if (score == best && rng_.Uniform(++ties) == 0) {
+    } else if (score == best && rng.Uniform(++ties) == 0) {
       choice = i;
     }
   }
   return choice;
 }
 
-double Planner::Rollout(State s, uint64_t memory, int depth, double gamma_pow) {
+double Planner::Rollout(State s, uint64_t memory, int depth, double gamma_pow, Rng& rng,
+                        int64_t& steps) const {
   const Model& model = *model_;
   const bool knowledge = rollout_knowledge_;
   const uint32_t num_actions = static_cast<uint32_t>(model.num_actions());
   double total = 0.0, discount = 1.0;
   while (gamma_pow >= options_.epsilon && depth < options_.max_depth) {
-    const int a = knowledge ? model.RolloutAction(s, memory, rng_)
-                            : static_cast<int>(rng_.Uniform(num_actions));
-    const StepResult r = model.Step(s, a, rng_);
-    ++steps_;
+    const int a = knowledge ? model.RolloutAction(s, memory, rng)
+                            : static_cast<int>(rng.Uniform(num_actions));
+    const StepResult r = model.Step(s, a, rng);
+    ++steps;
     total += discount * r.reward;
     if (r.terminal) break;
     if (knowledge) memory = model.UpdateMemory(memory, a, r.observation);
@@ -273,33 +287,15 @@ double Planner::Rollout(State s, uint64_t memory, int depth, double gamma_pow) {
   return total;
 }
 
-Planner::SimResult Planner::Simulate(State s, int32_t b, int depth, double gamma_pow,
-                                     double h) {
-  if (gamma_pow < options_.epsilon || depth >= options_.max_depth) return {0.0, 0.0};
-  max_depth_seen_ = std::max(max_depth_seen_, depth);
-  if (beliefs_[b].first_action < 0) {
-    Expand(b);
-    ++beliefs_[b].visits;
-    return {Rollout(s, beliefs_[b].memory, depth, gamma_pow), 0.0};
-  }
-
-  // H(b) is fixed while this simulation is below b (its particle went in
-  // before): read once for the selection and the backup (a division).
-  const double hb = entropy_ ? beliefs_[b].particles.entropy() : 0.0;
-  const int a = SelectAction(b, hb);
-  const int32_t an = beliefs_[b].first_action + a;
-  const StepResult step = model_->Step(s, a, rng_);
-  ++steps_;
-  const uint64_t child_memory =
-      rollout_knowledge_
-          ? model_->UpdateMemory(beliefs_[b].memory, a, step.observation)
-          : 0;
-
+int32_t Planner::AddToChild(int32_t an, const StepResult& step, uint64_t child_memory,
+                            bool* tree_full) {
   int32_t child = FindChild(actions_[an], step.observation);
   if (child < 0 && options_.max_nodes > 0 &&
       static_cast<int64_t>(beliefs_.size()) >= options_.max_nodes) {
-    tree_full_ = true;
-  } else if (child < 0) {
+    *tree_full = true;
+    return -1;
+  }
+  if (child < 0) {
     child = static_cast<int32_t>(beliefs_.size());
     beliefs_.push_back();
     BeliefNode& node = beliefs_.back();
@@ -308,30 +304,68 @@ Planner::SimResult Planner::Simulate(State s, int32_t b, int depth, double gamma
     node.next_sibling = actions_[an].first_child;
     actions_[an].first_child = child;
   }
-
-  if (child >= 0) {
-    ParticleCounts& particles = beliefs_[child].particles;
-    if (entropy_) {
-      ActionEntropy& stats = action_entropy_[an];
-      stats.sum_nh += particles.AddTracked(step.next);
-      ++stats.child_particles;
-    } else {
-      particles.Add(step.next, /*track_entropy=*/false);
-    }
+  ParticleCounts& particles = beliefs_[child].particles;
+  if (entropy_) {
+    ActionEntropy& stats = action_entropy_[an];
+    stats.sum_nh += particles.AddTracked(step.next);
+    ++stats.child_particles;
+  } else {
+    particles.Add(step.next, /*track_entropy=*/false);
   }
+  return child;
+}
 
+double Planner::Shaping(int32_t child, double h, double* h_child) const {
   // Potential-based shaping with potential -w H: the step earns
   // w (H(b) - gamma H(child)), which rewards resolving uncertainty sooner and
   // telescopes along the path to w (H(root) - gamma^L H(leaf)).
   // Only shaping reads H along the path (a division per read): without it
   // the entropy is not computed here at all.
-  double h_child = h, shaping = 0.0;
-  if (shaping_) {
-    if (child >= 0 && beliefs_[child].particles.total() >= options_.k_threshold) {
-      h_child = beliefs_[child].particles.entropy();
-    }
-    shaping = options_.shaping * (h - gamma_ * h_child);
+  *h_child = h;
+  if (!shaping_) return 0.0;
+  if (child >= 0 && beliefs_[child].particles.total() >= options_.k_threshold) {
+    *h_child = beliefs_[child].particles.entropy();
   }
+  return options_.shaping * (h - gamma_ * *h_child);
+}
+
+double Planner::BackUpEntropy(int32_t b, int32_t an, double below, double hb) {
+  const ActionNode& action = actions_[an];
+  ActionEntropy& stats = action_entropy_[an];
+  stats.decay = action.visits < VisitTables::kSize ? decay_table_[action.visits]
+                                                   : EntropyDecayAt(action.visits);
+  stats.max_dh = std::max(stats.max_dh, below);
+  double candidate = below;
+  if (stats.child_particles >= options_.k_threshold) {
+    candidate = std::max(candidate, Reduction(beliefs_[b], stats, hb));
+  }
+  return offer_per_level_ * candidate;
+}
+
+Planner::SimResult Planner::Simulate(State s, int32_t b, int depth, double gamma_pow,
+                                     double h) {
+  if (gamma_pow < options_.epsilon || depth >= options_.max_depth) return {0.0, 0.0};
+  max_depth_seen_ = std::max(max_depth_seen_, depth);
+  if (beliefs_[b].first_action < 0) {
+    Expand(b);
+    ++beliefs_[b].visits;
+    return {Rollout(s, beliefs_[b].memory, depth, gamma_pow, rng_, steps_), 0.0};
+  }
+
+  // H(b) is fixed while this simulation is below b (its particle went in
+  // before): read once for the selection and the backup (a division).
+  const double hb = entropy_ ? beliefs_[b].particles.entropy() : 0.0;
+  const int a = SelectAction(b, hb, rng_);
+  const int32_t an = beliefs_[b].first_action + a;
+  const StepResult step = model_->Step(s, a, rng_);
+  ++steps_;
+  const uint64_t child_memory =
+      rollout_knowledge_
+          ? model_->UpdateMemory(beliefs_[b].memory, a, step.observation)
+          : 0;
+  const int32_t child = AddToChild(an, step, child_memory, &tree_full_);
+  double h_child;
+  const double shaping = Shaping(child, h, &h_child);
 
   double future = 0.0, below = 0.0;
   if (!step.terminal) {
@@ -340,7 +374,7 @@ Planner::SimResult Planner::Simulate(State s, int32_t b, int depth, double gamma
       future = sub.value;
       below = sub.offer;
     } else {
-      future = Rollout(step.next, child_memory, depth + 1, gamma_pow * gamma_);
+      future = Rollout(step.next, child_memory, depth + 1, gamma_pow * gamma_, rng_, steps_);
     }
   }
   const double value = step.reward + shaping + gamma_ * future;
@@ -351,20 +385,7 @@ Planner::SimResult Planner::Simulate(State s, int32_t b, int depth, double gamma
   ++action.visits;
   action.q += (value - action.q) / static_cast<double>(action.visits);
   action.explore = InvSqrt(action.visits);
-
-  double offer = 0.0;
-  if (entropy_) {
-    ActionEntropy& stats = action_entropy_[an];
-    stats.decay = action.visits < VisitTables::kSize ? decay_table_[action.visits]
-                                                     : EntropyDecayAt(action.visits);
-    stats.max_dh = std::max(stats.max_dh, below);
-    double candidate = below;
-    if (stats.child_particles >= options_.k_threshold) {
-      candidate = std::max(candidate, Reduction(node, stats, hb));
-    }
-    offer = offer_per_level_ * candidate;
-  }
-  return {value, offer};
+  return {value, entropy_ ? BackUpEntropy(b, an, below, hb) : 0.0};
 }
 
 int Planner::Recommend(const std::vector<ActionStats>& stats, double root_entropy) const {
@@ -452,82 +473,26 @@ absl::StatusOr<PlanResult> Planner::Plan(const Budget& budget) {
         "budget needs a positive simulation count, a time or a deadline");
   }
   if (!workers_.empty()) return PlanInParallel(budget);
+  if (!helpers_.empty()) return PlanSharedTree(budget);
   return PlanOneTree(budget);
 }
 
 PlanResult Planner::PlanOneTree(const Budget& budget) {
-  using Clock = std::chrono::steady_clock;
-  const Clock::time_point start = Clock::now();
-  // The time limit is the budget's time or what is left before the deadline,
-  // whichever is shorter; only the latter counts as stopping early.
-  absl::Duration limit = absl::InfiniteDuration();
-  if (budget.time > absl::ZeroDuration()) {
-    limit = budget.time;
-    if (budget.started != absl::InfinitePast()) {
-      limit -= std::max(absl::ZeroDuration(), absl::Now() - budget.started);
-    }
-  }
-  bool deadline_first = false;
-  if (budget.deadline != absl::InfiniteFuture()) {
-    const absl::Duration left = budget.deadline - absl::Now();
-    deadline_first = left < limit;
-    limit = std::min(limit, left);
-  }
-  const bool timed = limit != absl::InfiniteDuration();
-  const Clock::time_point end =
-      timed ? start + absl::ToChronoNanoseconds(std::max(limit, absl::ZeroDuration()))
-            : Clock::time_point::max();
-
+  const std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
   max_depth_seen_ = 0;
   steps_ = 0;
   tree_full_ = false;
   PlanResult result;
-  // Reading the clock costs about as much as a short simulation: read it
-  // every `interval` simulations, adapted so that checks are ~20 us apart.
-  int64_t interval = 1, next_check = 1;
-  Clock::time_point last_check = start, last_poll = start;
   const uint32_t n = static_cast<uint32_t>(root_samples_.size());
-  int64_t done = 0;
-  while (true) {
-    const State s = root_samples_[rng_.Uniform(n)];
-    Simulate(s, root_, 0, 1.0, shaping_ ? beliefs_[root_].particles.entropy() : 0.0);
-    ++done;
-    if (budget.simulations > 0 && done >= budget.simulations) break;
-    if (budget.cancel != nullptr && budget.cancel->load(std::memory_order_relaxed)) {
-      result.stopped_early = true;
-      break;
-    }
-    if ((timed || budget.should_stop) && done >= next_check) {
-      Clock::time_point now = Clock::now();
-      if (now >= end) {
-        result.stopped_early = deadline_first;
-        break;
-      }
-      // The hook may cost far more than a clock read (an RPC's
-      // IsCancelled() takes locks): poll it about once a millisecond.
-      if (budget.should_stop && now - last_poll >= std::chrono::milliseconds(1)) {
-        if (budget.should_stop()) {
-          result.stopped_early = true;
-          break;
-        }
-        // It may have blocked: time the next interval from here.
-        last_check = last_poll = now = Clock::now();
-        if (now >= end) {
-          result.stopped_early = deadline_first;
-          break;
-        }
-        next_check = done + interval;
-        continue;
-      }
-      const auto gap = now - last_check;
-      if (gap < std::chrono::microseconds(10) && interval < 4096) interval *= 2;
-      if (gap > std::chrono::microseconds(40) && interval > 1) interval /= 2;
-      last_check = now;
-      next_check = done + interval;
-    }
-  }
-  result.simulations = done;
-  result.elapsed = absl::FromChrono(Clock::now() - start);
+  result.simulations = RunWithinBudget(
+      budget, start,
+      [&] {
+        const State s = root_samples_[rng_.Uniform(n)];
+        Simulate(s, root_, 0, 1.0, shaping_ ? beliefs_[root_].particles.entropy() : 0.0);
+        return true;
+      },
+      &result.stopped_early);
+  result.elapsed = absl::FromChrono(std::chrono::steady_clock::now() - start);
   result.max_depth = max_depth_seen_;
   result.model_steps = steps_;
   result.tree_full = tree_full_;

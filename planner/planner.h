@@ -52,6 +52,7 @@
 #define POMCPE_PLANNER_PLANNER_H_
 
 #include <memory>
+#include <mutex>
 #include <vector>
 
 #include "absl/status/status.h"
@@ -62,6 +63,8 @@
 #include "planner/particle_counts.h"
 
 namespace pomcpe {
+
+class TreeLock;  // planner/shared_tree.cc
 
 // c when PlannerOptions::c is NaN: the model's one-step reward range
 // R = max_reward - min_reward (Silver & Veness set c from the reward range).
@@ -196,9 +199,47 @@ class Planner {
   // particles cannot explain an observation takes the first tree's).
   void ResetRoot(const ParticleCounts& particles, uint64_t memory);
   SimResult Simulate(State s, int32_t b, int depth, double gamma_pow, double h);
-  double Rollout(State s, uint64_t memory, int depth, double gamma_pow);
-  // `h` is H(b) (unused by POMCP).
-  int SelectAction(int32_t b, double h);
+  // planner/shared_tree.cc: search_threads threads grow this tree together.
+  PlanResult PlanSharedTree(const Budget& budget);
+  // What one thread of a shared-tree search keeps of its own.
+  struct SearchThread {
+    explicit SearchThread(uint64_t seed) : rng(seed) {}
+    Rng rng;
+    int64_t simulations = 0;  // per Plan call, like the three below
+    int64_t steps = 0;
+    int max_depth = 0;
+    bool tree_full = false;
+    // The path of the simulation in flight: what its backup needs per level.
+    struct Level {
+      int32_t b, an;
+      double reward_and_shaping;
+      double hb;    // H(b) at the descent
+      double loss;  // the return its virtual visit counted
+    };
+    std::vector<Level> path;
+  };
+  void SimulateShared(State s, SearchThread& thread, TreeLock& tree_lock);
+  // 1 / sqrt(visits), from planner.cc's table below 4096.
+  static double InvSqrtOfVisits(int64_t visits);
+  // Pieces of a simulation's tree step, shared by Simulate and
+  // SimulateShared.
+  // The child of action node `an` for step's observation, created if new
+  // and the node limit allows (else -1, and *tree_full is set); step.next
+  // joins its particles and POMCPe's sums.
+  int32_t AddToChild(int32_t an, const StepResult& step, uint64_t child_memory, bool* tree_full);
+  // The step's shaping reward from H(b) = h; *h_child is the estimate to
+  // pass down.
+  double Shaping(int32_t child, double h, double* h_child) const;
+  // POMCPe's backup of (b, an) after its visit counts were updated, given the
+  // offer `below` from the child's actions and hb = H(b): returns the offer
+  // to the level above.
+  double BackUpEntropy(int32_t b, int32_t an, double below, double hb);
+  // Random actions (or the model's rollout policy) from s until the horizon;
+  // `steps` counts the model calls.
+  double Rollout(State s, uint64_t memory, int depth, double gamma_pow, Rng& rng,
+                 int64_t& steps) const;
+  // `h` is H(b) (unused by POMCP); `rng` breaks ties.
+  int SelectAction(int32_t b, double h, Rng& rng) const;
   // The action to execute, by options_.recommendation, from the root's
   // statistics (one tree's, or several trees' merged).
   int Recommend(const std::vector<ActionStats>& stats, double root_entropy) const;
@@ -243,6 +284,10 @@ class Planner {
   bool tree_full_ = false;
   // The other trees of a root-parallel search (search_threads - 1 of them).
   std::vector<std::unique_ptr<Planner>> workers_;
+  // The other threads of a shared-tree search (search_threads - 1), kept
+  // from one Plan to the next so that their generators go on.
+  std::vector<SearchThread> helpers_;
+  double virtual_loss_ = 0.0;  // options_.virtual_loss * c
 };
 
 }  // namespace pomcpe

@@ -34,7 +34,8 @@ absl::StatusOr<PlannerOptions> OptionsFromConfig(const v1::PlannerConfig& config
         std::tuple{"entropy_discount", config.has_entropy_discount(), config.entropy_discount()},
         std::tuple{"entropy_gate", config.has_entropy_gate(), config.entropy_gate()},
         std::tuple{"epsilon", config.has_epsilon(), config.epsilon()},
-        std::tuple{"shaping", config.has_shaping(), config.shaping()}}) {
+        std::tuple{"shaping", config.has_shaping(), config.shaping()},
+        std::tuple{"virtual_loss", config.has_virtual_loss(), config.virtual_loss()}}) {
     if (has && !std::isfinite(value)) {
       return absl::InvalidArgumentError(absl::StrCat("planner.", name, " must be finite"));
     }
@@ -70,6 +71,12 @@ absl::StatusOr<PlannerOptions> OptionsFromConfig(const v1::PlannerConfig& config
   }
   o.seed = config.seed() == 0 ? 1 : config.seed();
   if (config.search_threads() != 0) o.search_threads = config.search_threads();
+  if (!config.parallel_search().empty()) {
+    absl::StatusOr<ParallelSearch> p = ParseParallelSearch(config.parallel_search());
+    if (!p.ok()) return absl::InvalidArgumentError(absl::StrCat("planner.", p.status().message()));
+    o.parallel_search = *p;
+  }
+  if (config.has_virtual_loss()) o.virtual_loss = config.virtual_loss();
   return o;
 }
 
@@ -93,6 +100,8 @@ v1::PlannerConfig ConfigFromOptions(const PlannerOptions& o, const std::string& 
   out.set_max_depth(o.max_depth);
   out.set_seed(o.seed);
   out.set_search_threads(o.search_threads);
+  out.set_parallel_search(ParallelSearchName(o.parallel_search));
+  out.set_virtual_loss(o.virtual_loss);
   return out;
 }
 

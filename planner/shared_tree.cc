@@ -1,0 +1,193 @@
+// Copyright 2026 The pomcpe Authors.
+//
+// Tree parallelisation with one lock and virtual loss (Chaslot, Winands &
+// van den Herik, "Parallel Monte-Carlo Tree Search", CG 2008: their "global
+// mutex" variant): search_threads threads grow one tree. A thread holds the
+// lock while it descends (selection, the model's tree steps, the particles
+// and POMCPe's sums they feed) and while it backs up, and releases it for the
+// rollout below the tree, where most of a simulation's model calls are.
+//
+// Virtual loss: on the way down, each action node on the path counts the
+// simulation at once as a visit that returned L = Q(b,a) - virtual_loss * c;
+// the backup replaces L by the real return, Q += (return - L) / N(b,a), which
+// leaves Q exactly the mean of the real returns whatever visits other threads
+// added meanwhile. Until then the other threads' UCB1 sees that action as
+// visited and worse, and turns elsewhere.
+//
+// Unlike root parallelisation the result depends on how the threads
+// interleave, so it differs from run to run even with a simulation budget.
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "planner/budget_loop.h"
+#include "planner/planner.h"
+
+namespace pomcpe {
+
+// The tree's lock. A simulation holds it for a few microseconds, far less
+// than a futex sleep and wake-up cost: a waiter spins (and yields after a
+// while, in case the holder lost its core).
+class TreeLock {
+ public:
+  void lock() {
+    for (int spins = 0; locked_.exchange(true, std::memory_order_acquire); ++spins) {
+      while (locked_.load(std::memory_order_relaxed)) {
+        if (++spins > 1000) {
+          std::this_thread::yield();
+          spins = 0;
+        }
+        __builtin_ia32_pause();
+      }
+    }
+  }
+  void unlock() { locked_.store(false, std::memory_order_release); }
+
+ private:
+  std::atomic<bool> locked_{false};
+};
+
+PlanResult Planner::PlanSharedTree(const Budget& budget) {
+  const std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+  TreeLock tree_lock;
+  // The simulations of a simulation budget go to whichever thread claims
+  // them; the time limit, the deadline and the caller's hooks are this
+  // thread's to watch (as in root_parallel.cc), and it stops the others.
+  std::atomic<int64_t> claimed{0};
+  auto claim = [&] {
+    return budget.simulations <= 0 ||
+           claimed.fetch_add(1, std::memory_order_relaxed) < budget.simulations;
+  };
+  std::atomic<bool> stop{false};
+  const uint32_t n = static_cast<uint32_t>(root_samples_.size());
+
+  std::vector<std::thread> threads;
+  for (SearchThread& helper : helpers_) {
+    helper.simulations = helper.steps = 0;
+    helper.max_depth = 0;
+    helper.tree_full = false;
+    SearchThread* const self = &helper;
+    threads.emplace_back([&, self, n] {
+      SearchThread& helper = *self;
+      while (!stop.load(std::memory_order_relaxed) &&
+             !(budget.cancel != nullptr && budget.cancel->load(std::memory_order_relaxed)) &&
+             claim()) {
+        SimulateShared(root_samples_[helper.rng.Uniform(n)], helper, tree_lock);
+        ++helper.simulations;
+      }
+    });
+  }
+
+  SearchThread mine(0);
+  mine.rng = rng_;
+  Budget counted_by_claims = budget;
+  counted_by_claims.simulations = 0;
+  PlanResult result;
+  mine.simulations = RunWithinBudget(
+      counted_by_claims, start,
+      [&] {
+        if (!claim()) return false;
+        SimulateShared(root_samples_[mine.rng.Uniform(n)], mine, tree_lock);
+        return true;
+      },
+      &result.stopped_early);
+  stop.store(true, std::memory_order_relaxed);
+  for (std::thread& t : threads) t.join();
+  rng_ = mine.rng;
+
+  result.simulations = mine.simulations;
+  result.model_steps = mine.steps;
+  result.max_depth = mine.max_depth;
+  result.tree_full = mine.tree_full;
+  for (const SearchThread& helper : helpers_) {
+    result.simulations += helper.simulations;
+    result.model_steps += helper.steps;
+    result.max_depth = std::max(result.max_depth, helper.max_depth);
+    result.tree_full = result.tree_full || helper.tree_full;
+  }
+  result.elapsed = absl::FromChrono(std::chrono::steady_clock::now() - start);
+  CollectStats(&result);
+  return result;
+}
+
+// Simulate (planner.cc) unrolled into a descent and a backup, so that the
+// rollout between them can run without the lock.
+void Planner::SimulateShared(State s, SearchThread& thread, TreeLock& tree_lock) {
+  std::vector<SearchThread::Level>& path = thread.path;
+  path.clear();
+  std::unique_lock<TreeLock> lock(tree_lock);
+  int32_t b = root_;
+  int depth = 0;
+  double gamma_pow = 1.0;
+  double h = shaping_ ? beliefs_[root_].particles.entropy() : 0.0;
+  // Where the simulation leaves the tree, if it goes on below it.
+  bool rollout = false;
+  State rollout_state = s;
+  uint64_t rollout_memory = 0;
+  while (gamma_pow >= options_.epsilon && depth < options_.max_depth) {
+    thread.max_depth = std::max(thread.max_depth, depth);
+    if (beliefs_[b].first_action < 0) {
+      Expand(b);
+      ++beliefs_[b].visits;
+      rollout = true;
+      rollout_state = s;
+      rollout_memory = beliefs_[b].memory;
+      break;
+    }
+    const double hb = entropy_ ? beliefs_[b].particles.entropy() : 0.0;
+    const int a = SelectAction(b, hb, thread.rng);
+    const int32_t an = beliefs_[b].first_action + a;
+    const uint64_t memory = beliefs_[b].memory;
+    lock.unlock();
+    const StepResult step = model_->Step(s, a, thread.rng);
+    ++thread.steps;
+    const uint64_t child_memory =
+        rollout_knowledge_ ? model_->UpdateMemory(memory, a, step.observation) : 0;
+    lock.lock();
+    const int32_t child = AddToChild(an, step, child_memory, &thread.tree_full);
+    double h_child;
+    const double shaping = Shaping(child, h, &h_child);
+
+    ActionNode& action = actions_[an];
+    const double loss = action.q - virtual_loss_;
+    ++beliefs_[b].visits;
+    ++action.visits;
+    action.q += (loss - action.q) / static_cast<double>(action.visits);
+    action.explore = InvSqrtOfVisits(action.visits);
+    path.push_back({b, an, step.reward + shaping, hb, loss});
+
+    if (step.terminal) break;
+    ++depth;
+    gamma_pow *= gamma_;
+    if (child < 0) {
+      rollout = true;
+      rollout_state = step.next;
+      rollout_memory = child_memory;
+      break;
+    }
+    s = step.next;
+    b = child;
+    h = h_child;
+  }
+
+  double future = 0.0;
+  if (rollout && gamma_pow >= options_.epsilon && depth < options_.max_depth) {
+    lock.unlock();
+    future = Rollout(rollout_state, rollout_memory, depth, gamma_pow, thread.rng, thread.steps);
+    lock.lock();
+  }
+  double below = 0.0;
+  for (auto level = path.rbegin(); level != path.rend(); ++level) {
+    const double value = level->reward_and_shaping + gamma_ * future;
+    ActionNode& action = actions_[level->an];
+    action.q += (value - level->loss) / static_cast<double>(action.visits);
+    if (entropy_) below = BackUpEntropy(level->b, level->an, below, level->hb);
+    future = value;
+  }
+}
+
+}  // namespace pomcpe

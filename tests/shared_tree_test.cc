@@ -1,0 +1,159 @@
+// Copyright 2026 The pomcpe Authors.
+//
+// Contracts of parallel_search = shared_tree (planner/shared_tree.cc): the
+// threads grow one tree, a simulation budget is run exactly, virtual loss
+// leaves no trace in Q, the whole node limit applies, and time budgets and
+// steps work as with one thread. Run under TSan by scripts/test.
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include "domains/long_hallway.h"
+#include "domains/tiger.h"
+#include "gtest/gtest.h"
+#include "planner/planner.h"
+
+namespace pomcpe {
+namespace {
+
+std::unique_ptr<Planner> MakePlanner(std::shared_ptr<const Model> model, PlannerOptions o) {
+  auto planner = Planner::Create(std::move(model), o);
+  EXPECT_TRUE(planner.ok()) << planner.status();
+  return planner.ok() ? *std::move(planner) : nullptr;
+}
+
+PlannerOptions Shared(int threads) {
+  PlannerOptions o;
+  o.search_threads = threads;
+  o.parallel_search = ParallelSearch::kSharedTree;
+  return o;
+}
+
+Budget Sims(int64_t n) {
+  Budget b;
+  b.simulations = n;
+  return b;
+}
+
+// One state that pays 1 per step forever, one action, one observation: every
+// simulation returns exactly sum_{d < D} 0.9^d, D the horizon depth.
+class Annuity final : public Model {
+ public:
+  std::string name() const override { return "annuity"; }
+  int num_actions() const override { return 2; }
+  int num_observations() const override { return 1; }
+  std::string ActionName(int a) const override { return a ? "b" : "a"; }
+  std::string ObservationName(int) const override { return "o"; }
+  std::string StateToString(State) const override { return "s"; }
+  double discount() const override { return 0.9; }
+  double min_reward() const override { return 0; }
+  double max_reward() const override { return 1; }
+  bool episodic() const override { return false; }
+  State SampleInitialState(Rng&) const override { return 0; }
+  StepResult Step(State s, int, Rng&) const override {
+    return {s, 0, 1.0, false, Outcome::kNone};
+  }
+  bool IsTerminal(State) const override { return false; }
+};
+
+TEST(SharedTree, RunsASimulationBudgetExactlyOnOneTree) {
+  auto p = MakePlanner(std::make_shared<LongHallway>(1, 1, false), Shared(2));
+  auto r = p->Plan(Sims(10000));
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_EQ(r->simulations, 10000);
+  EXPECT_EQ(p->root_visits(), 10000);
+  int64_t visits = 0;
+  for (const ActionStats& a : r->actions) visits += a.visits;
+  EXPECT_EQ(visits, 10000);  // no virtual visit left behind
+  ASSERT_GE(r->best_action, 0);
+  EXPECT_LT(r->best_action, p->model().num_actions());
+  EXPECT_EQ(r->nodes, p->Memory().belief_nodes);  // one tree holds them all
+  EXPECT_GT(r->model_steps, r->simulations);
+}
+
+TEST(SharedTree, VirtualLossLeavesQTheMeanOfTheRealReturns) {
+  // Every return is the same number, so any residue of a virtual loss (which
+  // counts 100 c below Q while a simulation is in flight) would show.
+  PlannerOptions o = Shared(4);
+  o.algorithm = Algorithm::kPomcp;
+  o.virtual_loss = 100;
+  auto p = MakePlanner(std::make_shared<Annuity>(), o);
+  auto r = p->Plan(Sims(20000));
+  ASSERT_TRUE(r.ok()) << r.status();
+  // The horizon: gamma^d >= epsilon = 0.01 for d < 44.
+  const double value = (1 - std::pow(0.9, 44)) / (1 - 0.9);
+  for (const ActionStats& a : r->actions) {
+    ASSERT_GT(a.visits, 0);
+    EXPECT_NEAR(a.q, value, 1e-9 * value) << "action " << a.action;
+  }
+  // One level down, after a step, the same holds for a return one step shorter.
+  ASSERT_TRUE(p->Advance(0, 0).ok());
+  auto below = p->Statistics();
+  const double next = (1 - std::pow(0.9, 43)) / (1 - 0.9);
+  for (const ActionStats& a : below.actions) {
+    if (a.visits > 0) {
+      EXPECT_NEAR(a.q, next, 1e-9 * next) << "action " << a.action;
+    }
+  }
+}
+
+TEST(SharedTree, KeepsATimeBudgetAndStopsEveryThread) {
+  auto p = MakePlanner(std::make_shared<LongHallway>(2, 2, false), Shared(2));
+  Budget b;
+  b.time = absl::Milliseconds(100);
+  const auto start = std::chrono::steady_clock::now();
+  auto r = p->Plan(b);
+  const auto wall = std::chrono::steady_clock::now() - start;
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_FALSE(r->stopped_early);
+  EXPECT_GT(r->simulations, 2);
+  // Generous: sanitizer builds on a loaded machine. A thread that ignored
+  // the stop would run until the test's timeout.
+  EXPECT_LT(wall, std::chrono::milliseconds(1000));
+}
+
+TEST(SharedTree, HonoursTheWholeNodeLimit) {
+  PlannerOptions o = Shared(2);
+  o.max_nodes = 400;
+  auto p = MakePlanner(std::make_shared<LongHallway>(2, 2, false), o);
+  auto r = p->Plan(Sims(20000));
+  ASSERT_TRUE(r.ok());
+  EXPECT_TRUE(r->tree_full);
+  EXPECT_LE(r->nodes, 400);
+  EXPECT_GT(r->nodes, 200);  // not split between the threads as trees are
+}
+
+TEST(SharedTree, FollowsRealStepsAndKeepsPlanning) {
+  auto model = std::make_shared<Tiger>();
+  PlannerOptions o = Shared(2);
+  auto p = MakePlanner(model, o);
+  for (int step = 0; step < 4; ++step) {
+    auto r = p->Plan(Sims(4000));
+    ASSERT_TRUE(r.ok()) << r.status();
+    EXPECT_EQ(r->simulations, 4000);
+    for (const ActionStats& a : r->actions) {
+      EXPECT_TRUE(std::isfinite(a.q) && std::isfinite(a.dh) && std::isfinite(a.max_dh));
+    }
+    // Listen and hear the tiger on the left.
+    ASSERT_TRUE(p->Advance(Tiger::kListen, Tiger::kTigerLeft).ok());
+  }
+  // Four times "left": the belief is sure of it, and the search says open right.
+  auto r = p->Plan(Sims(20000));
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r->best_action, Tiger::kOpenRight);
+}
+
+TEST(SharedTree, VirtualLossIsValidated) {
+  PlannerOptions o = Shared(2);
+  o.virtual_loss = -1;
+  auto bad = Planner::Create(std::make_shared<Tiger>(), o);
+  EXPECT_EQ(bad.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(bad.status().message().find("virtual_loss"), std::string::npos);
+  EXPECT_EQ(ParseParallelSearch("shared_tree").value(), ParallelSearch::kSharedTree);
+  EXPECT_FALSE(ParseParallelSearch("lock_free").ok());
+}
+
+}  // namespace
+}  // namespace pomcpe
