@@ -120,14 +120,14 @@ struct PlannerOptions {
 
   uint64_t seed = 1;
 
-  // Threads one Plan searches with. Above 1: root parallelisation, as many
-  // independent trees (own root particles, own generator seeded from `seed`,
-  // max_nodes shared out) searched at once and their root statistics merged
-  // (docs/performance.md measures it against one thread). With a simulation
-  // budget (split evenly over the trees) every setting gives the same results
-  // on every run; 1 is the single-tree search, unchanged bit for bit.
+  // Threads one Plan searches with; 1 is the single-tree search. Above 1,
+  // parallel_search says how. kRootTrees: as many independent trees (own
+  // root particles, own generator seeded from `seed`, max_nodes shared out)
+  // searched at once and their root statistics merged; with a simulation
+  // budget (split evenly over the trees) every setting gives the same
+  // results on every run. kSharedTree: one tree, the whole max_nodes, not
+  // reproducible. docs/performance.md measures both against one thread.
   int search_threads = 1;
-  // How those threads share the work (docs/performance.md compares the two).
   ParallelSearch parallel_search = ParallelSearch::kRootTrees;
   // Shared tree only: a simulation in flight counts at once as a visit of
   // each action node on its path that returned Q - virtual_loss * c, so that
