@@ -11,6 +11,7 @@
 #include "absl/strings/str_cat.h"
 #include "planner/budget_loop.h"
 #include "planner/entropy.h"
+#include "planner/tree_step.h"
 
 namespace pomcpe {
 namespace {
@@ -62,7 +63,7 @@ absl::Status Validate(const Model& model, const PlannerOptions& o) {
 // sets both (explore, decay), and the square root and logarithm were a
 // measurable share of a tree step.
 struct VisitTables {
-  static constexpr int64_t kSize = 4096;
+  static constexpr int64_t kSize = kVisitTableSize;
   double inv_sqrt[kSize];
   double inv_sqrt_log1p[kSize];
   double sqrt_log[kSize];  // sqrt(log n), the UCB1 numerator of a belief node
@@ -184,28 +185,6 @@ void Planner::Expand(int32_t b) {
   if (entropy_) action_entropy_.append(num_actions_);
 }
 
-int32_t Planner::FindChild(const ActionNode& a, int observation) const {
-  for (int32_t c = a.first_child; c >= 0; c = beliefs_[c].next_sibling) {
-    if (beliefs_[c].observation == observation) return c;
-  }
-  return -1;
-}
-
-inline double Planner::Reduction(const BeliefNode& b, const ActionEntropy& a, double h) const {
-  // n DH = n H(b) - sum_i n_i H(b_i), and the gate's margin times n is
-  // z (m_b - 1) / 2, so the only division is by n (tabulated).
-  const double n_dh = static_cast<double>(a.child_particles) * h - a.sum_nh;
-  if (options_.entropy_gate > 0) {
-    const double n_bias =
-        options_.entropy_gate * static_cast<double>(b.particles.distinct() - 1) / 2.0;
-    if (options_.entropy_gate_hard) {
-      return n_dh > n_bias ? n_dh * InverseOfCount(a.child_particles) : 0.0;
-    }
-    return n_dh > n_bias ? (n_dh - n_bias) * InverseOfCount(a.child_particles) : 0.0;
-  }
-  return n_dh * InverseOfCount(a.child_particles);
-}
-
 double Planner::EntropyDecayAt(int64_t visits) const {
   if (visits < VisitTables::kSize) return decay_table_[visits];
   const double n = static_cast<double>(visits);
@@ -285,61 +264,6 @@ double Planner::Rollout(State s, uint64_t memory, int depth, double gamma_pow, R
     ++depth;
   }
   return total;
-}
-
-int32_t Planner::AddToChild(int32_t an, const StepResult& step, uint64_t child_memory,
-                            bool* tree_full) {
-  int32_t child = FindChild(actions_[an], step.observation);
-  if (child < 0 && options_.max_nodes > 0 &&
-      static_cast<int64_t>(beliefs_.size()) >= options_.max_nodes) {
-    *tree_full = true;
-    return -1;
-  }
-  if (child < 0) {
-    child = static_cast<int32_t>(beliefs_.size());
-    beliefs_.push_back();
-    BeliefNode& node = beliefs_.back();
-    node.observation = step.observation;
-    node.memory = child_memory;
-    node.next_sibling = actions_[an].first_child;
-    actions_[an].first_child = child;
-  }
-  ParticleCounts& particles = beliefs_[child].particles;
-  if (entropy_) {
-    ActionEntropy& stats = action_entropy_[an];
-    stats.sum_nh += particles.AddTracked(step.next);
-    ++stats.child_particles;
-  } else {
-    particles.Add(step.next, /*track_entropy=*/false);
-  }
-  return child;
-}
-
-double Planner::Shaping(int32_t child, double h, double* h_child) const {
-  // Potential-based shaping with potential -w H: the step earns
-  // w (H(b) - gamma H(child)), which rewards resolving uncertainty sooner and
-  // telescopes along the path to w (H(root) - gamma^L H(leaf)).
-  // Only shaping reads H along the path (a division per read): without it
-  // the entropy is not computed here at all.
-  *h_child = h;
-  if (!shaping_) return 0.0;
-  if (child >= 0 && beliefs_[child].particles.total() >= options_.k_threshold) {
-    *h_child = beliefs_[child].particles.entropy();
-  }
-  return options_.shaping * (h - gamma_ * *h_child);
-}
-
-double Planner::BackUpEntropy(int32_t b, int32_t an, double below, double hb) {
-  const ActionNode& action = actions_[an];
-  ActionEntropy& stats = action_entropy_[an];
-  stats.decay = action.visits < VisitTables::kSize ? decay_table_[action.visits]
-                                                   : EntropyDecayAt(action.visits);
-  stats.max_dh = std::max(stats.max_dh, below);
-  double candidate = below;
-  if (stats.child_particles >= options_.k_threshold) {
-    candidate = std::max(candidate, Reduction(beliefs_[b], stats, hb));
-  }
-  return offer_per_level_ * candidate;
 }
 
 Planner::SimResult Planner::Simulate(State s, int32_t b, int depth, double gamma_pow,

@@ -219,7 +219,7 @@ class Planner {
     std::vector<Level> path;
   };
   void SimulateShared(State s, SearchThread& thread, TreeLock& tree_lock);
-  // 1 / sqrt(visits), from planner.cc's table below 4096.
+  // 1 / sqrt(visits), from planner.cc's table for small counts.
   static double InvSqrtOfVisits(int64_t visits);
   // Pieces of a simulation's tree step, shared by Simulate and
   // SimulateShared.

@@ -26,6 +26,7 @@
 
 #include "planner/budget_loop.h"
 #include "planner/planner.h"
+#include "planner/tree_step.h"
 
 namespace pomcpe {
 
