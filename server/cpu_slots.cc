@@ -2,22 +2,25 @@
 
 #include "server/cpu_slots.h"
 
+#include <algorithm>
+
 namespace pomcpe {
 
 CpuSlots::CpuSlots(int slots, absl::Duration slice)
     : slots_(slots < 1 ? 1 : slots), slice_(slice), free_(slots_) {}
 
-bool CpuSlots::Acquire(absl::Time deadline, bool urgent) {
+bool CpuSlots::Acquire(absl::Time deadline, bool urgent, int count) {
+  count = std::clamp(count, 1, slots_);
   std::unique_lock<std::mutex> lock(mu_);
-  if (free_ > 0 && queue_.empty()) {
-    --free_;
+  if (free_ >= count && queue_.empty()) {
+    free_ -= count;
     return true;
   }
   const uint64_t ticket = urgent ? next_urgent_++ : next_ticket_++;
   std::condition_variable turn;
   queue_.emplace(ticket, &turn);
   waiting_.fetch_add(1, std::memory_order_relaxed);
-  auto my_turn = [&] { return free_ > 0 && queue_.begin()->first == ticket; };
+  auto my_turn = [&] { return free_ >= count && queue_.begin()->first == ticket; };
   bool got = true;
   if (deadline == absl::InfiniteFuture()) {
     turn.wait(lock, my_turn);
@@ -26,40 +29,42 @@ bool CpuSlots::Acquire(absl::Time deadline, bool urgent) {
   }
   queue_.erase(ticket);
   waiting_.fetch_sub(1, std::memory_order_relaxed);
-  if (got) --free_;
+  if (got) free_ -= count;
   WakeFirst();
   return got;
 }
 
-void CpuSlots::Release() {
+void CpuSlots::Release(int count) {
   std::lock_guard<std::mutex> lock(mu_);
-  ++free_;
+  free_ += std::clamp(count, 1, slots_);
   WakeFirst();
 }
 
 void CpuSlots::WakeFirst() {
+  // The first waiter may need more slots than are free; it checks and
+  // sleeps again, and the next Release wakes it again.
   if (free_ > 0 && !queue_.empty()) queue_.begin()->second->notify_one();
 }
 
-CpuSlots::Hold::Hold(CpuSlots* slots, absl::Time deadline, bool urgent)
-    : slots_(slots), deadline_(deadline) {
-  if (slots_ != nullptr) held_ = slots_->Acquire(deadline_, urgent);
+CpuSlots::Hold::Hold(CpuSlots* slots, absl::Time deadline, bool urgent, int count)
+    : slots_(slots), deadline_(deadline), count_(count) {
+  if (slots_ != nullptr) held_ = slots_->Acquire(deadline_, urgent, count_);
   since_ = absl::Now();
 }
 
 CpuSlots::Hold::~Hold() {
-  if (held_) slots_->Release();
+  if (held_) slots_->Release(count_);
 }
 
 void CpuSlots::Hold::Yield() {
   if (slots_ == nullptr) return;
   if (held_) {
     if (!slots_->contended() || absl::Now() - since_ < slots_->slice()) return;
-    slots_->Release();
+    slots_->Release(count_);
   }
   // Without a slot (the first wait timed out) this returns at once, the
   // deadline having passed.
-  held_ = slots_->Acquire(deadline_);
+  held_ = slots_->Acquire(deadline_, /*urgent=*/false, count_);
   since_ = absl::Now();
 }
 

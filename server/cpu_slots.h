@@ -1,8 +1,9 @@
 // Copyright 2026 The pomcpe Authors.
 //
-// Admission control for searches: at most `slots` Plans search at once (one
-// per core by default), and a search that holds a slot while others wait
-// hands it over about once a millisecond, in arrival order. Why: with more
+// Admission control for searches: at most `slots` cores search at once (all
+// of them by default; a search with k threads holds k slots), and a search
+// that holds slots while others wait hands them over about once a
+// millisecond, in arrival order. Why: with more
 // searching threads than cores, the kernel deschedules a thread for tens of
 // milliseconds at a time (32 threads on 2 cores: each runs one slice in
 // 16), so a search whose deadline passes while it is off the core answers
@@ -37,12 +38,17 @@ class CpuSlots {
   CpuSlots(const CpuSlots&) = delete;
   CpuSlots& operator=(const CpuSlots&) = delete;
 
-  // Waits, first come first served, for a free slot until `deadline`; true
-  // when a slot was taken (the caller must Release it). An `urgent` caller
-  // (short work someone waits on, such as Advance) goes ahead of every
-  // non-urgent waiter, so it waits one slice at most, not a turn of the queue.
-  bool Acquire(absl::Time deadline, bool urgent = false);
-  void Release();
+  // Waits, first come first served, until `count` slots are free (count is
+  // clamped to [1, slots()]), at most until `deadline`; true when they were
+  // taken (the caller must Release the same count). A search with
+  // search_threads = k uses k cores, so it takes k slots: admission control
+  // counts cores, not calls. A caller waiting for k slots keeps its place:
+  // callers behind it wait too, so a wide search is not starved by narrow
+  // ones. An `urgent` caller (short work someone waits on, such as Advance)
+  // goes ahead of every non-urgent waiter, so it waits one slice at most, not
+  // a turn of the queue.
+  bool Acquire(absl::Time deadline, bool urgent = false, int count = 1);
+  void Release(int count = 1);
 
   // True when some caller is waiting in Acquire.
   bool contended() const { return waiting() > 0; }
@@ -54,17 +60,17 @@ class CpuSlots {
   // A slot held for the length of one search.
   class Hold {
    public:
-    // Acquires a slot of `slots` (nullptr: no admission control) waiting
-    // until `deadline` at most; without one the search runs anyway (it owes
-    // its caller one simulation), it just does not hold a slot.
-    Hold(CpuSlots* slots, absl::Time deadline, bool urgent = false);
+    // Acquires `count` slots of `slots` (nullptr: no admission control)
+    // waiting until `deadline` at most; without them the search runs anyway
+    // (it owes its caller one simulation), it just does not hold a slot.
+    Hold(CpuSlots* slots, absl::Time deadline, bool urgent = false, int count = 1);
     ~Hold();
     Hold(const Hold&) = delete;
     Hold& operator=(const Hold&) = delete;
 
-    // Between simulations: when others wait and the slot has been held for
-    // a slice, gives it to the first of them and queues again (until the
-    // deadline). Cheap when no one waits.
+    // Between simulations: when others wait and the slots have been held
+    // for a slice, gives them to the first of them and queues again (until
+    // the deadline). Cheap when no one waits.
     void Yield();
     bool held() const { return held_; }
 
@@ -72,6 +78,7 @@ class CpuSlots {
     CpuSlots* slots_;
     absl::Time deadline_;
     absl::Time since_;  // when the slot was taken
+    int count_;
     bool held_ = false;
   };
 

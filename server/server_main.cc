@@ -41,8 +41,9 @@ ABSL_FLAG(std::string, tls_client_ca, "",
           "PEM CA certificates: require and verify client certificates (mutual TLS)");
 ABSL_FLAG(int, threads, 0, "threads serving RPCs (0: gRPC's default)");
 ABSL_FLAG(int, search_slots, 0,
-          "Plans that search at once; the others wait their turn in ~1 ms slices, so "
-          "deadlines hold under load (0: one per core, -1: no limit)");
+          "cores searches use at once (a Plan with search_threads = k takes k); the others "
+          "wait their turn in ~1 ms slices, so deadlines hold under load (0: one per core, "
+          "-1: no limit)");
 ABSL_FLAG(int, max_search_threads, 0,
           "most threads a session's Plan may search with (planner.search_threads; 0: cores)");
 ABSL_FLAG(absl::Duration, search_slice, absl::Milliseconds(1),

@@ -303,7 +303,8 @@ grpc::Status PlannerService::Plan(grpc::ServerContext* context, const v1::PlanRe
   const absl::Time end =
       std::min(budget->deadline, budget->time > absl::ZeroDuration() ? arrived + budget->time
                                                                      : absl::InfiniteFuture());
-  CpuSlots::Hold core(search_slots_.get(), end);
+  CpuSlots::Hold core(search_slots_.get(), end, /*urgent=*/false,
+                      s.planner->options().search_threads);
   budget->should_stop = StopOrYield(context, &core);
   absl::StatusOr<PlanResult> result = s.planner->Plan(*budget);
   if (!result.ok()) return log.Done(ToGrpc(result.status()));
@@ -342,7 +343,8 @@ grpc::Status PlannerService::PlanStream(grpc::ServerContext* context,
   const absl::Time end = total->time > absl::ZeroDuration() ? start + total->time
                                                             : absl::InfiniteFuture();
   const absl::Time deadline = Deadline(*context, limits_.deadline_margin);
-  CpuSlots::Hold core(search_slots_.get(), std::min(end, deadline));
+  CpuSlots::Hold core(search_slots_.get(), std::min(end, deadline), /*urgent=*/false,
+                      s.planner->options().search_threads);
   int64_t simulations = 0;
   PlanResult last;
   bool done = false;
@@ -403,7 +405,7 @@ grpc::Status PlannerService::Advance(grpc::ServerContext* context, const v1::Adv
   // goes ahead of the waiting searches (urgent): an agent waits on it, and
   // behind 32 searches' turns it took 17 ms at p50 (docs/performance.md).
   CpuSlots::Hold core(search_slots_.get(), Deadline(*context, limits_.deadline_margin),
-                      /*urgent=*/true);
+                      /*urgent=*/true, s.planner->options().search_threads);
   if (absl::Status st = s.planner->Advance(*action, *observation); !st.ok()) {
     return log.Done(ToGrpc(st));
   }

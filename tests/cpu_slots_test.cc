@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -38,6 +39,79 @@ TEST(CpuSlots, NeverMoreHoldersThanSlotsAndEveryoneGetsTurns) {
   for (std::thread& t : threads) t.join();
   EXPECT_LE(most.load(), 2);
   for (int t = 0; t < 8; ++t) EXPECT_GT(turns[t], 3) << "thread " << t << " starved";
+}
+
+TEST(CpuSlots, WideHoldersCountEveryCoreTheyUse) {
+  // Two holders of two slots (search_threads = 2) among four of one: the
+  // cores in use never exceed the slots, and everyone gets turns.
+  CpuSlots slots(2);
+  std::atomic<int> in_use{0}, most{0};
+  std::vector<int> turns(6, 0);
+  std::vector<std::thread> threads;
+  const absl::Time end = absl::Now() + absl::Milliseconds(300);
+  for (int t = 0; t < 6; ++t) {
+    const int width = t < 2 ? 2 : 1;
+    threads.emplace_back([&, t, width] {
+      CpuSlots::Hold hold(&slots, end, /*urgent=*/false, width);
+      while (absl::Now() < end) {
+        if (hold.held()) {
+          const int now = in_use.fetch_add(width) + width;
+          int seen = most.load();
+          while (now > seen && !most.compare_exchange_weak(seen, now)) {
+          }
+          ++turns[t];
+          absl::SleepFor(absl::Microseconds(200));
+          in_use.fetch_sub(width);
+        }
+        hold.Yield();
+      }
+    });
+  }
+  for (std::thread& t : threads) t.join();
+  EXPECT_LE(most.load(), 2);
+  for (int t = 0; t < 6; ++t) EXPECT_GT(turns[t], 2) << "thread " << t << " starved";
+}
+
+TEST(CpuSlots, AWideWaiterKeepsItsPlaceAheadOfNarrowOnes) {
+  CpuSlots slots(2);
+  ASSERT_TRUE(slots.Acquire(absl::InfiniteFuture()));  // one of two taken
+  std::mutex mu;
+  std::vector<int> order;
+  std::thread wide([&] {
+    ASSERT_TRUE(slots.Acquire(absl::InfiniteFuture(), /*urgent=*/false, 2));
+    {
+      std::lock_guard<std::mutex> lock(mu);
+      order.push_back(2);
+    }
+    slots.Release(2);
+  });
+  while (slots.waiting() < 1) std::this_thread::yield();
+  // One slot is free, but the wide waiter is first in line: a narrow caller
+  // queues behind it instead of taking the slot it is waiting to complete.
+  std::thread narrow([&] {
+    ASSERT_TRUE(slots.Acquire(absl::InfiniteFuture()));
+    {
+      std::lock_guard<std::mutex> lock(mu);
+      order.push_back(1);
+    }
+    slots.Release();
+  });
+  // Bounded: if the narrow caller took the free slot it never waits, and
+  // the order below says so instead of the test hanging.
+  for (const absl::Time give_up = absl::Now() + absl::Seconds(2);
+       slots.waiting() < 2 && absl::Now() < give_up;) {
+    std::this_thread::yield();
+  }
+  slots.Release();
+  wide.join();
+  narrow.join();
+  EXPECT_EQ(order, (std::vector<int>{2, 1}));
+  // A count above the slots takes them all, and gives them all back.
+  ASSERT_TRUE(slots.Acquire(absl::Now(), /*urgent=*/false, 5));
+  EXPECT_FALSE(slots.Acquire(absl::Now()));
+  slots.Release(5);
+  EXPECT_TRUE(slots.Acquire(absl::Now(), /*urgent=*/false, 2));
+  slots.Release(2);
 }
 
 TEST(CpuSlots, AcquireGivesUpAtTheDeadline) {
