@@ -34,6 +34,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/synchronization/mutex.h"
+#include "bench/sample_stats.h"
 #include "domains/registry.h"
 #include "grpcpp/grpcpp.h"
 #include "planner/planner.h"
@@ -63,13 +64,7 @@ namespace v1 = ::pomcpe::v1;
 using Clock = std::chrono::steady_clock;
 // gRPC's generated client interface for the Planner service.
 using PlannerClient = v1::Planner::StubInterface;
-
-double Percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const size_t i = static_cast<size_t>(p * static_cast<double>(v.size() - 1) + 0.5);
-  return v[std::min(i, v.size() - 1)];
-}
+using ::pomcpe::Percentile;
 
 // VmRSS or VmHWM of a process, in MiB; 0 when it cannot be read.
 double ProcMiB(int pid, const std::string& field) {

@@ -27,6 +27,7 @@
 
 #include "benchmark/benchmark.h"
 #include "domains/registry.h"
+#include "bench/sample_stats.h"
 #include "planner/entropy.h"
 #include "planner/particle_counts.h"
 #include "planner/planner.h"
@@ -111,12 +112,6 @@ std::unique_ptr<Planner> AdvancedPlanner(const std::shared_ptr<const Model>& mod
 std::unique_ptr<Planner> AdvancedPlanner(const std::shared_ptr<const Model>& model,
                                          Algorithm algorithm) {
   return AdvancedPlanner(model, Options(algorithm));
-}
-
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 == 1 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
 }
 
 void ReportTree(benchmark::State& state, const Planner& planner) {

@@ -8,6 +8,7 @@ function(pomcpe_test name)
 endfunction()
 
 pomcpe_test(entropy_test entropy_test.cc)
+pomcpe_test(sample_stats_test sample_stats_test.cc)
 pomcpe_test(domains_test long_hallway_test.cc tiger_test.cc rocksample_test.cc registry_test.cc)
 pomcpe_test(planner_test planner_test.cc node_arena_test.cc root_parallel_test.cc
   shared_tree_test.cc)

@@ -23,6 +23,7 @@
 #include "absl/flags/parse.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "bench/sample_stats.h"
 #include "domains/random.h"
 #include "google/protobuf/util/time_util.h"
 #include "grpcpp/grpcpp.h"
@@ -207,16 +208,12 @@ int main(int argc, char** argv) {
   }
   for (std::thread& t : pool) t.join();
   const double wall = std::chrono::duration<double>(Clock::now() - start).count();
-  std::sort(totals.latency_ms.begin(), totals.latency_ms.end());
-  auto pct = [&](double p) {
-    return totals.latency_ms[std::min(totals.latency_ms.size() - 1,
-                                      static_cast<size_t>(p * totals.latency_ms.size()))];
-  };
+  auto pct = [&](double p) { return pomcpe::Percentile(totals.latency_ms, p); };
   std::cout << absl::StrFormat(
       "{\"threads\":%d,\"calls\":%d,\"unexpected\":%d,\"wall_s\":%.1f,"
       "\"latency_p50_ms\":%.2f,\"latency_p99_ms\":%.2f,\"latency_max_ms\":%.2f}\n",
       threads, totals.calls, totals.unexpected, wall, pct(0.5), pct(0.99),
-      totals.latency_ms.back());
+      pct(1.0));
   for (const auto& [k, v] : totals.by_code) std::cerr << "  " << k << ": " << v << "\n";
   for (const std::string& e : totals.examples) std::cerr << "unexpected: " << e << "\n";
   return totals.unexpected == 0 ? 0 : 1;
