@@ -20,8 +20,9 @@
 #include "grpcpp/grpcpp.h"
 #include "gtest/gtest.h"
 #include "planner/planner.h"
-#include "server/server.h"
 #include "server/access.h"
+#include "server/planner_config.h"
+#include "server/server.h"
 #include "tests/service_fixture.h"
 
 namespace pomcpe {
@@ -298,6 +299,20 @@ TEST_F(ServiceTest, SearchThreadsIsASessionParameterBoundedByTheServer) {
   grpc::Status s = stub_->CreateSession(Context().get(), request, &session);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_THAT(s.error_message(), HasSubstr("search_threads"));
+}
+
+TEST(PlannerConfig, ParallelSearchSurvivesTheRoundTripTheCliMakes) {
+  // The CLI builds its request with ConfigFromOptions; the server reads it
+  // back with OptionsFromConfig.
+  PlannerOptions o;
+  o.search_threads = 2;
+  o.parallel_search = ParallelSearch::kSharedTree;
+  o.virtual_loss = 0.25;
+  absl::StatusOr<PlannerOptions> back = OptionsFromConfig(ConfigFromOptions(o, "default"), 1000);
+  ASSERT_TRUE(back.ok()) << back.status();
+  EXPECT_EQ(back->search_threads, 2);
+  EXPECT_EQ(back->parallel_search, ParallelSearch::kSharedTree);
+  EXPECT_EQ(back->virtual_loss, 0.25);
 }
 
 TEST_F(ServiceTest, ParallelSearchIsASessionParameterAndUnknownNamesAreRefused) {
