@@ -435,9 +435,13 @@ void Planner::SetRoot(int32_t child, ParticleCounts particles, uint64_t memory) 
     actions.clear();
     entropy.clear();
     beliefs.push_back(std::move(beliefs_[child]));
+    // The new root has no siblings. (Every other node's next_sibling was
+    // set when it joined its parent's new child list, below, and must stay:
+    // clearing it here as each node came up for copying kept only one
+    // child per action and orphaned the rest of the reused subtree.)
+    beliefs[0].next_sibling = -1;
     for (size_t next = 0; next < beliefs.size(); ++next) {
       BeliefNode& b = beliefs[next];
-      b.next_sibling = -1;
       if (b.first_action < 0) continue;
       const int32_t old_first = b.first_action;
       b.first_action = static_cast<int32_t>(actions.append(num_actions_));

@@ -128,6 +128,35 @@ TEST(Planner, AdvanceMakesTheChildTheRootWithItsCountsIntact) {
   EXPECT_GE(p->Statistics().best_action, 0);
 }
 
+TEST(Planner, AdvanceKeepsEveryBranchOfTheReusedSubtree) {
+  // Tiger's listen has two observations, so every kept action node has two
+  // children to carry over. Each visit of an action node put one particle in
+  // one of its children, so after the step the children still hold exactly
+  // the action's visits between them. (SetRoot once kept only the first
+  // child of each action and orphaned the others: 732 of 955.)
+  for (Algorithm algorithm : {Algorithm::kPomcp, Algorithm::kPomcpe}) {
+    PlannerOptions o;
+    o.algorithm = algorithm;
+    auto p = MakePlanner(std::make_shared<Tiger>(), o);
+    for (int step = 0; step < 3; ++step) {
+      ASSERT_TRUE(p->Plan(Sims(3000)).ok());
+      ASSERT_TRUE(p->Advance(Tiger::kListen, step % 2 == 0 ? Tiger::kTigerLeft
+                                                           : Tiger::kTigerRight).ok());
+      const PlanResult kept = p->Statistics();
+      for (const ActionStats& a : kept.actions) {
+        int64_t particles = 0;
+        for (const Planner::ChildView& c : p->RootChildren(a.action)) {
+          particles += c.particles->total();
+        }
+        EXPECT_EQ(particles, a.visits) << "step " << step << " action " << a.action;
+      }
+      if (kept.actions[Tiger::kListen].visits >= 40) {
+        EXPECT_EQ(p->RootChildren(Tiger::kListen).size(), 2u) << "step " << step;
+      }
+    }
+  }
+}
+
 TEST(Planner, ImpossibleObservationFailsAndLeavesThePlannerAsItWas) {
   PlannerOptions o;
   o.seed = 5;
