@@ -227,10 +227,12 @@ int Planner::SelectAction(int32_t b, double h, Rng& rng) const {
       score = a.q + exploration * a.explore;
       if (entropy != nullptr) {
         const ActionEntropy& x = entropy[i];
-        const double n_dh = static_cast<double>(x.child_particles) * h - x.sum_nh;
-        const double dh =
-            n_dh > threshold ? (n_dh - subtract) * InverseOfCount(x.child_particles) : 0.0;
-        score += entropy_scale * (dh + x.max_dh) * x.decay;
+        const int64_t n = ChildParticles(a);
+        const double n_dh = static_cast<double>(n) * h - x.sum_nh;
+        const double dh = n_dh > threshold ? (n_dh - subtract) * InverseOfCount(n) : 0.0;
+        const double decay =
+            a.visits < kVisitTableSize ? decay_table_[a.visits] : EntropyDecayAt(a.visits);
+        score += entropy_scale * (dh + x.max_dh) * decay;
       }
     }
     if (score > best) {
@@ -354,7 +356,7 @@ void Planner::CollectStats(PlanResult* result) const {
     const ActionNode& a = actions_[root.first_action + i];
     const ActionEntropy* x = entropy_ ? &action_entropy_[root.first_action + i] : nullptr;
     result->actions.push_back(ActionStats{i, a.visits, a.q,
-                                          x != nullptr ? Reduction(root, *x, root.particles.entropy()) : 0.0,
+                                          x != nullptr ? Reduction(root, a, *x, root.particles.entropy()) : 0.0,
                                           x != nullptr ? x->max_dh : 0.0});
   }
   result->best_action = Recommend(result->actions, root.particles.entropy());
@@ -482,12 +484,9 @@ void Planner::SetRoot(int32_t child, ParticleCounts particles, uint64_t memory) 
   for (int i = 0; entropy_ && i < model_->num_actions(); ++i) {
     ActionEntropy& a = action_entropy_[beliefs_[0].first_action + i];
     a.sum_nh = 0;
-    a.child_particles = 0;
     const int32_t first_child = actions_[beliefs_[0].first_action + i].first_child;
     for (int32_t c = first_child; c >= 0; c = beliefs_[c].next_sibling) {
-      const ParticleCounts& p = beliefs_[c].particles;
-      a.sum_nh += p.nh();
-      a.child_particles += p.total();
+      a.sum_nh += beliefs_[c].particles.nh();
     }
   }
   root_samples_.clear();

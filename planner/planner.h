@@ -156,17 +156,21 @@ class Planner {
     double explore = 0;
     int64_t visits = 0;
     int32_t first_child = -1;
+    // Visits whose particle found no child to join (the node limit stopped
+    // the tree), so that n_a = sum_i n_i = visits - unplaced without an
+    // 8-byte count of its own (this field fills the record's padding).
+    // Saturates: past 2^31 such visits n_a is off by the excess, a relative
+    // error below 2^-31 of the visits that did count.
+    int32_t unplaced = 0;
   };
   // POMCPe's statistics of an action node, in a parallel array (same index)
-  // that POMCP never allocates.
+  // that POMCP never allocates. 16 bytes: every selection reads one per
+  // action, and the cache misses on this array were most of POMCPe's extra
+  // selection time; n_a comes from ActionNode (ChildParticles) and the
+  // entropy term's decay from the visit count and a table.
   struct ActionEntropy {
     double sum_nh = 0;  // sum_i n_i H(b_i) over the children
     double max_dh = 0;
-    double decay = 0;   // the entropy term's decay at the current visits
-    // n_a = sum_i n_i. Not 1 / n_a as well: selection needs it only for the
-    // few actions the gate lets through, and 32 bytes per action rather than
-    // 40 is less for every selection to read.
-    int64_t child_particles = 0;
   };
   struct BeliefNode {
     ParticleCounts particles;
@@ -244,7 +248,10 @@ class Planner {
   // statistics (one tree's, or several trees' merged).
   int Recommend(const std::vector<ActionStats>& stats, double root_entropy) const;
   // DH(b, a) through the gate; `h` is H(b).
-  double Reduction(const BeliefNode& b, const ActionEntropy& a, double h) const;
+  double Reduction(const BeliefNode& b, const ActionNode& a, const ActionEntropy& x,
+                   double h) const;
+  // n_a: the particles in the children of (b, a).
+  static int64_t ChildParticles(const ActionNode& a) { return a.visits - a.unplaced; }
   // The entropy term's decay at `visits` visits, without the UCB form's
   // sqrt(log N(b)) (the caller's).
   double EntropyDecayAt(int64_t visits) const;

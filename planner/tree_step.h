@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 
 #include "planner/entropy.h"
 #include "planner/planner.h"
@@ -26,19 +27,21 @@ inline int32_t Planner::FindChild(const ActionNode& a, int observation) const {
   return -1;
 }
 
-inline double Planner::Reduction(const BeliefNode& b, const ActionEntropy& a, double h) const {
+inline double Planner::Reduction(const BeliefNode& b, const ActionNode& a,
+                                 const ActionEntropy& x, double h) const {
   // n DH = n H(b) - sum_i n_i H(b_i), and the gate's margin times n is
   // z (m_b - 1) / 2, so the only division is by n (tabulated).
-  const double n_dh = static_cast<double>(a.child_particles) * h - a.sum_nh;
+  const int64_t n = ChildParticles(a);
+  const double n_dh = static_cast<double>(n) * h - x.sum_nh;
   if (options_.entropy_gate > 0) {
     const double n_bias =
         options_.entropy_gate * static_cast<double>(b.particles.distinct() - 1) / 2.0;
     if (options_.entropy_gate_hard) {
-      return n_dh > n_bias ? n_dh * InverseOfCount(a.child_particles) : 0.0;
+      return n_dh > n_bias ? n_dh * InverseOfCount(n) : 0.0;
     }
-    return n_dh > n_bias ? (n_dh - n_bias) * InverseOfCount(a.child_particles) : 0.0;
+    return n_dh > n_bias ? (n_dh - n_bias) * InverseOfCount(n) : 0.0;
   }
-  return n_dh * InverseOfCount(a.child_particles);
+  return n_dh * InverseOfCount(n);
 }
 
 inline int32_t Planner::AddToChild(int32_t an, const StepResult& step,
@@ -47,6 +50,8 @@ inline int32_t Planner::AddToChild(int32_t an, const StepResult& step,
   if (child < 0 && options_.max_nodes > 0 &&
       static_cast<int64_t>(beliefs_.size()) >= options_.max_nodes) {
     *tree_full = true;
+    int32_t& unplaced = actions_[an].unplaced;
+    if (unplaced < std::numeric_limits<int32_t>::max()) ++unplaced;
     return -1;
   }
   if (child < 0) {
@@ -60,9 +65,7 @@ inline int32_t Planner::AddToChild(int32_t an, const StepResult& step,
   }
   ParticleCounts& particles = beliefs_[child].particles;
   if (entropy_) {
-    ActionEntropy& stats = action_entropy_[an];
-    stats.sum_nh += particles.AddTracked(step.next);
-    ++stats.child_particles;
+    action_entropy_[an].sum_nh += particles.AddTracked(step.next);
   } else {
     particles.Add(step.next, /*track_entropy=*/false);
   }
@@ -86,12 +89,10 @@ inline double Planner::Shaping(int32_t child, double h, double* h_child) const {
 inline double Planner::BackUpEntropy(int32_t b, int32_t an, double below, double hb) {
   const ActionNode& action = actions_[an];
   ActionEntropy& stats = action_entropy_[an];
-  stats.decay = action.visits < kVisitTableSize ? decay_table_[action.visits]
-                                                   : EntropyDecayAt(action.visits);
   stats.max_dh = std::max(stats.max_dh, below);
   double candidate = below;
-  if (stats.child_particles >= options_.k_threshold) {
-    candidate = std::max(candidate, Reduction(beliefs_[b], stats, hb));
+  if (ChildParticles(action) >= options_.k_threshold) {
+    candidate = std::max(candidate, Reduction(beliefs_[b], action, stats, hb));
   }
   return offer_per_level_ * candidate;
 }
