@@ -110,6 +110,26 @@ TEST(Planner, MaintainedReductionEqualsTheDefinition) {
   EXPECT_NEAR(plan->actions[LH::kBackward].dh, std::log(2.0), 0.05);
 }
 
+TEST(Planner, ReductionStaysExactWhenTheNodeLimitLeavesParticlesUnplaced) {
+  // A full tree drops the particles of new observations: n_a must count
+  // only the particles the children hold, not the visits.
+  PlannerOptions o;
+  o.entropy_gate = 0;
+  o.max_nodes = 12;
+  auto p = MakePlanner(std::make_shared<Tiger>(), o);
+  auto plan = p->Plan(Sims(5000));
+  ASSERT_TRUE(plan.ok());
+  ASSERT_TRUE(plan->tree_full);
+  bool some_unplaced = false;
+  for (const ActionStats& a : plan->actions) {
+    int64_t held = 0;
+    for (const Planner::ChildView& c : p->RootChildren(a.action)) held += c.particles->total();
+    some_unplaced |= held < a.visits;
+    EXPECT_NEAR(a.dh, p->RootReductionByDefinition(a.action), 1e-9) << "action " << a.action;
+  }
+  EXPECT_TRUE(some_unplaced);  // or the test shows nothing
+}
+
 TEST(Planner, AdvanceMakesTheChildTheRootWithItsCountsIntact) {
   auto p = MakePlanner(Hallway(), PlannerOptions{});
   ASSERT_TRUE(p->Plan(Sims(5000)).ok());
