@@ -88,21 +88,24 @@ TEST(RootParallel, IsReproducibleWithASimulationBudget) {
   }
 }
 
-TEST(RootParallel, KeepsATimeBudgetAndStopsEveryTree) {
-  PlannerOptions o;
-  o.search_threads = 2;
-  auto p = MakePlanner(std::make_shared<LongHallway>(2, 2, false), o);
-  Budget b;
-  b.time = absl::Milliseconds(100);
-  const auto start = std::chrono::steady_clock::now();
-  auto r = p->Plan(b);
-  const auto wall = std::chrono::steady_clock::now() - start;
-  ASSERT_TRUE(r.ok()) << r.status();
-  EXPECT_FALSE(r->stopped_early);
-  EXPECT_GT(r->simulations, 2);
-  // Generous: sanitizer builds on a loaded machine. A worker that ignored
-  // the stop would run until a 10 s test timeout.
-  EXPECT_LT(wall, std::chrono::milliseconds(1000));
+TEST(ParallelSearch, EitherKindKeepsATimeBudgetAndStopsEveryThread) {
+  for (ParallelSearch parallel : {ParallelSearch::kRootTrees, ParallelSearch::kSharedTree}) {
+    PlannerOptions o;
+    o.search_threads = 2;
+    o.parallel_search = parallel;
+    auto p = MakePlanner(std::make_shared<LongHallway>(2, 2, false), o);
+    Budget b;
+    b.time = absl::Milliseconds(100);
+    const auto start = std::chrono::steady_clock::now();
+    auto r = p->Plan(b);
+    const auto wall = std::chrono::steady_clock::now() - start;
+    ASSERT_TRUE(r.ok()) << r.status();
+    EXPECT_FALSE(r->stopped_early);
+    EXPECT_GT(r->simulations, 2);
+    // Generous: sanitizer builds on a loaded machine. A thread that ignored
+    // the stop would run until a 10 s test timeout.
+    EXPECT_LT(wall, std::chrono::milliseconds(1000)) << ParallelSearchName(parallel);
+  }
 }
 
 TEST(RootParallel, SharesTheNodeLimitAndFreesEveryTreeWithThePlanner) {

@@ -281,7 +281,7 @@ TEST_F(ServiceTest, TimeBudgetAndShorterDeadlineAreHonoured) {
   EXPECT_GT(elapsed_ms, 500);  // it searched until near the deadline, not just once
 }
 
-TEST_F(ServiceTest, SearchThreadsIsASessionParameterBoundedByTheServer) {
+TEST_F(ServiceTest, SearchThreadsAndTheirKindAreSessionParametersBoundedByTheServer) {
   ServiceLimits limits;
   limits.max_search_threads = 2;
   Start(limits);
@@ -291,14 +291,39 @@ TEST_F(ServiceTest, SearchThreadsIsASessionParameterBoundedByTheServer) {
   v1::Session session = CreateSession(request);
   ASSERT_FALSE(session.session_id().empty());
   EXPECT_EQ(session.planner().search_threads(), 2);
+  EXPECT_EQ(session.planner().parallel_search(), "root_trees");  // the default, echoed
+  EXPECT_EQ(session.planner().virtual_loss(), 1.0);
   v1::PlanResponse plan;
   ASSERT_TRUE(Plan(session.session_id(), 4000, &plan).ok());
   EXPECT_EQ(plan.simulations(), 4000);
   EXPECT_GE(plan.best_action(), 0);
+
+  request.mutable_planner()->set_parallel_search("shared_tree");
+  request.mutable_planner()->set_virtual_loss(0.5);
+  session = CreateSession(request);
+  ASSERT_FALSE(session.session_id().empty());
+  EXPECT_EQ(session.planner().parallel_search(), "shared_tree");
+  EXPECT_EQ(session.planner().virtual_loss(), 0.5);
+  ASSERT_TRUE(Plan(session.session_id(), 4000, &plan).ok());
+  EXPECT_EQ(plan.simulations(), 4000);
+  EXPECT_GE(plan.best_action(), 0);
+
+  // Refused, each naming its field: more threads than the server allows, an
+  // unknown kind, a negative virtual loss.
   request.mutable_planner()->set_search_threads(3);
   grpc::Status s = stub_->CreateSession(Context().get(), request, &session);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_THAT(s.error_message(), HasSubstr("search_threads"));
+  request.mutable_planner()->set_search_threads(2);
+  request.mutable_planner()->set_parallel_search("lock_free");
+  s = stub_->CreateSession(Context().get(), request, &session);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(s.error_message(), HasSubstr("parallel_search"));
+  request.mutable_planner()->set_parallel_search("shared_tree");
+  request.mutable_planner()->set_virtual_loss(-1);
+  s = stub_->CreateSession(Context().get(), request, &session);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(s.error_message(), HasSubstr("virtual_loss"));
 }
 
 TEST(PlannerConfig, ParallelSearchSurvivesTheRoundTripTheCliMakes) {
@@ -315,36 +340,6 @@ TEST(PlannerConfig, ParallelSearchSurvivesTheRoundTripTheCliMakes) {
   EXPECT_EQ(back->virtual_loss, 0.25);
 }
 
-TEST_F(ServiceTest, ParallelSearchIsASessionParameterAndUnknownNamesAreRefused) {
-  ServiceLimits limits;
-  limits.max_search_threads = 2;
-  Start(limits);
-  v1::CreateSessionRequest request;
-  request.set_domain("long_hallway");
-  request.mutable_planner()->set_search_threads(2);
-  v1::Session session = CreateSession(request);
-  EXPECT_EQ(session.planner().parallel_search(), "root_trees");  // the default, echoed
-  EXPECT_EQ(session.planner().virtual_loss(), 1.0);
-  request.mutable_planner()->set_parallel_search("shared_tree");
-  request.mutable_planner()->set_virtual_loss(0.5);
-  session = CreateSession(request);
-  ASSERT_FALSE(session.session_id().empty());
-  EXPECT_EQ(session.planner().parallel_search(), "shared_tree");
-  EXPECT_EQ(session.planner().virtual_loss(), 0.5);
-  v1::PlanResponse plan;
-  ASSERT_TRUE(Plan(session.session_id(), 4000, &plan).ok());
-  EXPECT_EQ(plan.simulations(), 4000);
-  EXPECT_GE(plan.best_action(), 0);
-  request.mutable_planner()->set_parallel_search("lock_free");
-  grpc::Status s = stub_->CreateSession(Context().get(), request, &session);
-  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
-  EXPECT_THAT(s.error_message(), HasSubstr("parallel_search"));
-  request.mutable_planner()->set_parallel_search("shared_tree");
-  request.mutable_planner()->set_virtual_loss(-1);
-  s = stub_->CreateSession(Context().get(), request, &session);
-  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
-  EXPECT_THAT(s.error_message(), HasSubstr("virtual_loss"));
-}
 
 TEST_F(ServiceTest, OneSearchSlotStillAnswersEveryConcurrentPlanWithinItsBudget) {
   // Eight Plans of 100 ms, one slot: a queue that made Plans wait for the

@@ -2,10 +2,10 @@
 //
 // Contracts of parallel_search = shared_tree (planner/shared_tree.cc): the
 // threads grow one tree, a simulation budget is run exactly, virtual loss
-// leaves no trace in Q, the whole node limit applies, and time budgets and
-// steps work as with one thread. Run under TSan by scripts/test.
+// leaves no trace in Q, the whole node limit applies, and steps work as with
+// one thread (time budgets: root_parallel_test.cc, for both kinds). Run under
+// TSan by scripts/test.
 
-#include <chrono>
 #include <cmath>
 #include <memory>
 #include <string>
@@ -97,21 +97,6 @@ TEST(SharedTree, VirtualLossLeavesQTheMeanOfTheRealReturns) {
       EXPECT_NEAR(a.q, next, 1e-9 * next) << "action " << a.action;
     }
   }
-}
-
-TEST(SharedTree, KeepsATimeBudgetAndStopsEveryThread) {
-  auto p = MakePlanner(std::make_shared<LongHallway>(2, 2, false), Shared(2));
-  Budget b;
-  b.time = absl::Milliseconds(100);
-  const auto start = std::chrono::steady_clock::now();
-  auto r = p->Plan(b);
-  const auto wall = std::chrono::steady_clock::now() - start;
-  ASSERT_TRUE(r.ok()) << r.status();
-  EXPECT_FALSE(r->stopped_early);
-  EXPECT_GT(r->simulations, 2);
-  // Generous: sanitizer builds on a loaded machine. A thread that ignored
-  // the stop would run until the test's timeout.
-  EXPECT_LT(wall, std::chrono::milliseconds(1000));
 }
 
 TEST(SharedTree, HonoursTheWholeNodeLimit) {
