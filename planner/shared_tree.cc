@@ -3,9 +3,13 @@
 // Tree parallelisation with one lock and virtual loss (Chaslot, Winands &
 // van den Herik, "Parallel Monte-Carlo Tree Search", CG 2008: their "global
 // mutex" variant): search_threads threads grow one tree. A thread holds the
-// lock while it descends (selection, the model's tree steps, the particles
-// and POMCPe's sums they feed) and while it backs up, and releases it for the
-// rollout below the tree, where most of a simulation's model calls are.
+// lock (a spin lock: it is held for less time than a sleeping waiter takes
+// to wake) to select an action, to add the step's particle and POMCPe's sums
+// and count the visit, and to back up; it releases it for each model step
+// in the tree and for the rollout below it. Each visit is counted under the
+// same hold as its particle, so that n_a = visits - unplaced (planner.h)
+// holds whenever the lock is free. docs/performance.md measures this
+// against root parallelisation: on this project's domains it loses.
 //
 // Virtual loss: on the way down, each action node on the path counts the
 // simulation at once as a visit that returned L = Q(b,a) - virtual_loss * c;
