@@ -4,6 +4,7 @@
 // reproducibility, tree reuse, failed calls that change nothing, budgets.
 
 #include "planner/planner.h"
+#include "tests/planner_testing.h"
 
 #include <atomic>
 #include <thread>
@@ -22,18 +23,6 @@ using LH = LongHallway;
 
 std::shared_ptr<const Model> Hallway(int k = 1, bool at_e = false) {
   return std::make_shared<LongHallway>(k, k, at_e);
-}
-
-std::unique_ptr<Planner> MakePlanner(std::shared_ptr<const Model> model, PlannerOptions o) {
-  auto planner = Planner::Create(std::move(model), o);
-  EXPECT_TRUE(planner.ok()) << planner.status();
-  return *std::move(planner);
-}
-
-Budget Sims(int64_t n) {
-  Budget b;
-  b.simulations = n;
-  return b;
 }
 
 void ExpectSameStats(const PlanResult& a, const PlanResult& b) {

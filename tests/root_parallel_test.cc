@@ -13,21 +13,10 @@
 #include "domains/rocksample.h"
 #include "gtest/gtest.h"
 #include "planner/planner.h"
+#include "tests/planner_testing.h"
 
 namespace pomcpe {
 namespace {
-
-std::unique_ptr<Planner> MakePlanner(std::shared_ptr<const Model> model, PlannerOptions o) {
-  auto planner = Planner::Create(std::move(model), o);
-  EXPECT_TRUE(planner.ok()) << planner.status();
-  return planner.ok() ? *std::move(planner) : nullptr;
-}
-
-Budget Sims(int64_t n) {
-  Budget b;
-  b.simulations = n;
-  return b;
-}
 
 // Two states, one action, the state is observed and never changes; state 1
 // pays 1 per step, state 0 nothing. With one particle per tree, the trees

@@ -14,15 +14,10 @@
 #include "domains/tiger.h"
 #include "gtest/gtest.h"
 #include "planner/planner.h"
+#include "tests/planner_testing.h"
 
 namespace pomcpe {
 namespace {
-
-std::unique_ptr<Planner> MakePlanner(std::shared_ptr<const Model> model, PlannerOptions o) {
-  auto planner = Planner::Create(std::move(model), o);
-  EXPECT_TRUE(planner.ok()) << planner.status();
-  return planner.ok() ? *std::move(planner) : nullptr;
-}
 
 PlannerOptions Shared(int threads) {
   PlannerOptions o;
@@ -31,13 +26,7 @@ PlannerOptions Shared(int threads) {
   return o;
 }
 
-Budget Sims(int64_t n) {
-  Budget b;
-  b.simulations = n;
-  return b;
-}
-
-// One state that pays 1 per step forever, one action, one observation: every
+// One state that pays 1 per step forever, two actions, one observation: every
 // simulation returns exactly sum_{d < D} 0.9^d, D the horizon depth.
 class Annuity final : public Model {
  public:

@@ -1,0 +1,33 @@
+// Copyright 2026 The pomcpe Authors.
+//
+// What the planner's tests share: a planner from options (a test failure,
+// not a crash, when they are refused) and a simulation-count budget.
+
+#ifndef POMCPE_TESTS_PLANNER_TESTING_H_
+#define POMCPE_TESTS_PLANNER_TESTING_H_
+
+#include <cstdint>
+#include <memory>
+#include <utility>
+
+#include "gtest/gtest.h"
+#include "planner/planner.h"
+
+namespace pomcpe {
+
+inline std::unique_ptr<Planner> MakePlanner(std::shared_ptr<const Model> model,
+                                            PlannerOptions o) {
+  auto planner = Planner::Create(std::move(model), o);
+  EXPECT_TRUE(planner.ok()) << planner.status();
+  return planner.ok() ? *std::move(planner) : nullptr;
+}
+
+inline Budget Sims(int64_t n) {
+  Budget b;
+  b.simulations = n;
+  return b;
+}
+
+}  // namespace pomcpe
+
+#endif  // POMCPE_TESTS_PLANNER_TESTING_H_
