@@ -7,7 +7,8 @@
 //  - RPC overhead: the p50 wall time of a 1-simulation Plan over gRPC minus
 //    the p50 of the same Plan in this process (same domain, options, seed);
 //  - throughput (Plans and simulations per second), errors by status code,
-//    and the server's RSS before and after (from /proc, with --server_pid).
+//    and the server's RSS before, at its peak and 1.5 s after the sessions
+//    are deleted (from /proc, with --server_pid).
 // As a table, or one JSON object with --json. Loopback only (the server
 // must be on 127.0.0.1, ::1 or localhost), bounded by --rounds and by
 // --max_seconds.
@@ -248,6 +249,15 @@ Overhead MeasureOverhead(PlannerClient* client,
   return out;
 }
 
+// The server's RSS once deleted sessions' memory has gone back: the server
+// trims its heap in the background, at most once a second after deletions
+// (SessionManager::Remove), so "after" is read 1.5 s after the last one.
+double RssAfterDeletions(int pid) {
+  if (pid <= 0) return 0;
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  return ProcMiB(pid, "VmRSS");
+}
+
 // Memory of sessions that exist but do not plan: the server's RSS before,
 // with `count` sessions, and after they are deleted.
 int RunIdle(PlannerClient* client, int count, int pid) {
@@ -272,7 +282,7 @@ int RunIdle(PlannerClient* client, int count, int pid) {
     v1::DeleteSessionResponse response;
     client->DeleteSession(Context(token, timeout).get(), request, &response);
   }
-  const double after = ProcMiB(pid, "VmRSS");
+  const double after = RssAfterDeletions(pid);
   const double per = made.empty() ? 0.0 : (with - before) * 1024.0 / made.size();
   if (absl::GetFlag(FLAGS_json)) {
     std::cout << absl::StrFormat(
@@ -360,7 +370,7 @@ int main(int argc, char** argv) {
   done = true;
   sampler.join();
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  const double rss_after = ProcMiB(pid, "VmRSS");
+  const double rss_after = RssAfterDeletions(pid);
 
   absl::MutexLock lock(&totals.mu);
   int64_t errors = 0;

@@ -6,18 +6,16 @@
 #include <malloc.h>
 #endif
 
-#include "server/access.h"
-
+#include <algorithm>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "server/access.h"
 
 namespace pomcpe {
 
 SessionManager::SessionManager(SessionLimits limits) : limits_(limits) {
-  if (limits_.idle_timeout > absl::ZeroDuration()) {
-    expiry_ = std::thread([this] { ExpiryLoop(); });
-  }
+  housekeeping_ = std::thread([this] { HousekeepingLoop(); });
 }
 
 SessionManager::~SessionManager() {
@@ -25,17 +23,40 @@ SessionManager::~SessionManager() {
     std::lock_guard<std::mutex> lock(mu_);
     stopping_ = true;
   }
-  stop_cv_.notify_all();
-  if (expiry_.joinable()) expiry_.join();
+  housekeeping_cv_.notify_all();
+  housekeeping_.join();
 }
 
-void SessionManager::ExpiryLoop() {
+void SessionManager::HousekeepingLoop() {
+  using Clock = std::chrono::steady_clock;
+  const auto interval = absl::ToChronoNanoseconds(limits_.trim_interval);
+  Clock::time_point next_expiry = Clock::now() + std::chrono::seconds(1);
+  Clock::time_point next_trim_allowed = Clock::now();
   std::unique_lock<std::mutex> lock(mu_);
   while (!stopping_) {
-    stop_cv_.wait_for(lock, std::chrono::seconds(1));
+    Clock::time_point wake = next_expiry;
+    if (trim_pending_) wake = std::min(wake, std::max(trim_after_, next_trim_allowed));
+    housekeeping_cv_.wait_until(lock, wake);
     if (stopping_) break;
+    const Clock::time_point now = Clock::now();
+    const bool trim = trim_pending_ && now >= trim_after_ && now >= next_trim_allowed;
+    if (trim) trim_pending_ = false;
     lock.unlock();
-    ExpireIdle(absl::Now());
+    if (now >= next_expiry) {
+      ExpireIdle(absl::Now());
+      next_expiry = now + std::chrono::seconds(1);
+    }
+    if (trim) {
+#if defined(__GLIBC__)
+      // glibc keeps freed heap memory for reuse rather than giving it back,
+      // and a tree can be hundreds of MB: trimming makes a deleted session's
+      // memory leave the server's RSS, which is what operators watch
+      // (scripts/soak measures it).
+      malloc_trim(0);
+#endif
+      memory_trims_.fetch_add(1, std::memory_order_relaxed);
+      next_trim_allowed = Clock::now() + interval;
+    }
     lock.lock();
   }
 }
@@ -90,14 +111,17 @@ absl::Status SessionManager::Remove(const std::string& id) {
     sessions_.erase(it);
   }
   // The tree is freed here, outside the lock (unless a call still holds the
-  // session; then when that call ends). glibc keeps freed heap memory for
-  // reuse rather than giving it back, and a tree can be hundreds of MB:
-  // trimming makes a deleted session's memory leave the server's RSS, which
-  // is what operators watch (scripts/soak measures it).
+  // session; then when that call ends), and the heap trimmed later.
   removed.reset();
-#if defined(__GLIBC__)
-  malloc_trim(0);
-#endif
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (!trim_pending_) {
+      trim_pending_ = true;
+      trim_after_ = std::chrono::steady_clock::now() +
+                    absl::ToChronoNanoseconds(limits_.trim_interval / 10);
+    }
+  }
+  housekeeping_cv_.notify_all();
   return absl::OkStatus();
 }
 

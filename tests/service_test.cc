@@ -470,5 +470,30 @@ TEST(SessionManager, IdleSessionsExpireAndBusyOnesDoNot) {
   EXPECT_EQ(NewSecret().size(), 32u);
 }
 
+// Trimming the heap took up to 61 ms per deletion when DeleteSession did it
+// itself; the manager's thread does it instead, once for a burst.
+TEST(SessionManager, DeletionsTrimTheHeapLaterAndOnceForABurst) {
+  SessionLimits limits;
+  limits.trim_interval = absl::Milliseconds(200);
+  SessionManager manager(limits);
+  auto model = std::shared_ptr<const Model>(*MakeModel("tiger", ""));
+  constexpr int kSessions = 20;
+  std::vector<std::string> ids;
+  for (int i = 0; i < kSessions; ++i) {
+    ids.push_back((*manager.Add("tiger", "", model, *Planner::Create(model, PlannerOptions{})))->id);
+  }
+  EXPECT_EQ(manager.memory_trims(), 0);  // nothing was deleted yet
+  const absl::Time start = absl::Now();
+  for (const std::string& id : ids) ASSERT_TRUE(manager.Remove(id).ok());
+  const absl::Duration removing = absl::Now() - start;
+  const absl::Time give_up = absl::Now() + absl::Seconds(10);
+  while (manager.memory_trims() == 0 && absl::Now() < give_up) absl::SleepFor(absl::Milliseconds(5));
+  ASSERT_GE(manager.memory_trims(), 1) << "no trim within 10 s of the deletions";
+  absl::SleepFor(2 * limits.trim_interval);  // time for any trim still pending
+  // One trim per interval the deletions spanned, plus the last one.
+  const int64_t bound = 2 + static_cast<int64_t>(removing / limits.trim_interval);
+  EXPECT_LE(manager.memory_trims(), bound) << kSessions << " deletions in " << removing;
+}
+
 }  // namespace
 }  // namespace pomcpe
