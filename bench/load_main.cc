@@ -100,6 +100,14 @@ v1::CreateSessionRequest SessionRequest(uint64_t seed) {
 std::unique_ptr<grpc::ClientContext> Context(const std::string& token, absl::Duration timeout) {
   auto c = std::make_unique<grpc::ClientContext>();
   c->set_deadline(std::chrono::system_clock::now() + absl::ToChronoNanoseconds(timeout));
+  // Debian's gRPC 1.51 can report a non-blocking connect(2) that is under way
+  // as failed (it reads errno after other calls, as grpc/grpc#35064
+  // describes): about one run in 20 of 32 new connections here, as "failed to
+  // connect to all addresses ... No such file or directory". Failing fast
+  // would count that as the server's error; waiting reconnects after gRPC's
+  // 1 s backoff, within the deadline. Only a call on a channel that is not
+  // connected yet waits: CreateSession, which is not timed.
+  c->set_wait_for_ready(true);
   if (!token.empty()) c->AddMetadata("pomcpe-session-token", token);
   return c;
 }

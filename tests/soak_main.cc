@@ -77,6 +77,9 @@ class Worker {
                                                    std::chrono::seconds(30)) {
     auto c = std::make_unique<grpc::ClientContext>();
     c->set_deadline(std::chrono::system_clock::now() + timeout);
+    // Not a server error to count: Debian's gRPC 1.51 can fail a connect(2)
+    // that is under way (grpc/grpc#35064); waiting reconnects (bench/load_main.cc).
+    c->set_wait_for_ready(true);
     if (!token.empty()) c->AddMetadata("pomcpe-session-token", token);
     return c;
   }
