@@ -13,6 +13,8 @@
 //
 //   build/bin/pomcpe-bench --benchmark_filter='BM_PairedStepCost'
 //   build/bin/pomcpe-bench --benchmark_filter='BM_SearchThreadsScaling'
+//     (fresh and reused: new planners for each pair; session: one pair of
+//     planners through whole episodes, as a server session keeps them)
 //
 // Counters: sims/s and steps/s (generative-model calls, tree and rollout
 // alike), steps/sim, s/step (the time per model call, the figure POMCPe's
@@ -302,6 +304,74 @@ void BM_SearchThreadsScaling(benchmark::State& state, Domain domain, bool reused
   state.counters["sims/s_2"] = Median(two);
 }
 
+// The same pairs as a session sees them: one one-thread and one two-thread
+// planner live through whole episodes, each step a 20 ms Plan for each, then
+// the same Advance for both (the one-tree planner's action); a new pair
+// starts when an episode ends. Unlike the fresh and reused rows, whose
+// planners are new in every pair (so their memory is new too), this keeps
+// each planner's arrays and allocator arenas from step to step, as a
+// server's session does. The counters are the fresh and reused rows'.
+void BM_SearchThreadsSession(benchmark::State& state, Domain domain, ParallelSearch parallel) {
+  const std::shared_ptr<const Model> model = Load(domain);
+  if (model == nullptr) {
+    state.SkipWithError("model failed to load");
+    return;
+  }
+  std::vector<double> ratios, step_ratios, one, two;
+  std::unique_ptr<Planner> planners[2];
+  Rng world(7);
+  State s = 0;
+  int64_t pair = 0;
+  for (auto _ : state) {
+    if (planners[0] == nullptr) {
+      for (int i = 0; i < 2; ++i) {
+        PlannerOptions o = Options(Algorithm::kPomcpe);
+        o.search_threads = i + 1;
+        o.parallel_search = parallel;
+        planners[i] = NewPlanner(model, o);
+      }
+      if (planners[1] == nullptr) {
+        state.SkipWithError("planner setup failed");
+        return;
+      }
+      s = model->SampleInitialState(world);
+    }
+    double sims[2] = {0, 0}, steps[2] = {0, 0};
+    int action = 0;
+    for (int k = 0; k < 2; ++k) {
+      const int i = (pair + k) % 2;
+      Budget budget;
+      budget.time = absl::Milliseconds(20);
+      absl::StatusOr<PlanResult> plan = planners[i]->Plan(budget);
+      if (!plan.ok()) {
+        state.SkipWithError("search failed");
+        return;
+      }
+      sims[i] = static_cast<double>(plan->simulations);
+      steps[i] = static_cast<double>(plan->model_steps);
+      if (i == 0) action = plan->best_action;
+    }
+    ++pair;
+    ratios.push_back(sims[1] / sims[0]);
+    step_ratios.push_back(steps[1] / steps[0]);
+    one.push_back(sims[0] / 0.020);
+    two.push_back(sims[1] / 0.020);
+    const StepResult r = model->Step(s, action, world);
+    s = r.next;
+    if (r.terminal || !planners[0]->Advance(action, r.observation).ok() ||
+        !planners[1]->Advance(action, r.observation).ok() || planners[0]->terminal() ||
+        planners[1]->terminal()) {
+      planners[0].reset();
+      planners[1].reset();
+    }
+  }
+  if (ratios.empty()) return;
+  state.counters["2/1"] = Median(ratios);
+  state.counters["2/1_steps"] = Median(step_ratios);
+  state.counters["sims/s_1"] = Median(one);
+  state.counters["sims/s_2"] = Median(two);
+}
+
 // The O(1) entropy update of Proposition 1 on a skewed multiset, against the
 // same additions without it.
 void BM_ParticleAdd(benchmark::State& state, bool track_entropy) {
@@ -414,6 +484,14 @@ void RegisterAll() {
             ->Unit(benchmark::kMillisecond)
             ->Iterations(reused ? 11 : 25);
       }
+    }
+    for (ParallelSearch parallel : {ParallelSearch::kRootTrees, ParallelSearch::kSharedTree}) {
+      benchmark::RegisterBenchmark((std::string("BM_SearchThreadsScaling/") + d.label +
+                                    "/session/" + ParallelSearchName(parallel))
+                                       .c_str(),
+                                   BM_SearchThreadsSession, d, parallel)
+          ->Unit(benchmark::kMillisecond)
+          ->Iterations(40);
     }
   }
   benchmark::RegisterBenchmark("BM_ParticleAdd/entropy", BM_ParticleAdd, true);
