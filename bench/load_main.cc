@@ -3,7 +3,8 @@
 // pomcpe-load: N concurrent sessions against a running server, each looping
 // Plan(time budget) / Advance for R rounds, as remote agents would. Reports
 //  - deadline overshoot: p50 / p99 / max of (a Plan's wall time at the
-//    client - its budget), and the p50 / p99 wall time of an Advance;
+//    client - its budget), also without each session's first Plan (the
+//    steady state), and the p50 / p99 wall time of an Advance;
 //  - RPC overhead: the p50 wall time of a 1-simulation Plan over gRPC minus
 //    the p50 of the same Plan in this process (same domain, options, seed);
 //  - throughput (Plans and simulations per second), errors by status code,
@@ -115,6 +116,9 @@ std::unique_ptr<grpc::ClientContext> Context(const std::string& token, absl::Dur
 struct Totals {
   absl::Mutex mu;
   std::vector<double> overshoot_ms ABSL_GUARDED_BY(mu);
+  // The same without each session's first Plan, whose tree grows into fresh
+  // memory while gRPC starts threads for the new calls: the steady state.
+  std::vector<double> later_overshoot_ms ABSL_GUARDED_BY(mu);
   std::vector<double> search_overshoot_ms ABSL_GUARDED_BY(mu);  // the server's own elapsed
   std::vector<double> advance_ms ABSL_GUARDED_BY(mu);  // an Advance's wall time
   int64_t plans ABSL_GUARDED_BY(mu) = 0;
@@ -136,6 +140,7 @@ void RunSession(PlannerClient* client, const pomcpe::Model& world, int index,
   pomcpe::Rng rng(pomcpe::DeriveSeed(1, static_cast<uint64_t>(index)));
   std::string id, token;
   pomcpe::State state = 0;
+  bool first_plan = true;  // the next Plan is its session's first
   auto start_episode = [&]() -> bool {
     v1::Session session;
     grpc::Status s = client->CreateSession(Context("", timeout).get(),
@@ -146,6 +151,7 @@ void RunSession(PlannerClient* client, const pomcpe::Model& world, int index,
     }
     id = session.session_id();
     token = session.session_token();
+    first_plan = true;
     state = world.SampleInitialState(rng);
     return true;
   };
@@ -176,6 +182,10 @@ void RunSession(PlannerClient* client, const pomcpe::Model& world, int index,
     {
       absl::MutexLock lock(&totals->mu);
       totals->overshoot_ms.push_back(wall_ms - absl::ToDoubleMilliseconds(budget));
+      if (!first_plan) {
+        totals->later_overshoot_ms.push_back(wall_ms - absl::ToDoubleMilliseconds(budget));
+      }
+      first_plan = false;
       totals->search_overshoot_ms.push_back(
           static_cast<double>(response.elapsed().seconds()) * 1e3 +
           static_cast<double>(response.elapsed().nanos()) / 1e6 -
@@ -394,6 +404,7 @@ int main(int argc, char** argv) {
                          ? 0.0
                          : *std::max_element(totals.overshoot_ms.begin(),
                                              totals.overshoot_ms.end());
+  const double later_p99 = Percentile(totals.later_overshoot_ms, 0.99);
   const double advance_p50 = Percentile(totals.advance_ms, 0.5);
   const double advance_p99 = Percentile(totals.advance_ms, 0.99);
   const double overhead_us = overhead.rpc_us - overhead.in_process_us;
@@ -401,14 +412,16 @@ int main(int argc, char** argv) {
     std::cout << absl::StrFormat(
         "{\"sessions\": %d, \"rounds\": %d, \"budget_ms\": %d, \"domain\": \"%s\", "
         "\"plans\": %d, \"errors\": %d, \"overshoot_p50_ms\": %.3f, \"overshoot_p99_ms\": %.3f, "
-        "\"overshoot_max_ms\": %.3f, \"search_overshoot_p50_ms\": %.3f, "
+        "\"overshoot_max_ms\": %.3f, \"overshoot_p99_after_first_plan_ms\": %.3f, "
+        "\"search_overshoot_p50_ms\": %.3f, "
         "\"search_overshoot_p99_ms\": %.3f, \"advance_p50_ms\": %.3f, "
         "\"advance_p99_ms\": %.3f, \"plans_per_sec\": %.1f, \"sims_per_sec\": %.0f, "
         "\"rpc_plan1_p50_us\": %.1f, \"in_process_plan1_p50_us\": %.1f, "
         "\"rpc_overhead_p50_us\": %.1f, \"server_rss_before_mib\": %.1f, "
         "\"server_rss_peak_mib\": %.1f, \"server_rss_after_mib\": %.1f, \"seconds\": %.2f}\n",
         sessions, absl::GetFlag(FLAGS_rounds), absl::GetFlag(FLAGS_budget_ms),
-        absl::GetFlag(FLAGS_domain), totals.plans, errors, p50, p99, max, search_p50, search_p99,
+        absl::GetFlag(FLAGS_domain), totals.plans, errors, p50, p99, max, later_p99, search_p50,
+        search_p99,
         advance_p50, advance_p99, static_cast<double>(totals.plans) / seconds,
         static_cast<double>(totals.simulations) / seconds, overhead.rpc_us,
         overhead.in_process_us, overhead_us, rss_before, rss_peak_during, rss_after, seconds);
@@ -425,6 +438,8 @@ int main(int argc, char** argv) {
         errors, p50, p99, max, search_p99, advance_p99, static_cast<double>(totals.plans) / seconds,
         static_cast<double>(totals.simulations) / seconds, overhead_us, rss_before,
         rss_peak_during, rss_after);
+    std::cout << absl::StrFormat("overshoot p99 without each session's first Plan: %.3fms\n",
+                                 later_p99);
     if (overhead.rpc_us > 0) {
       std::cout << absl::StrFormat(
           "1-simulation Plan p50: %.1f us over gRPC, %.1f us in process\n", overhead.rpc_us,
