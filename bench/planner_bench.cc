@@ -246,6 +246,49 @@ bool SameSteps(const Model& model, Planner* first, Planner* second) {
   return true;
 }
 
+// The pairs of BM_SearchThreadsScaling and BM_SearchThreadsSession: each
+// gives a one-thread and a two-thread planner the same 20 ms, in alternating
+// order, and records the ratio of their simulations and model steps.
+struct ScalingPairs {
+  std::vector<double> ratios, step_ratios, one, two;
+  int64_t pair = 0;
+
+  // One pair; false (the benchmark skipped) when a search fails. The
+  // one-thread planner's recommendation goes to *action when given.
+  bool Run(benchmark::State& state, std::unique_ptr<Planner> (&planners)[2],
+           int* action = nullptr) {
+    double sims[2] = {0, 0}, steps[2] = {0, 0};
+    for (int k = 0; k < 2; ++k) {
+      const int i = (pair + k) % 2;
+      Budget budget;
+      budget.time = absl::Milliseconds(20);
+      absl::StatusOr<PlanResult> plan = planners[i]->Plan(budget);
+      if (!plan.ok()) {
+        state.SkipWithError("search failed");
+        return false;
+      }
+      sims[i] = static_cast<double>(plan->simulations);
+      steps[i] = static_cast<double>(plan->model_steps);
+      if (i == 0 && action != nullptr) *action = plan->best_action;
+    }
+    ++pair;
+    ratios.push_back(sims[1] / sims[0]);
+    step_ratios.push_back(steps[1] / steps[0]);
+    one.push_back(sims[0] / 0.020);
+    two.push_back(sims[1] / 0.020);
+    return true;
+  }
+
+  // The counters: medians over the pairs (the target is 2/1 >= 1.8).
+  void Report(benchmark::State& state) const {
+    if (ratios.empty()) return;
+    state.counters["2/1"] = Median(ratios);
+    state.counters["2/1_steps"] = Median(step_ratios);
+    state.counters["sims/s_1"] = Median(one);
+    state.counters["sims/s_2"] = Median(two);
+  }
+};
+
 // search_threads=2 against 1, in pairs: each iteration gives a one-thread
 // planner and a two-thread planner (POMCPe, fresh or three steps in; two
 // trees or one shared tree) the same 20 ms and counts their simulations and
@@ -258,8 +301,7 @@ void BM_SearchThreadsScaling(benchmark::State& state, Domain domain, bool reused
     state.SkipWithError("model failed to load");
     return;
   }
-  std::vector<double> ratios, step_ratios, one, two;
-  int64_t pair = 0;
+  ScalingPairs pairs;
   for (auto _ : state) {
     std::unique_ptr<Planner> planners[2];
     for (int i = 0; i < 2; ++i) {
@@ -278,30 +320,9 @@ void BM_SearchThreadsScaling(benchmark::State& state, Domain domain, bool reused
       state.SkipWithError("planner setup failed");
       return;
     }
-    double sims[2] = {0, 0}, steps[2] = {0, 0};
-    for (int k = 0; k < 2; ++k) {
-      const int i = (pair + k) % 2;
-      Budget budget;
-      budget.time = absl::Milliseconds(20);
-      absl::StatusOr<PlanResult> plan = planners[i]->Plan(budget);
-      if (!plan.ok()) {
-        state.SkipWithError("search failed");
-        return;
-      }
-      sims[i] = static_cast<double>(plan->simulations);
-      steps[i] = static_cast<double>(plan->model_steps);
-    }
-    ++pair;
-    ratios.push_back(sims[1] / sims[0]);
-    step_ratios.push_back(steps[1] / steps[0]);
-    one.push_back(sims[0] / 0.020);
-    two.push_back(sims[1] / 0.020);
+    if (!pairs.Run(state, planners)) return;
   }
-  if (ratios.empty()) return;
-  state.counters["2/1"] = Median(ratios);
-  state.counters["2/1_steps"] = Median(step_ratios);
-  state.counters["sims/s_1"] = Median(one);
-  state.counters["sims/s_2"] = Median(two);
+  pairs.Report(state);
 }
 
 // The same pairs as a session sees them: one one-thread and one two-thread
@@ -317,11 +338,10 @@ void BM_SearchThreadsSession(benchmark::State& state, Domain domain, ParallelSea
     state.SkipWithError("model failed to load");
     return;
   }
-  std::vector<double> ratios, step_ratios, one, two;
+  ScalingPairs pairs;
   std::unique_ptr<Planner> planners[2];
   Rng world(7);
   State s = 0;
-  int64_t pair = 0;
   for (auto _ : state) {
     if (planners[0] == nullptr) {
       for (int i = 0; i < 2; ++i) {
@@ -336,26 +356,8 @@ void BM_SearchThreadsSession(benchmark::State& state, Domain domain, ParallelSea
       }
       s = model->SampleInitialState(world);
     }
-    double sims[2] = {0, 0}, steps[2] = {0, 0};
     int action = 0;
-    for (int k = 0; k < 2; ++k) {
-      const int i = (pair + k) % 2;
-      Budget budget;
-      budget.time = absl::Milliseconds(20);
-      absl::StatusOr<PlanResult> plan = planners[i]->Plan(budget);
-      if (!plan.ok()) {
-        state.SkipWithError("search failed");
-        return;
-      }
-      sims[i] = static_cast<double>(plan->simulations);
-      steps[i] = static_cast<double>(plan->model_steps);
-      if (i == 0) action = plan->best_action;
-    }
-    ++pair;
-    ratios.push_back(sims[1] / sims[0]);
-    step_ratios.push_back(steps[1] / steps[0]);
-    one.push_back(sims[0] / 0.020);
-    two.push_back(sims[1] / 0.020);
+    if (!pairs.Run(state, planners, &action)) return;
     const StepResult r = model->Step(s, action, world);
     s = r.next;
     if (r.terminal || !planners[0]->Advance(action, r.observation).ok() ||
@@ -365,11 +367,7 @@ void BM_SearchThreadsSession(benchmark::State& state, Domain domain, ParallelSea
       planners[1].reset();
     }
   }
-  if (ratios.empty()) return;
-  state.counters["2/1"] = Median(ratios);
-  state.counters["2/1_steps"] = Median(step_ratios);
-  state.counters["sims/s_1"] = Median(one);
-  state.counters["sims/s_2"] = Median(two);
+  pairs.Report(state);
 }
 
 // The O(1) entropy update of Proposition 1 on a skewed multiset, against the
