@@ -181,10 +181,9 @@ void RunSession(PlannerClient* client, const pomcpe::Model& world, int index,
     }
     {
       absl::MutexLock lock(&totals->mu);
-      totals->overshoot_ms.push_back(wall_ms - absl::ToDoubleMilliseconds(budget));
-      if (!first_plan) {
-        totals->later_overshoot_ms.push_back(wall_ms - absl::ToDoubleMilliseconds(budget));
-      }
+      const double overshoot_ms = wall_ms - absl::ToDoubleMilliseconds(budget);
+      totals->overshoot_ms.push_back(overshoot_ms);
+      if (!first_plan) totals->later_overshoot_ms.push_back(overshoot_ms);
       first_plan = false;
       totals->search_overshoot_ms.push_back(
           static_cast<double>(response.elapsed().seconds()) * 1e3 +

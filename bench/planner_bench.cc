@@ -253,6 +253,17 @@ struct ScalingPairs {
   std::vector<double> ratios, step_ratios, one, two;
   int64_t pair = 0;
 
+  // A one-thread and a two-thread POMCPe planner (`parallel` for the second).
+  static void MakePlanners(const std::shared_ptr<const Model>& model, ParallelSearch parallel,
+                           std::unique_ptr<Planner> (&planners)[2]) {
+    for (int i = 0; i < 2; ++i) {
+      PlannerOptions o = Options(Algorithm::kPomcpe);
+      o.search_threads = i + 1;
+      o.parallel_search = parallel;
+      planners[i] = NewPlanner(model, o);
+    }
+  }
+
   // One pair; false (the benchmark skipped) when a search fails. The
   // one-thread planner's recommendation goes to *action when given.
   bool Run(benchmark::State& state, std::unique_ptr<Planner> (&planners)[2],
@@ -304,12 +315,7 @@ void BM_SearchThreadsScaling(benchmark::State& state, Domain domain, bool reused
   ScalingPairs pairs;
   for (auto _ : state) {
     std::unique_ptr<Planner> planners[2];
-    for (int i = 0; i < 2; ++i) {
-      PlannerOptions o = Options(Algorithm::kPomcpe);
-      o.search_threads = i + 1;
-      o.parallel_search = parallel;
-      planners[i] = NewPlanner(model, o);
-    }
+    ScalingPairs::MakePlanners(model, parallel, planners);
     // Reused: both take the same three steps (the one-tree planner's
     // actions), so that both search the same belief; steps of their own
     // would put them in different places, with rollouts of different length.
@@ -344,13 +350,8 @@ void BM_SearchThreadsSession(benchmark::State& state, Domain domain, ParallelSea
   State s = 0;
   for (auto _ : state) {
     if (planners[0] == nullptr) {
-      for (int i = 0; i < 2; ++i) {
-        PlannerOptions o = Options(Algorithm::kPomcpe);
-        o.search_threads = i + 1;
-        o.parallel_search = parallel;
-        planners[i] = NewPlanner(model, o);
-      }
-      if (planners[1] == nullptr) {
+      ScalingPairs::MakePlanners(model, parallel, planners);
+      if (planners[0] == nullptr || planners[1] == nullptr) {
         state.SkipWithError("planner setup failed");
         return;
       }
