@@ -48,6 +48,9 @@ ABSL_FLAG(int, max_search_threads, 0,
           "most threads a session's Plan may search with (planner.search_threads; 0: cores)");
 ABSL_FLAG(absl::Duration, search_slice, absl::Milliseconds(1),
           "how long a search keeps its slot while other Plans wait for one");
+ABSL_FLAG(bool, background_searches, true,
+          "run searches at background CPU priority (SCHED_IDLE) on their own threads, so "
+          "that handling RPCs preempts them (false: on the RPC's thread)");
 ABSL_FLAG(absl::Duration, deadline_margin, absl::Milliseconds(20),
           "a search stops this long before the caller's deadline (or a tenth of the "
           "time left, if less) so the answer arrives in time");
@@ -73,6 +76,7 @@ int main(int argc, char** argv) {
   limits.max_nodes_per_session = absl::GetFlag(FLAGS_max_nodes_per_session);
   limits.search_slots = absl::GetFlag(FLAGS_search_slots);
   limits.search_slice = absl::GetFlag(FLAGS_search_slice);
+  limits.background_searches = absl::GetFlag(FLAGS_background_searches);
   limits.max_search_threads = absl::GetFlag(FLAGS_max_search_threads);
   limits.deadline_margin = absl::GetFlag(FLAGS_deadline_margin);
   if (limits.deadline_margin < absl::ZeroDuration()) {

@@ -196,6 +196,15 @@ PlannerService::PlannerService(ServiceLimits limits)
   int slots = limits_.search_slots;
   if (slots == 0) slots = Cores();
   if (slots > 0) search_slots_ = std::make_unique<CpuSlots>(slots, limits_.search_slice);
+  if (limits_.background_searches) search_workers_ = std::make_unique<SearchWorkers>();
+}
+
+void PlannerService::RunSearch(const std::function<void()>& search) {
+  if (search_workers_ != nullptr) {
+    search_workers_->Run(search);
+  } else {
+    search();
+  }
 }
 
 grpc::Status PlannerService::ListDomains(grpc::ServerContext* context, const v1::ListDomainsRequest*,
@@ -306,7 +315,8 @@ grpc::Status PlannerService::Plan(grpc::ServerContext* context, const v1::PlanRe
   CpuSlots::Hold core(search_slots_.get(), end, /*urgent=*/false,
                       s.planner->options().search_threads);
   budget->should_stop = StopOrYield(context, &core);
-  absl::StatusOr<PlanResult> result = s.planner->Plan(*budget);
+  absl::StatusOr<PlanResult> result;
+  RunSearch([&] { result = s.planner->Plan(*budget); });
   if (!result.ok()) return log.Done(ToGrpc(result.status()));
   FillPlan(*s.model, *result, response);
   response->set_final(true);
@@ -355,7 +365,8 @@ grpc::Status PlannerService::PlanStream(grpc::ServerContext* context,
     if (total->simulations > 0) slice.simulations = total->simulations - simulations;
     slice.deadline = deadline;
     slice.should_stop = StopOrYield(context, &core);
-    absl::StatusOr<PlanResult> r = s.planner->Plan(slice);
+    absl::StatusOr<PlanResult> r;
+    RunSearch([&] { r = s.planner->Plan(slice); });
     if (!r.ok()) return log.Done(ToGrpc(r.status()));
     simulations += r->simulations;
     last = *r;

@@ -8,12 +8,14 @@
 #ifndef POMCPE_SERVER_SERVICE_H_
 #define POMCPE_SERVER_SERVICE_H_
 
+#include <functional>
 #include <memory>
 
 #include "absl/time/time.h"
 #include "pomcpe/v1/planner_service.grpc.pb.h"
 #include "server/model_source.h"
 #include "server/cpu_slots.h"
+#include "server/search_workers.h"
 #include "server/session_manager.h"
 
 namespace pomcpe {
@@ -34,6 +36,10 @@ struct ServiceLimits {
   int search_slots = 0;
   // How long a search keeps its slot while others wait (cpu_slots.h).
   absl::Duration search_slice = absl::Milliseconds(1);
+  // Searches run at background priority on their own threads
+  // (server/search_workers.h), so RPC handling preempts them; false: on
+  // the RPC's thread at its priority.
+  bool background_searches = true;
   // Most threads one session's Plan may search with (planner.search_threads);
   // 0: one per core.
   int max_search_threads = 0;
@@ -83,9 +89,13 @@ class PlannerService final : public pomcpe::v1::Planner::Service {
   absl::StatusOr<std::shared_ptr<Session>> FindForCaller(const grpc::ServerContext& context,
                                                          const std::string& id);
 
+  // Runs one Planner::Plan call where searches run (see background_searches).
+  void RunSearch(const std::function<void()>& search);
+
   const ServiceLimits limits_;
   SessionManager sessions_;
   std::unique_ptr<CpuSlots> search_slots_;  // null: no admission control
+  std::unique_ptr<SearchWorkers> search_workers_;  // null: searches on RPC threads
 };
 
 }  // namespace pomcpe

@@ -25,6 +25,10 @@ add_executable(cpu_slots_test cpu_slots_test.cc)
 target_link_libraries(cpu_slots_test PRIVATE pomcpe_service GTest::gtest_main)
 gtest_discover_tests(cpu_slots_test DISCOVERY_TIMEOUT 60)
 
+add_executable(search_workers_test search_workers_test.cc)
+target_link_libraries(search_workers_test PRIVATE pomcpe_service GTest::gtest_main)
+gtest_discover_tests(search_workers_test DISCOVERY_TIMEOUT 60)
+
 add_executable(service_access_test service_access_test.cc)
 target_link_libraries(service_access_test PRIVATE pomcpe_service grpc_health_proto GTest::gtest_main
   GTest::gmock)

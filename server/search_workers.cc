@@ -1,0 +1,111 @@
+// Copyright 2026 The pomcpe Authors.
+
+#include "server/search_workers.h"
+
+#include <pthread.h>
+#include <sched.h>
+
+#include <algorithm>
+#include <memory>
+#include <utility>
+
+
+namespace pomcpe {
+
+SearchWorkers::SearchWorkers(absl::Duration idle_exit) : idle_exit_(idle_exit) {}
+
+SearchWorkers::~SearchWorkers() {
+  std::vector<std::thread> threads;
+  {
+    std::unique_lock<std::mutex> lock(mu_);
+    stopping_ = true;
+    for (Worker* w : parked_) w->wake.notify_one();
+    all_exited_.wait(lock, [this] { return live_ == 0; });
+    threads.swap(threads_);
+  }
+  for (std::thread& t : threads) t.join();
+}
+
+void SearchWorkers::Run(const std::function<void()>& work) {
+  // The caller's own completion flag and condition: a worker is parked, and
+  // may be handed more work, before its caller has seen it finish.
+  bool done = false;
+  std::condition_variable finished;
+  {
+    std::unique_lock<std::mutex> lock(mu_);
+    Worker* w;
+    if (!parked_.empty()) {
+      w = parked_.back();  // the warmest: its stack and caches were used last
+      parked_.pop_back();
+    } else {
+      w = new Worker;  // owned by its thread, which deletes it when it ends
+      ++live_;
+      threads_.emplace_back(&SearchWorkers::Loop, this, w);
+    }
+    w->work = &work;
+    w->done = &done;
+    w->finished = &finished;
+    w->wake.notify_one();
+    finished.wait(lock, [&] { return done; });
+  }
+  JoinExited();
+}
+
+void SearchWorkers::Loop(Worker* worker) {
+  std::unique_ptr<Worker> own(worker);
+  sched_param param{};
+  const bool lowered = pthread_setschedparam(pthread_self(), SCHED_IDLE, &param) == 0;
+  std::unique_lock<std::mutex> lock(mu_);
+  if (!lowered) background_ = false;
+  while (true) {
+    worker->wake.wait_for(lock, absl::ToChronoNanoseconds(idle_exit_),
+                          [&] { return worker->work != nullptr || stopping_; });
+    if (worker->work == nullptr) {
+      // Idle too long, or the pool is ending: leave the parked list.
+      parked_.erase(std::remove(parked_.begin(), parked_.end(), worker), parked_.end());
+      break;
+    }
+    const std::function<void()>* work = worker->work;
+    lock.unlock();
+    (*work)();
+    lock.lock();
+    worker->work = nullptr;
+    *worker->done = true;
+    worker->finished->notify_one();
+    worker->done = nullptr;
+    worker->finished = nullptr;
+    parked_.push_back(worker);
+  }
+  --live_;
+  exited_.push_back(std::this_thread::get_id());
+  all_exited_.notify_all();
+}
+
+void SearchWorkers::JoinExited() {
+  std::vector<std::thread> ended;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (exited_.empty()) return;
+    for (const std::thread::id id : exited_) {
+      auto it = std::find_if(threads_.begin(), threads_.end(),
+                             [id](const std::thread& t) { return t.get_id() == id; });
+      if (it == threads_.end()) continue;
+      ended.push_back(std::move(*it));
+      threads_.erase(it);
+    }
+    exited_.clear();
+  }
+  for (std::thread& t : ended) t.join();
+}
+
+int SearchWorkers::live() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return live_;
+}
+
+bool SearchWorkers::background() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return background_;
+}
+
+}  // namespace pomcpe

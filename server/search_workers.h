@@ -1,0 +1,80 @@
+// Copyright 2026 The pomcpe Authors.
+//
+// Threads that run searches at background CPU priority (SCHED_IDLE), so
+// that the server's RPC threads, and clients on the same machine, take a
+// core from a search the moment they wake instead of waiting for the
+// kernel's next preemption point. Why: with every core searching, the
+// request of a Plan and the answer of another waited milliseconds for a
+// core, and that wait was most of the deadline overshoot at 32 sessions
+// (docs/performance.md, "Searches at background priority"). A search loses
+// nothing by it on a server that does nothing else: it only runs later when
+// there is other work, which is short.
+//
+// A thread that has lowered its priority cannot raise it again without
+// CAP_SYS_NICE (or RLIMIT_NICE >= 20), which a container's user does not
+// have, so searches do not lower the RPC thread's priority: they run on
+// these threads, which keep it lowered for life.
+//
+// Thread safety: every method may be called from any thread.
+
+#ifndef POMCPE_SERVER_SEARCH_WORKERS_H_
+#define POMCPE_SERVER_SEARCH_WORKERS_H_
+
+#include <condition_variable>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "absl/time/time.h"
+
+namespace pomcpe {
+
+class SearchWorkers {
+ public:
+  // A worker with nothing to do for `idle_exit` ends (it is made again when
+  // needed), so a burst of concurrent searches does not leave its threads.
+  explicit SearchWorkers(absl::Duration idle_exit = absl::Seconds(10));
+  // Waits for the work under way and ends every worker.
+  ~SearchWorkers();
+
+  SearchWorkers(const SearchWorkers&) = delete;
+  SearchWorkers& operator=(const SearchWorkers&) = delete;
+
+  // Runs `work` on a worker (a parked one, or a new one when all are busy)
+  // and returns when it has returned. Threads that `work` starts inherit the
+  // background priority.
+  void Run(const std::function<void()>& work);
+
+  // Workers alive, busy or parked.
+  int live() const;
+  // False when the kernel refused SCHED_IDLE to a worker (it then ran at the
+  // priority it was made with).
+  bool background() const;
+
+ private:
+  // A worker's hand-off, guarded by mu_: the work, and its caller's flag
+  // and condition to set when it is done.
+  struct Worker {
+    const std::function<void()>* work = nullptr;
+    bool* done = nullptr;
+    std::condition_variable* finished = nullptr;
+    std::condition_variable wake;  // work came, or the pool is ending
+  };
+  void Loop(Worker* worker);
+  void JoinExited();  // with mu_ not held
+
+  const absl::Duration idle_exit_;
+  mutable std::mutex mu_;
+  bool stopping_ = false;           // guarded by mu_
+  bool background_ = true;          // guarded by mu_
+  int live_ = 0;                    // guarded by mu_
+  std::vector<Worker*> parked_;     // guarded by mu_; most recently parked last
+  std::vector<std::thread> threads_;   // guarded by mu_; workers not yet joined
+  std::vector<std::thread::id> exited_;  // guarded by mu_; ended, to be joined
+  std::condition_variable all_exited_;
+};
+
+}  // namespace pomcpe
+
+#endif  // POMCPE_SERVER_SEARCH_WORKERS_H_
