@@ -53,6 +53,8 @@ void SearchWorkers::Run(const std::function<void()>& work) {
 
 void SearchWorkers::Loop(Worker* worker) {
   std::unique_ptr<Worker> own(worker);
+  // Named, so that `top -H` and perf tell searches from gRPC's threads.
+  pthread_setname_np(pthread_self(), "pomcpe-search");
   sched_param param{};
   const bool lowered = pthread_setschedparam(pthread_self(), SCHED_IDLE, &param) == 0;
   std::unique_lock<std::mutex> lock(mu_);
