@@ -56,16 +56,25 @@ CpuSlots::Hold::~Hold() {
   if (held_) slots_->Release(count_);
 }
 
-void CpuSlots::Hold::Yield() {
-  if (slots_ == nullptr) return;
-  if (held_) {
-    if (!slots_->contended() || absl::Now() - since_ < slots_->slice()) return;
-    slots_->Release(count_);
-  }
+bool CpuSlots::Hold::TurnIsOver() const {
+  return slots_ != nullptr && held_ && slots_->contended() &&
+         absl::Now() - since_ >= slots_->slice();
+}
+
+bool CpuSlots::Hold::Requeue() {
+  if (slots_ == nullptr) return true;
+  if (held_) slots_->Release(count_);
   // Without a slot (the first wait timed out) this returns at once, the
   // deadline having passed.
   held_ = slots_->Acquire(deadline_, /*urgent=*/false, count_);
   since_ = absl::Now();
+  return held_;
+}
+
+void CpuSlots::Hold::Yield() {
+  if (slots_ == nullptr) return;
+  if (held_ && !TurnIsOver()) return;
+  Requeue();
 }
 
 }  // namespace pomcpe

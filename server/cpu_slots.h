@@ -70,8 +70,15 @@ class CpuSlots {
 
     // Between simulations: when others wait and the slots have been held
     // for a slice, gives them to the first of them and queues again (until
-    // the deadline). Cheap when no one waits.
+    // the deadline). Cheap when no one waits. The same as
+    // `if (TurnIsOver()) Requeue();`.
     void Yield();
+    // True when the slots are held, someone waits, and this holder has had
+    // them for a slice.
+    bool TurnIsOver() const;
+    // Gives the slots back (if held) and waits in line for them again until
+    // the deadline; true when they were taken.
+    bool Requeue();
     bool held() const { return held_; }
 
    private:

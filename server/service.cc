@@ -5,6 +5,7 @@
 #include "server/access.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -179,14 +180,19 @@ absl::StatusOr<int> Resolve(const Model& model, bool action, bool by_name,
 
 int Cores() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
 
-// A search's should_stop hook: stop when the client cancelled; otherwise
-// offer the core to a waiting search (server/cpu_slots.h).
-std::function<bool()> StopOrYield(grpc::ServerContext* context, CpuSlots::Hold* core) {
-  return [context, core] {
-    if (context->IsCancelled()) return true;
-    core->Yield();
-    return false;
-  };
+// Adds one turn of a search to the search so far: the turn's tree
+// statistics replace the earlier ones (the tree carries them over), counts
+// add up.
+void AddTurn(const PlanResult& turn, PlanResult* search) {
+  const int64_t simulations = search->simulations + turn.simulations;
+  const int64_t model_steps = search->model_steps + turn.model_steps;
+  const int max_depth = std::max(search->max_depth, turn.max_depth);
+  const bool tree_full = search->tree_full || turn.tree_full;
+  *search = turn;
+  search->simulations = simulations;
+  search->model_steps = model_steps;
+  search->max_depth = max_depth;
+  search->tree_full = tree_full;
 }
 
 }  // namespace
@@ -199,12 +205,47 @@ PlannerService::PlannerService(ServiceLimits limits)
   if (limits_.background_searches) search_workers_ = std::make_unique<SearchWorkers>();
 }
 
-void PlannerService::RunSearch(const std::function<void()>& search) {
-  if (search_workers_ != nullptr) {
-    search_workers_->Run(search);
-  } else {
-    search();
+absl::StatusOr<PlanResult> PlannerService::Search(Planner& planner, Budget budget,
+                                                  grpc::ServerContext* context,
+                                                  CpuSlots::Hold* core) {
+  const absl::Time started = absl::Now();
+  // Every turn counts the time from the same start.
+  if (budget.started == absl::InfinitePast()) budget.started = started;
+  const absl::Time time_end = budget.time > absl::ZeroDuration()
+                                  ? budget.started + budget.time
+                                  : absl::InfiniteFuture();
+  const absl::Time end = std::min(time_end, budget.deadline);
+  const int64_t simulations = budget.simulations;
+  std::atomic<bool> turn_over{false};  // set by the hook, read after the turn
+  budget.should_stop = [&] {
+    if (context->IsCancelled()) return true;
+    if (!core->TurnIsOver()) return false;
+    turn_over = true;
+    return true;
+  };
+  PlanResult search;
+  while (true) {
+    turn_over = false;
+    if (simulations > 0) budget.simulations = simulations - search.simulations;
+    absl::StatusOr<PlanResult> turn;
+    if (search_workers_ != nullptr) {
+      search_workers_->Run([&] { turn = planner.Plan(budget); });
+    } else {
+      turn = planner.Plan(budget);
+    }
+    if (!turn.ok()) return turn.status();
+    AddTurn(*turn, &search);
+    // Ended by the planner itself (budget, deadline) or by the client.
+    if (!turn_over) break;
+    // Handed over: wait here, at this thread's priority, so that a deadline
+    // passing in the queue is answered at once from the tree as it is.
+    search.stopped_early = end == budget.deadline && end < time_end;
+    if (!core->Requeue() || absl::Now() >= end) break;
+    if (simulations > 0 && search.simulations >= simulations) break;
   }
+  if (context->IsCancelled()) search.stopped_early = true;
+  search.elapsed = absl::Now() - started;
+  return search;
 }
 
 grpc::Status PlannerService::ListDomains(grpc::ServerContext* context, const v1::ListDomainsRequest*,
@@ -314,9 +355,7 @@ grpc::Status PlannerService::Plan(grpc::ServerContext* context, const v1::PlanRe
                                                                      : absl::InfiniteFuture());
   CpuSlots::Hold core(search_slots_.get(), end, /*urgent=*/false,
                       s.planner->options().search_threads);
-  budget->should_stop = StopOrYield(context, &core);
-  absl::StatusOr<PlanResult> result;
-  RunSearch([&] { result = s.planner->Plan(*budget); });
+  absl::StatusOr<PlanResult> result = Search(*s.planner, *budget, context, &core);
   if (!result.ok()) return log.Done(ToGrpc(result.status()));
   FillPlan(*s.model, *result, response);
   response->set_final(true);
@@ -364,9 +403,7 @@ grpc::Status PlannerService::PlanStream(grpc::ServerContext* context,
     if (slice.time <= absl::ZeroDuration()) slice.time = absl::Nanoseconds(1);
     if (total->simulations > 0) slice.simulations = total->simulations - simulations;
     slice.deadline = deadline;
-    slice.should_stop = StopOrYield(context, &core);
-    absl::StatusOr<PlanResult> r;
-    RunSearch([&] { r = s.planner->Plan(slice); });
+    absl::StatusOr<PlanResult> r = Search(*s.planner, slice, context, &core);
     if (!r.ok()) return log.Done(ToGrpc(r.status()));
     simulations += r->simulations;
     last = *r;

@@ -8,7 +8,6 @@
 #ifndef POMCPE_SERVER_SERVICE_H_
 #define POMCPE_SERVER_SERVICE_H_
 
-#include <functional>
 #include <memory>
 
 #include "absl/time/time.h"
@@ -89,8 +88,14 @@ class PlannerService final : public pomcpe::v1::Planner::Service {
   absl::StatusOr<std::shared_ptr<Session>> FindForCaller(const grpc::ServerContext& context,
                                                          const std::string& id);
 
-  // Runs one Planner::Plan call where searches run (see background_searches).
-  void RunSearch(const std::function<void()>& search);
+  // Runs `budget`'s search on `planner` (the session's lock held) in turns
+  // of the cores `core` holds: each turn is one Planner::Plan call, on a
+  // search worker when background_searches; when others wait for a core,
+  // the turn ends after a slice and this thread queues for the next one.
+  // The result is the whole search's: counts added up, the tree's statistics
+  // as the last turn left them, elapsed from the first turn.
+  absl::StatusOr<PlanResult> Search(Planner& planner, Budget budget,
+                                    grpc::ServerContext* context, CpuSlots::Hold* core);
 
   const ServiceLimits limits_;
   SessionManager sessions_;

@@ -374,6 +374,41 @@ TEST_F(ServiceTest, OneSearchSlotStillAnswersEveryConcurrentPlanWithinItsBudget)
   }
 }
 
+TEST_F(ServiceTest, ASearchTakenInTurnsIsTheSearchItWouldHaveBeenAlone) {
+  // One slot, two concurrent Plans of 30 000 simulations: each runs in
+  // turns of a millisecond, on a worker thread, while the other waits. A
+  // turn must carry on the search where the last one stopped: the same
+  // simulations in the same order as one uninterrupted search, so the same
+  // tree as a third session with the same seed planning alone.
+  constexpr int64_t kSimulations = 30'000;
+  ServiceLimits limits;
+  limits.search_slots = 1;
+  Start(limits);
+  const std::string alone = Create("", 21);
+  v1::PlanResponse expected;
+  ASSERT_TRUE(Plan(alone, kSimulations, &expected).ok());
+  const std::vector<std::string> ids = {Create("", 21), Create("", 21)};
+  std::vector<v1::PlanResponse> plans(ids.size());
+  std::vector<grpc::Status> status(ids.size());
+  std::vector<std::thread> threads;
+  for (size_t i = 0; i < ids.size(); ++i) {
+    threads.emplace_back([&, i] { status[i] = Plan(ids[i], kSimulations, &plans[i]); });
+  }
+  for (std::thread& t : threads) t.join();
+  for (size_t i = 0; i < ids.size(); ++i) {
+    ASSERT_TRUE(status[i].ok()) << status[i].error_message();
+    EXPECT_EQ(plans[i].simulations(), kSimulations) << "plan " << i;
+    EXPECT_EQ(plans[i].nodes(), expected.nodes()) << "plan " << i;
+    EXPECT_EQ(plans[i].max_depth(), expected.max_depth()) << "plan " << i;
+    EXPECT_FALSE(plans[i].stopped_early()) << "plan " << i;
+    ASSERT_EQ(plans[i].actions_size(), expected.actions_size());
+    for (int a = 0; a < expected.actions_size(); ++a) {
+      EXPECT_EQ(plans[i].actions(a).visits(), expected.actions(a).visits()) << "action " << a;
+      EXPECT_EQ(plans[i].actions(a).q(), expected.actions(a).q()) << "action " << a;
+    }
+  }
+}
+
 TEST_F(ServiceTest, PlanStreamReportsTheAnytimeActionAndEndsWithTheFinal) {
   const std::string id = Create();
   v1::PlanStreamRequest request;
