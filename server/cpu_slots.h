@@ -2,8 +2,8 @@
 //
 // Admission control for searches: at most `slots` cores search at once (all
 // of them by default; a search with k threads holds k slots), and a search
-// that holds slots while others wait hands them over about once a
-// millisecond, in arrival order. Why: with more
+// that holds slots while others wait hands them over after a slice (the
+// server's --search_slice, 2 ms), in arrival order. Why: with more
 // searching threads than cores, the kernel deschedules a thread for tens of
 // milliseconds at a time (32 threads on 2 cores: each runs one slice in
 // 16), so a search whose deadline passes while it is off the core answers

@@ -46,7 +46,7 @@ ABSL_FLAG(int, search_slots, 0,
           "-1: no limit)");
 ABSL_FLAG(int, max_search_threads, 0,
           "most threads a session's Plan may search with (planner.search_threads; 0: cores)");
-ABSL_FLAG(absl::Duration, search_slice, absl::Milliseconds(1),
+ABSL_FLAG(absl::Duration, search_slice, absl::Milliseconds(2),
           "how long a search keeps its slot while other Plans wait for one");
 ABSL_FLAG(bool, background_searches, true,
           "run searches at background CPU priority (SCHED_IDLE) on their own threads, so "

@@ -33,8 +33,10 @@ struct ServiceLimits {
   // Searches that run at once (server/cpu_slots.h): 0 = one per core,
   // -1 = no admission control (every Plan searches in its own thread).
   int search_slots = 0;
-  // How long a search keeps its slot while others wait (cpu_slots.h).
-  absl::Duration search_slice = absl::Milliseconds(1);
+  // How long a search keeps its slot while others wait (cpu_slots.h). 2 ms
+  // rather than 1: each turn costs thread hand-offs, and at 32 sessions 2 ms
+  // turns searched 21 % more with no longer a tail (docs/performance.md).
+  absl::Duration search_slice = absl::Milliseconds(2);
   // Searches run at background priority on their own threads
   // (server/search_workers.h), so RPC handling preempts them; false: on
   // the RPC's thread at its priority.
