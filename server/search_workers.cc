@@ -6,6 +6,8 @@
 #include <sched.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <cstring>
 #include <memory>
 #include <utility>
 
@@ -56,9 +58,20 @@ void SearchWorkers::Loop(Worker* worker) {
   // Named, so that `top -H` and perf tell searches from gRPC's threads.
   pthread_setname_np(pthread_self(), "pomcpe-search");
   sched_param param{};
-  const bool lowered = pthread_setschedparam(pthread_self(), SCHED_IDLE, &param) == 0;
+  const int refused = pthread_setschedparam(pthread_self(), SCHED_IDLE, &param);
+  if (refused != 0) {
+    // A seccomp profile may forbid it; the searches still run, only without
+    // the promptness the background class gives the RPC threads. Say so once.
+    static std::once_flag said;
+    std::call_once(said, [refused] {
+      std::fprintf(stderr,
+                   "pomcpe-server: SCHED_IDLE refused for search threads (%s); searches run at "
+                   "normal priority\n",
+                   std::strerror(refused));
+    });
+  }
   std::unique_lock<std::mutex> lock(mu_);
-  if (!lowered) background_ = false;
+  if (refused != 0) background_ = false;
   while (true) {
     worker->wake.wait_for(lock, absl::ToChronoNanoseconds(idle_exit_),
                           [&] { return worker->work != nullptr || stopping_; });
