@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
+#include <exception>
 #include <memory>
 #include <utility>
 
@@ -40,9 +41,18 @@ void SearchWorkers::Run(const std::function<void()>& work) {
       w = parked_.back();  // the warmest: its stack and caches were used last
       parked_.pop_back();
     } else {
-      w = new Worker;  // owned by its thread, which deletes it when it ends
+      auto fresh = std::make_unique<Worker>();
+      try {
+        threads_.emplace_back(&SearchWorkers::Loop, this, fresh.get());
+      } catch (const std::exception&) {
+        // No thread to be had (RLIMIT_NPROC, memory): the search still
+        // runs, here, at the caller's priority.
+        lock.unlock();
+        work();
+        return;
+      }
+      w = fresh.release();  // owned by its thread now, which deletes it when it ends
       ++live_;
-      threads_.emplace_back(&SearchWorkers::Loop, this, w);
     }
     w->work = &work;
     w->done = &done;

@@ -43,7 +43,8 @@ class SearchWorkers {
 
   // Runs `work` on a worker (a parked one, or a new one when all are busy)
   // and returns when it has returned. Threads that `work` starts inherit the
-  // background priority.
+  // background priority. When no thread can be made, runs `work` on the
+  // calling thread.
   void Run(const std::function<void()>& work);
 
   // Workers alive, busy or parked.
