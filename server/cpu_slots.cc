@@ -20,6 +20,7 @@ bool CpuSlots::Acquire(absl::Time deadline, bool urgent, int count) {
   std::condition_variable turn;
   queue_.emplace(ticket, &turn);
   waiting_.fetch_add(1, std::memory_order_relaxed);
+  if (urgent) urgent_waiting_.fetch_add(1, std::memory_order_relaxed);
   auto my_turn = [&] { return free_ >= count && queue_.begin()->first == ticket; };
   bool got = true;
   if (deadline == absl::InfiniteFuture()) {
@@ -29,6 +30,7 @@ bool CpuSlots::Acquire(absl::Time deadline, bool urgent, int count) {
   }
   queue_.erase(ticket);
   waiting_.fetch_sub(1, std::memory_order_relaxed);
+  if (urgent) urgent_waiting_.fetch_sub(1, std::memory_order_relaxed);
   if (got) free_ -= count;
   WakeFirst();
   return got;
@@ -57,8 +59,9 @@ CpuSlots::Hold::~Hold() {
 }
 
 bool CpuSlots::Hold::TurnIsOver() const {
-  return slots_ != nullptr && held_ && slots_->contended() &&
-         absl::Now() - since_ >= slots_->slice();
+  if (slots_ == nullptr || !held_ || !slots_->contended()) return false;
+  // An urgent waiter (an Advance) does not wait for the slice to run out.
+  return slots_->urgent_waiting() > 0 || absl::Now() - since_ >= slots_->slice();
 }
 
 bool CpuSlots::Hold::Requeue() {

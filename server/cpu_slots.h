@@ -45,8 +45,9 @@ class CpuSlots {
   // counts cores, not calls. A caller waiting for k slots keeps its place:
   // callers behind it wait too, so a wide search is not starved by narrow
   // ones. An `urgent` caller (short work someone waits on, such as Advance)
-  // goes ahead of every non-urgent waiter, so it waits one slice at most, not
-  // a turn of the queue.
+  // goes ahead of every non-urgent waiter and ends the holders' turns at
+  // their next TurnIsOver check, so it waits for no slice, nor a turn of
+  // the queue.
   bool Acquire(absl::Time deadline, bool urgent = false, int count = 1);
   void Release(int count = 1);
 
@@ -54,6 +55,8 @@ class CpuSlots {
   bool contended() const { return waiting() > 0; }
   // How many callers wait in Acquire.
   int waiting() const { return waiting_.load(std::memory_order_relaxed); }
+  // How many urgent callers wait in Acquire.
+  int urgent_waiting() const { return urgent_waiting_.load(std::memory_order_relaxed); }
   int slots() const { return slots_; }
   absl::Duration slice() const { return slice_; }
 
@@ -74,7 +77,8 @@ class CpuSlots {
     // `if (TurnIsOver()) Requeue();`.
     void Yield();
     // True when the slots are held, someone waits, and this holder has had
-    // them for a slice.
+    // them for a slice, or at once when an urgent caller is among those
+    // waiting.
     bool TurnIsOver() const;
     // Gives the slots back (if held) and waits in line for them again until
     // the deadline; true when they were taken.
@@ -104,6 +108,7 @@ class CpuSlots {
   // and a slot is free (no herd of 32 wakeups per handover). Guarded by mu_.
   std::map<uint64_t, std::condition_variable*> queue_;
   std::atomic<int> waiting_{0};
+  std::atomic<int> urgent_waiting_{0};
 };
 
 }  // namespace pomcpe

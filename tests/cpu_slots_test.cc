@@ -180,6 +180,28 @@ TEST(CpuSlots, AnUrgentWaiterGoesAheadOfTheQueue) {
   EXPECT_TRUE(first.held());
 }
 
+TEST(CpuSlots, AnUrgentWaiterEndsTheTurnBeforeTheSliceRunsOut) {
+  // A 10 s slice: only the urgent waiter can make the turn end now.
+  CpuSlots slots(1, absl::Seconds(10));
+  CpuSlots::Hold first(&slots, absl::InfiniteFuture());
+  ASSERT_TRUE(first.held());
+  std::thread search([&] { CpuSlots::Hold hold(&slots, absl::InfiniteFuture()); });
+  while (slots.waiting() < 1) absl::SleepFor(absl::Microseconds(50));
+  EXPECT_FALSE(first.TurnIsOver()) << "a search waiting must wait for the slice";
+  std::atomic<bool> advanced{false};
+  std::thread urgent([&] {
+    CpuSlots::Hold hold(&slots, absl::InfiniteFuture(), /*urgent=*/true);
+    advanced = hold.held();
+  });
+  while (slots.waiting() < 2) absl::SleepFor(absl::Microseconds(50));
+  EXPECT_TRUE(first.TurnIsOver());
+  ASSERT_TRUE(first.Requeue());  // the urgent one, then the search, then back here
+  urgent.join();
+  search.join();
+  EXPECT_TRUE(advanced.load());
+  EXPECT_FALSE(first.TurnIsOver());
+}
+
 TEST(CpuSlots, NoSlotsMeansNoAdmissionControl) {
   CpuSlots::Hold hold(nullptr, absl::InfiniteFuture());
   EXPECT_FALSE(hold.held());
