@@ -48,9 +48,11 @@ ABSL_FLAG(int, max_search_threads, 0,
           "most threads a session's Plan may search with (planner.search_threads; 0: cores)");
 ABSL_FLAG(absl::Duration, search_slice, absl::Milliseconds(2),
           "how long a search keeps its slot while other Plans wait for one");
-ABSL_FLAG(bool, background_searches, true,
+ABSL_FLAG(bool, background_searches, false,
           "run searches at background CPU priority (SCHED_IDLE) on their own threads, so "
-          "that handling RPCs preempts them (false: on the RPC's thread)");
+          "that handling RPCs preempts them; only where the cores are the server's own (a "
+          "dedicated host, a container's cgroup): a background search gets no CPU while "
+          "other processes are busy (default false: searches run on the RPC's thread)");
 ABSL_FLAG(absl::Duration, deadline_margin, absl::Milliseconds(20),
           "a search stops this long before the caller's deadline (or a tenth of the "
           "time left, if less) so the answer arrives in time");

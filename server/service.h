@@ -37,10 +37,13 @@ struct ServiceLimits {
   // rather than 1: each turn costs thread hand-offs, and at 32 sessions 2 ms
   // turns searched 21 % more with no longer a tail (docs/performance.md).
   absl::Duration search_slice = absl::Milliseconds(2);
-  // Searches run at background priority on their own threads
-  // (server/search_workers.h), so RPC handling preempts them; false: on
-  // the RPC's thread at its priority.
-  bool background_searches = true;
+  // true: searches run at background priority on their own threads
+  // (server/search_workers.h), so RPC handling preempts them. Off by
+  // default: at background priority a search gets no CPU while any other
+  // process on the host (or in its cgroup) is busy, and then misses its
+  // deadline; for a server whose cores are its own (a dedicated host, or a
+  // container, which has its cgroup). false: on the RPC's thread.
+  bool background_searches = false;
   // Most threads one session's Plan may search with (planner.search_threads);
   // 0: one per core.
   int max_search_threads = 0;

@@ -376,13 +376,16 @@ TEST_F(ServiceTest, OneSearchSlotStillAnswersEveryConcurrentPlanWithinItsBudget)
 
 TEST_F(ServiceTest, ASearchTakenInTurnsIsTheSearchItWouldHaveBeenAlone) {
   // One slot, two concurrent Plans of 30 000 simulations: each runs in
-  // turns of a millisecond, on a worker thread, while the other waits. A
+  // turns of a slice, on a background worker thread, while the other waits.
+  // Budgets by simulation count, not time: a background thread may be
+  // starved while other tests run, and this test is about the turns. A
   // turn must carry on the search where the last one stopped: the same
   // simulations in the same order as one uninterrupted search, so the same
   // tree as a third session with the same seed planning alone.
   constexpr int64_t kSimulations = 30'000;
   ServiceLimits limits;
   limits.search_slots = 1;
+  limits.background_searches = true;  // turns on search workers; the other tests run without
   Start(limits);
   const std::string alone = Create("", 21);
   v1::PlanResponse expected;
