@@ -7,8 +7,11 @@
 // request of a Plan and the answer of another waited milliseconds for a
 // core, and that wait was most of the deadline overshoot at 32 sessions
 // (docs/performance.md, "Searches at background priority"). A search loses
-// nothing by it on a server that does nothing else: it only runs later when
-// there is other work, which is short.
+// little by it where the cores are the server's own (a dedicated host, a
+// container's cgroup): the other work is short. Beside other busy processes
+// it gets no CPU at all and misses its deadline (a lone session's 50 ms
+// Plans answered 1.4 s late beside two busy processes), so the server uses
+// these threads only when asked (ServiceLimits::background_searches).
 //
 // A thread that has lowered its priority cannot raise it again without
 // CAP_SYS_NICE (or RLIMIT_NICE >= 20), which a container's user does not
