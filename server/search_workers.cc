@@ -12,7 +12,6 @@
 #include <memory>
 #include <utility>
 
-
 namespace pomcpe {
 
 SearchWorkers::SearchWorkers(absl::Duration idle_exit) : idle_exit_(idle_exit) {}

@@ -1,10 +1,10 @@
-# Joins the diagnostic timestamps (diag_patch.py, diag_patch_turns.py):
+# Joins the diagnostic timestamps (diag_patch.py):
 # s_TAG.txt (the server's SDIAG lines) and c_TAG.txt (pomcpe-load's CDIAG
 # lines), matched by session and order. Prints, in milliseconds, each Plan's
 # overshoot and its parts: in (client send to handler entry), late (search
 # end - entry - 50 ms), fill (building the answer), out (reply to client
 # receipt); split by first / later Plans, and by round when the client
-# lines carry it (diag_patch_turns.py).   /usr/bin/python3 join.py TAG...
+# lines carry it (the rounds of decomposition-turns.txt). /usr/bin/python3 join.py TAG...
 import collections
 import sys
 
