@@ -91,6 +91,15 @@ class Model {
 
   virtual bool IsTerminal(State s) const = 0;
 
+  // True when `s` is a state this model could produce: what a session
+  // restored from a store checks of every stored particle before stepping
+  // from it. The default holds for models whose states are 0 .. num_states()
+  // - 1 (and accepts anything when num_states() is 0); a model with another
+  // encoding overrides it.
+  virtual bool IsValidState(State s) const {
+    return num_states() <= 0 || s < static_cast<State>(num_states());
+  }
+
   // Rollout knowledge (Silver & Veness's "preferred actions"). A model may
   // keep a small digest of the action-observation history in 64 bits
   // (`memory`; InitialMemory() at the start of an episode), updated by UpdateMemory after

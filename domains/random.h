@@ -9,6 +9,7 @@
 #ifndef POMCPE_DOMAINS_RANDOM_H_
 #define POMCPE_DOMAINS_RANDOM_H_
 
+#include <array>
 #include <cstdint>
 
 namespace pomcpe {
@@ -29,6 +30,10 @@ inline uint64_t DeriveSeed(uint64_t seed, uint64_t stream) {
 
 class Rng {
  public:
+  // The generator's whole state: what a stored session keeps so that its
+  // restored copy draws the same numbers. Never all zero.
+  using State = std::array<uint64_t, 4>;
+
   explicit Rng(uint64_t seed) {
     for (uint64_t& word : s_) {
       seed = Mix64(seed);
@@ -60,6 +65,18 @@ class Rng {
 
   // True with probability p.
   bool Bernoulli(double p) { return UniformDouble() < p; }
+
+  State state() const { return {s_[0], s_[1], s_[2], s_[3]}; }
+  // A generator that continues from `state` (which must not be all zero:
+  // xoshiro's one fixed point).
+  static Rng FromState(const State& state) {
+    Rng rng(0);
+    for (int i = 0; i < 4; ++i) rng.s_[i] = state[i];
+    return rng;
+  }
+  static bool ValidState(const State& state) {
+    return (state[0] | state[1] | state[2] | state[3]) != 0;
+  }
 
   friend bool operator==(const Rng& a, const Rng& b) {
     for (int i = 0; i < 4; ++i) {

@@ -67,6 +67,10 @@ class RockSample final : public Model {
   State SampleInitialState(Rng& rng) const override;
   StepResult Step(State s, int action, Rng& rng) const override;
   bool IsTerminal(State s) const override { return X(s) >= n_; }
+  // The encoding is sparse (4 bits per coordinate), not 0 .. num_states() - 1.
+  bool IsValidState(State s) const override {
+    return X(s) <= n_ && Y(s) < n_ && (s >> 8) < (State{1} << k_);
+  }
 
   bool enumerable() const override { return true; }
   std::vector<State> States() const override;

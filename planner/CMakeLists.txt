@@ -1,4 +1,5 @@
 add_library(pomcpe_planner
+  checkpoint.cc
   entropy.cc
   options.cc
   particle_counts.cc

@@ -497,7 +497,7 @@ void Planner::SetRoot(int32_t child, ParticleCounts particles, uint64_t memory) 
   terminal_ = root_samples_.empty();
 }
 
-absl::Status Planner::AdvanceOneTree(int action, int observation) {
+absl::StatusOr<PendingAdvance> Planner::PrepareAdvance(int action, int observation) const {
   if (action < 0 || action >= model_->num_actions()) {
     return absl::InvalidArgumentError(absl::StrCat(
         "action ", action, " out of range [0, ", model_->num_actions(), ")"));
@@ -510,11 +510,14 @@ absl::Status Planner::AdvanceOneTree(int action, int observation) {
     return absl::FailedPreconditionError("the episode has ended: every particle is terminal");
   }
   const BeliefNode& root = beliefs_[root_];
-  const int32_t child = FindChild(actions_[root.first_action + action], observation);
-  ParticleCounts particles;
-  if (child >= 0) particles = beliefs_[child].particles;
+  PendingAdvance pending;
+  pending.action = action;
+  pending.observation = observation;
+  pending.child = FindChild(actions_[root.first_action + action], observation);
+  ParticleCounts& particles = pending.particles;
+  if (pending.child >= 0) particles = beliefs_[pending.child].particles;
 
-  // Work on a copy of the generator: a failed call must leave no trace.
+  // Works on a copy of the generator: until CommitAdvance nothing changes.
   Rng rng = rng_;
   const int64_t target = options_.min_particles;
   if (particles.total() < target) {
@@ -532,17 +535,43 @@ absl::Status Planner::AdvanceOneTree(int action, int observation) {
         ") is not possible after action ", model_->ActionName(action), " (", action,
         ") from the current belief"));
   }
-  rng_ = rng;
-  const uint64_t memory =
-      child >= 0 ? beliefs_[child].memory
-                 : model_->UpdateMemory(root.memory, action, observation);
-  if (child >= 0) {
-    SetRoot(child, std::move(particles), memory);
+  pending.rng = rng;
+  pending.memory = pending.child >= 0
+                       ? beliefs_[pending.child].memory
+                       : model_->UpdateMemory(root.memory, action, observation);
+  pending.terminal = true;
+  for (const ParticleCounts::Entry& e : particles.entries()) {
+    if (!model_->IsTerminal(e.state)) {
+      pending.terminal = false;
+      break;
+    }
+  }
+  return pending;
+}
+
+void Planner::CommitOneTree(PendingAdvance pending) {
+  rng_ = pending.rng;
+  if (pending.child >= 0) {
+    SetRoot(pending.child, std::move(pending.particles), pending.memory);
   } else {
     beliefs_.push_back();
-    beliefs_.back().observation = observation;
-    SetRoot(static_cast<int32_t>(beliefs_.size() - 1), std::move(particles), memory);
+    beliefs_.back().observation = pending.observation;
+    SetRoot(static_cast<int32_t>(beliefs_.size() - 1), std::move(pending.particles),
+            pending.memory);
   }
+}
+
+absl::Status Planner::AdvanceOneTree(int action, int observation) {
+  absl::StatusOr<PendingAdvance> pending = PrepareAdvance(action, observation);
+  if (!pending.ok()) return pending.status();
+  CommitOneTree(*std::move(pending));
+  return absl::OkStatus();
+}
+
+absl::Status Planner::Advance(int action, int observation) {
+  absl::StatusOr<PendingAdvance> pending = PrepareAdvance(action, observation);
+  if (!pending.ok()) return pending.status();
+  CommitAdvance(*std::move(pending));
   return absl::OkStatus();
 }
 

@@ -66,6 +66,31 @@ namespace pomcpe {
 
 class TreeLock;  // planner/shared_tree.cc
 
+// What a planner's state is without its search tree (planner/checkpoint.cc):
+// the root's particles, the model's rollout memory at the root, and the
+// generator. A session store keeps this; Planner::Restore turns it back
+// into a planner whose next search is the one the original would make
+// after DiscardTree.
+struct RootCheckpoint {
+  std::vector<ParticleCounts::Entry> particles;  // distinct states, in insertion order
+  uint64_t memory = 0;
+  Rng::State rng{};
+};
+
+// A real step worked out but not yet applied (Planner::PrepareAdvance): the
+// new root's particles and generator. Valid until the planner next changes.
+struct PendingAdvance {
+  int action = -1;
+  int observation = -1;
+  int32_t child = -1;  // the kept subtree's root, or -1: the tree had no such child
+  ParticleCounts particles;
+  uint64_t memory = 0;
+  Rng rng{0};
+  bool terminal = false;  // every new particle is terminal: the episode ends
+
+  RootCheckpoint Checkpoint() const;
+};
+
 // c when PlannerOptions::c is NaN: the model's one-step reward range
 // R = max_reward - min_reward (Silver & Veness set c from the reward range).
 // The grid behind this and the next rule is in docs/pomcpe.md.
@@ -100,6 +125,27 @@ class Planner {
   // possible after action a"). On any error the planner is left exactly as it
   // was: same tree, same particles, same random state.
   absl::Status Advance(int action, int observation);
+
+  // Advance in two halves, for a caller that must make the step durable
+  // before it happens (a session store): PrepareAdvance does all the work
+  // that can fail and changes nothing; CommitAdvance applies it and cannot
+  // fail. Advance(a, o) is CommitAdvance(PrepareAdvance(a, o)).
+  absl::StatusOr<PendingAdvance> PrepareAdvance(int action, int observation) const;
+  void CommitAdvance(PendingAdvance pending);
+
+  // The state without the tree (RootCheckpoint).
+  RootCheckpoint Checkpoint() const;
+  // Drops the tree and continues from `checkpoint`: the root takes its
+  // particles (in their order, so that searches sample them alike) and
+  // memory, the generator its state. With search_threads > 1 the other trees
+  // (or threads) take the same particles and generators derived from the
+  // seed and `stream`, so a restore is reproducible too. INVALID_ARGUMENT,
+  // planner unchanged, for a checkpoint this model cannot have made: no
+  // particles, a count below 1, a repeated or invalid state
+  // (Model::IsValidState), more than 10^7 particles, an all-zero generator.
+  absl::Status Restore(const RootCheckpoint& checkpoint, uint64_t stream);
+  // Restore(Checkpoint(), stream): what a session restored from a store is.
+  void DiscardTree(uint64_t stream);
 
   // The root belief: entropy, particle count and the `top_k` most probable
   // states.
@@ -192,6 +238,7 @@ class Planner {
   // One tree's search and step; Plan and Advance add the other trees'.
   PlanResult PlanOneTree(const Budget& budget);
   absl::Status AdvanceOneTree(int action, int observation);
+  void CommitOneTree(PendingAdvance pending);
   // planner/root_parallel.cc: every tree searches in its own thread, and the
   // root statistics are merged.
   absl::StatusOr<PlanResult> PlanInParallel(const Budget& budget);

@@ -95,10 +95,11 @@ PlanResult Planner::Merge(const std::vector<PlanResult>& parts) const {
   return out;
 }
 
-absl::Status Planner::Advance(int action, int observation) {
-  if (absl::Status s = AdvanceOneTree(action, observation); !s.ok() || workers_.empty()) {
-    return s;
-  }
+void Planner::CommitAdvance(PendingAdvance pending) {
+  const int action = pending.action;
+  const int observation = pending.observation;
+  CommitOneTree(std::move(pending));
+  if (workers_.empty()) return;
   // The first tree decided that the step is valid; a worker whose own
   // particles cannot explain it restarts from the first tree's new root.
   std::vector<std::thread> threads;
@@ -111,7 +112,6 @@ absl::Status Planner::Advance(int action, int observation) {
     });
   }
   for (std::thread& t : threads) t.join();
-  return absl::OkStatus();
 }
 
 void Planner::ResetRoot(const ParticleCounts& particles, uint64_t memory) {

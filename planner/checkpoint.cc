@@ -1,0 +1,81 @@
+// Copyright 2026 The pomcpe Authors.
+//
+// A planner without its tree: what a session store keeps, and how a
+// planner continues from it (planner.h, RootCheckpoint).
+
+#include <cstdint>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "planner/planner.h"
+
+namespace pomcpe {
+namespace {
+
+// Seeds the other trees (or threads) of a restored search: distinct from
+// the streams Create derives, and from one restore to the next.
+constexpr uint64_t kRestoreStreams = 0x7265'7374'6f72'6500ULL;  // "restore"
+
+uint64_t RestoredSeed(uint64_t seed, size_t helper, uint64_t stream) {
+  return DeriveSeed(DeriveSeed(seed, helper + 1), kRestoreStreams ^ stream);
+}
+
+std::vector<ParticleCounts::Entry> Entries(const ParticleCounts& particles) {
+  return {particles.entries().begin(), particles.entries().end()};
+}
+
+}  // namespace
+
+RootCheckpoint PendingAdvance::Checkpoint() const {
+  return RootCheckpoint{Entries(particles), memory, rng.state()};
+}
+
+RootCheckpoint Planner::Checkpoint() const {
+  return RootCheckpoint{Entries(beliefs_[root_].particles), beliefs_[root_].memory, rng_.state()};
+}
+
+absl::Status Planner::Restore(const RootCheckpoint& checkpoint, uint64_t stream) {
+  if (checkpoint.particles.empty()) {
+    return absl::InvalidArgumentError("the checkpoint holds no particles");
+  }
+  if (!Rng::ValidState(checkpoint.rng)) {
+    return absl::InvalidArgumentError("the checkpoint's generator state is all zero");
+  }
+  constexpr int64_t kMaxParticles = 10'000'000;
+  ParticleCounts particles;
+  int64_t total = 0;
+  for (const ParticleCounts::Entry& e : checkpoint.particles) {
+    if (e.count < 1 || e.count > kMaxParticles - total) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "the checkpoint's particle counts must be positive and add up to at most ",
+          kMaxParticles, "; state ", e.state, " has ", e.count));
+    }
+    if (!model_->IsValidState(e.state)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("the checkpoint holds ", e.state, ", which is not a state of this model"));
+    }
+    total += e.count;
+    particles.AddMany(e.state, e.count);
+  }
+  if (particles.distinct() != static_cast<int64_t>(checkpoint.particles.size())) {
+    return absl::InvalidArgumentError("the checkpoint lists a state more than once");
+  }
+  rng_ = Rng::FromState(checkpoint.rng);
+  for (size_t i = 0; i < workers_.size(); ++i) {
+    workers_[i]->rng_ = Rng(RestoredSeed(options_.seed, i, stream));
+    workers_[i]->ResetRoot(particles, checkpoint.memory);
+  }
+  for (size_t i = 0; i < helpers_.size(); ++i) {
+    helpers_[i].rng = Rng(RestoredSeed(options_.seed, i, stream));
+  }
+  ResetRoot(particles, checkpoint.memory);
+  return absl::OkStatus();
+}
+
+void Planner::DiscardTree(uint64_t stream) {
+  // A planner's own checkpoint is always valid.
+  const absl::Status restored = Restore(Checkpoint(), stream);
+  (void)restored;
+}
+
+}  // namespace pomcpe
