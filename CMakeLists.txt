@@ -63,6 +63,7 @@ add_subdirectory(domains)
 add_subdirectory(planner)
 add_subdirectory(experiment)
 add_subdirectory(bench)
+add_subdirectory(store)
 add_subdirectory(server)
 add_subdirectory(client)
 

@@ -72,3 +72,7 @@ set_tests_properties(Shutdown.SigtermWhileSixteenSessionsPlanExitsCleanly PROPER
 add_executable(pomcpe-soak soak_main.cc)
 target_link_libraries(pomcpe-soak PRIVATE pomcpe_proto pomcpe_model gRPC::grpc++ absl::flags
   absl::flags_parse absl::strings absl::str_format)
+
+add_executable(session_store_test session_store_test.cc)
+target_link_libraries(session_store_test PRIVATE pomcpe_store GTest::gtest_main)
+gtest_discover_tests(session_store_test DISCOVERY_TIMEOUT 60)
