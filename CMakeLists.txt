@@ -48,7 +48,8 @@ include(cmake/proto_library.cmake)
 
 # All generated code lives in this one library, so it is compiled once.
 proto_library(pomcpe_proto GRPC IMPORT_DIR ${CMAKE_CURRENT_SOURCE_DIR}/proto
-  PROTOS pomcpe/v1/summary.proto pomcpe/v1/planner_service.proto)
+  PROTOS pomcpe/v1/summary.proto pomcpe/v1/planner_service.proto
+  pomcpe/v1/session_record.proto)
 # .proto files from Debian's grpc-proto package (health, reflection), for clients.
 set(GRPC_PROTO_DIR /usr/share/grpc-proto CACHE PATH "where grpc-proto installed its .proto files")
 proto_library(grpc_health_proto GRPC IMPORT_DIR ${GRPC_PROTO_DIR}

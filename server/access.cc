@@ -6,6 +6,7 @@
 #include <random>
 
 #include "absl/strings/str_format.h"
+#include "server/digest.h"
 
 namespace pomcpe {
 namespace {
@@ -42,14 +43,14 @@ std::vector<std::string> SessionTokens(const grpc::ServerContext& context) {
 }
 
 absl::Status CheckSessionToken(const std::vector<std::string>& presented,
-                               const std::string& token) {
+                               const std::string& token_sha256) {
   if (presented.empty()) {
     return absl::UnauthenticatedError(absl::StrFormat(
         "this call needs the session's token (from CreateSession) in metadata '%s'",
         kSessionTokenKey));
   }
   bool match = false;
-  for (const std::string& p : presented) match |= SameSecret(p, token);
+  for (const std::string& p : presented) match |= SameSecret(Sha256(p), token_sha256);
   if (!match) return absl::PermissionDeniedError("wrong session token for this session");
   return absl::OkStatus();
 }

@@ -32,10 +32,11 @@ bool SameSecret(absl::string_view a, absl::string_view b);
 // The session tokens a call carries.
 std::vector<std::string> SessionTokens(const grpc::ServerContext& context);
 
-// OK when one of `presented` is `token`; UNAUTHENTICATED when none was sent,
+// OK when the SHA-256 of one of `presented` is `token_sha256` (the server
+// keeps only the hash); UNAUTHENTICATED when none was sent,
 // PERMISSION_DENIED when the ones sent are all wrong.
 absl::Status CheckSessionToken(const std::vector<std::string>& presented,
-                               const std::string& token);
+                               const std::string& token_sha256);
 
 // OK when `server_token` is empty or the call carries
 // `authorization: Bearer <server_token>`; UNAUTHENTICATED otherwise.

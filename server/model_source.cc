@@ -3,6 +3,8 @@
 #include "server/model_source.h"
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <map>
 #include <system_error>
 #include <vector>
@@ -11,6 +13,7 @@
 #include "absl/strings/str_join.h"
 #include "domains/pomdp_file/pomdp.h"
 #include "domains/registry.h"
+#include "server/digest.h"
 
 namespace pomcpe {
 namespace {
@@ -87,6 +90,23 @@ absl::StatusOr<std::unique_ptr<Model>> LoadModel(absl::string_view domain,
   std::vector<std::string> items;
   for (const auto& [key, value] : *given) items.push_back(absl::StrCat(key, "=", value));
   return MakeModel(domain, absl::StrJoin(items, ","), limits);
+}
+
+absl::StatusOr<std::string> ModelFileSha256(absl::string_view domain, absl::string_view params,
+                                            absl::string_view model_text,
+                                            const ModelSourceOptions& options) {
+  if (domain != "pomdp_file" || !model_text.empty() || options.models_dir.empty()) return "";
+  absl::StatusOr<std::map<std::string, std::string>> given = ParseDomainParams(params);
+  if (!given.ok()) return given.status();
+  absl::StatusOr<std::string> path = ResolveUnder(options.models_dir, (*given)["path"]);
+  if (!path.ok()) return path.status();
+  std::ifstream in(*path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in.good() && !in.eof()) {
+    return absl::UnavailableError(absl::StrCat("pomdp_file: cannot read '", (*given)["path"], "'"));
+  }
+  return Sha256(text.str());
 }
 
 }  // namespace pomcpe

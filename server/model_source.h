@@ -33,6 +33,14 @@ absl::StatusOr<std::unique_ptr<Model>> LoadModel(absl::string_view domain,
                                                  absl::string_view model_text,
                                                  const ModelSourceOptions& options);
 
+// The SHA-256 of the .pomdp file a session names under --models_dir (empty
+// when the model is built in or inline): what a restored session checks,
+// so that it never continues on a file that changed under it. Errors as
+// LoadModel's for the path.
+absl::StatusOr<std::string> ModelFileSha256(absl::string_view domain, absl::string_view params,
+                                            absl::string_view model_text,
+                                            const ModelSourceOptions& options);
+
 }  // namespace pomcpe
 
 #endif  // POMCPE_SERVER_MODEL_SOURCE_H_

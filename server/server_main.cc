@@ -18,6 +18,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/time/time.h"
 #include "server/server.h"
+#include "store/session_store.h"
 
 ABSL_FLAG(std::string, address, "127.0.0.1:50051",
           "host:port to listen on; port 0 picks a free one");
@@ -57,11 +58,59 @@ ABSL_FLAG(absl::Duration, deadline_margin, absl::Milliseconds(20),
           "a search stops this long before the caller's deadline (or a tenth of the "
           "time left, if less) so the answer arrives in time");
 ABSL_FLAG(int, v, 0, "verbosity: 1 logs one line per RPC on stderr");
+ABSL_FLAG(std::string, session_store, "",
+          "where sessions outlive the process: memory (not at all), sqlite:PATH, or "
+          "redis://HOST:PORT[/DB] (shared by replicas); empty: sqlite:STATE_DIR/sessions.db");
+ABSL_FLAG(std::string, state_dir, "pomcpe-state",
+          "directory of the default SQLite session store (created mode 0700)");
+ABSL_FLAG(std::string, session_store_password_file, "",
+          "file holding the Redis password (AUTH) of a redis:// session store");
 
 namespace {
 
 volatile std::sig_atomic_t g_signal = 0;
 void OnSignal(int sig) { g_signal = sig; }
+
+// The session store the flags name (null for memory). A Redis that is not
+// up yet is not an error: replicas may start before it, and calls fail
+// UNAVAILABLE until it answers.
+absl::StatusOr<std::shared_ptr<pomcpe::SessionStore>> OpenStore(
+    const pomcpe::ServiceLimits& limits) {
+  std::string spec = absl::GetFlag(FLAGS_session_store);
+  if (spec.empty()) {
+    const std::filesystem::path dir = absl::GetFlag(FLAGS_state_dir);
+    std::error_code error;
+    std::filesystem::create_directories(dir, error);
+    if (error) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("--state_dir ", dir.string(), " cannot be created: ", error.message()));
+    }
+    std::filesystem::permissions(dir, std::filesystem::perms::owner_all, error);
+    spec = absl::StrCat("sqlite:", (dir / "sessions.db").string());
+  }
+  pomcpe::SessionStoreOptions options;
+  options.idle_timeout = limits.sessions.idle_timeout;
+  if (const std::string path = absl::GetFlag(FLAGS_session_store_password_file); !path.empty()) {
+    std::ifstream in(path);
+    if (!std::getline(in, options.password) || options.password.empty()) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "--session_store_password_file ", path, " must hold the password on its first line"));
+    }
+  }
+  absl::StatusOr<std::unique_ptr<pomcpe::SessionStore>> store =
+      pomcpe::OpenSessionStore(spec, options);
+  if (!store.ok()) return store.status();
+  if (*store != nullptr) {
+    if (absl::StatusOr<pomcpe::SessionStore::Usage> usage = (*store)->Measure(); !usage.ok()) {
+      std::cerr << "pomcpe-server: warning: " << usage.status().message()
+                << " (calls on sessions fail UNAVAILABLE until the store answers)\n";
+    } else {
+      std::cerr << "pomcpe-server: session store " << (*store)->name() << ", "
+                << usage->records << " sessions\n";
+    }
+  }
+  return std::shared_ptr<pomcpe::SessionStore>(*std::move(store));
+}
 
 }  // namespace
 
@@ -115,6 +164,12 @@ int main(int argc, char** argv) {
                  "and --max_budget positive\n";
     return 2;
   }
+  absl::StatusOr<std::shared_ptr<pomcpe::SessionStore>> store = OpenStore(limits);
+  if (!store.ok()) {
+    std::cerr << "pomcpe-server: " << store.status().message() << "\n";
+    return 2;
+  }
+  limits.store = *std::move(store);
   const std::string address = absl::GetFlag(FLAGS_address);
   pomcpe::TlsFiles tls;
   tls.cert = absl::GetFlag(FLAGS_tls_cert);

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -198,7 +199,9 @@ void AddTurn(const PlanResult& turn, PlanResult* search) {
 }  // namespace
 
 PlannerService::PlannerService(ServiceLimits limits)
-    : limits_(limits), sessions_(limits.sessions) {
+    : limits_(limits),
+      sessions_(limits.sessions, limits.store,
+                [this](const v1::CreateSessionRequest& request) { return Build(request); }) {
   int slots = limits_.search_slots;
   if (slots == 0) slots = Cores();
   if (slots > 0) search_slots_ = std::make_unique<CpuSlots>(slots, limits_.search_slice);
@@ -282,6 +285,33 @@ grpc::Status PlannerService::DescribeDomain(grpc::ServerContext* context,
   return log.Done(grpc::Status::OK);
 }
 
+absl::StatusOr<DurableSessions::Built> PlannerService::Build(
+    const v1::CreateSessionRequest& request) {
+  absl::StatusOr<std::unique_ptr<Model>> made =
+      LoadModel(request.domain(), request.params(), request.model_text(), limits_.models);
+  if (!made.ok()) return made.status();
+  DurableSessions::Built built;
+  built.model = *std::move(made);
+  absl::StatusOr<std::string> digest =
+      ModelFileSha256(request.domain(), request.params(), request.model_text(), limits_.models);
+  if (!digest.ok()) return digest.status();
+  built.model_file_sha256 = *std::move(digest);
+  absl::StatusOr<PlannerOptions> options =
+      OptionsFromConfig(request.planner(), limits_.max_particles);
+  if (!options.ok()) return options.status();
+  options->max_nodes = limits_.max_nodes_per_session;
+  const int max_threads = limits_.max_search_threads > 0 ? limits_.max_search_threads : Cores();
+  if (options->search_threads > max_threads) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "planner.search_threads must be in [1, ", max_threads,
+        "] on this server (--max_search_threads), got ", options->search_threads));
+  }
+  absl::StatusOr<std::unique_ptr<Planner>> planner = Planner::Create(built.model, *options);
+  if (!planner.ok()) return planner.status();
+  built.planner = *std::move(planner);
+  return built;
+}
+
 grpc::Status PlannerService::CreateSession(grpc::ServerContext* context,
                                            const v1::CreateSessionRequest* request,
                                            v1::Session* response) {
@@ -289,47 +319,24 @@ grpc::Status PlannerService::CreateSession(grpc::ServerContext* context,
   if (absl::Status auth = CheckServerToken(*context, limits_.auth_token); !auth.ok()) {
     return log.Done(ToGrpc(auth));
   }
-  absl::StatusOr<std::unique_ptr<Model>> made =
-      LoadModel(request->domain(), request->params(), request->model_text(), limits_.models);
-  if (!made.ok()) return log.Done(ToGrpc(made.status()));
-  std::shared_ptr<const Model> model = *std::move(made);
-  absl::StatusOr<PlannerOptions> options =
-      OptionsFromConfig(request->planner(), limits_.max_particles);
-  if (!options.ok()) return log.Done(ToGrpc(options.status()));
-  options->max_nodes = limits_.max_nodes_per_session;
-  const int max_threads = limits_.max_search_threads > 0 ? limits_.max_search_threads : Cores();
-  if (options->search_threads > max_threads) {
-    return log.Done(Invalid(absl::StrCat("planner.search_threads must be in [1, ", max_threads,
-                                         "] on this server (--max_search_threads), got ",
-                                         options->search_threads)));
-  }
-  // Refuse before building a planner (its particles cost time); Add checks again.
-  if (absl::Status full = sessions_.CheckCapacity(); !full.ok()) return log.Done(ToGrpc(full));
-  absl::StatusOr<std::unique_ptr<Planner>> planner = Planner::Create(model, *options);
-  if (!planner.ok()) return log.Done(ToGrpc(planner.status()));
-  const PlannerOptions resolved = (*planner)->options();
-  absl::StatusOr<std::shared_ptr<Session>> session =
-      sessions_.Add(request->domain(), request->params(), model, *std::move(planner));
-  if (!session.ok()) return log.Done(ToGrpc(session.status()));
-  response->set_session_id((*session)->id);
-  response->set_session_token((*session)->token);
-  Describe(*model, request->domain(), request->params(), response->mutable_domain());
-  *response->mutable_planner() = ConfigFromOptions(resolved, request->planner().variant());
+  absl::StatusOr<DurableSessions::Created> created = sessions_.Create(*request);
+  if (!created.ok()) return log.Done(ToGrpc(created.status()));
+  Session& s = *created->session;
+  MutexLock lock(&s.mu);
+  response->set_session_id(s.id);
+  response->set_session_token(created->token);
+  Describe(*s.model, request->domain(), request->params(), response->mutable_domain());
+  *response->mutable_planner() =
+      ConfigFromOptions(s.planner->options(), request->planner().variant());
   response->set_steps(0);
-  response->set_terminal((*session)->planner->terminal());
-  response->set_nodes((*session)->planner->node_count());
+  response->set_terminal(s.planner->terminal());
+  response->set_nodes(s.planner->node_count());
   return log.Done(grpc::Status::OK);
 }
 
 absl::StatusOr<std::shared_ptr<Session>> PlannerService::FindForCaller(
     const grpc::ServerContext& context, const std::string& id) {
-  absl::StatusOr<std::shared_ptr<Session>> session = sessions_.Find(id);
-  if (!session.ok()) return session.status();
-  if (absl::Status owner = CheckSessionToken(SessionTokens(context), (*session)->token);
-      !owner.ok()) {
-    return owner;
-  }
-  return session;
+  return sessions_.Find(id, SessionTokens(context));
 }
 
 grpc::Status PlannerService::Plan(grpc::ServerContext* context, const v1::PlanRequest* request,
@@ -346,8 +353,8 @@ grpc::Status PlannerService::Plan(grpc::ServerContext* context, const v1::PlanRe
   absl::StatusOr<std::shared_ptr<Session>> session = FindForCaller(*context, request->session_id());
   if (!session.ok()) return log.Done(ToGrpc(session.status()));
   Session& s = **session;
-  std::lock_guard<std::mutex> lock(s.mu);
-  s.last_used = absl::Now();
+  MutexLock lock(&s.mu);
+  if (absl::Status synced = sessions_.Sync(s); !synced.ok()) return log.Done(ToGrpc(synced));
   budget->deadline = Deadline(*context, limits_.deadline_margin);
   budget->started = arrived;
   const absl::Time end =
@@ -384,8 +391,8 @@ grpc::Status PlannerService::PlanStream(grpc::ServerContext* context,
       FindForCaller(*context, request->plan().session_id());
   if (!session.ok()) return log.Done(ToGrpc(session.status()));
   Session& s = **session;
-  std::lock_guard<std::mutex> lock(s.mu);
-  s.last_used = absl::Now();
+  MutexLock lock(&s.mu);
+  if (absl::Status synced = sessions_.Sync(s); !synced.ok()) return log.Done(ToGrpc(synced));
   // The search runs in slices of one interval each; the tree persists, so the
   // slices are one search. Statistics accumulate across slices.
   const absl::Time start = absl::Now();
@@ -445,8 +452,8 @@ grpc::Status PlannerService::Advance(grpc::ServerContext* context, const v1::Adv
       *s.model, false, request->observation_case() == v1::AdvanceRequest::kObservationName,
       request->observation_name(), request->observation_index());
   if (!observation.ok()) return log.Done(ToGrpc(observation.status()));
-  std::lock_guard<std::mutex> lock(s.mu);
-  s.last_used = absl::Now();
+  MutexLock lock(&s.mu);
+  if (absl::Status synced = sessions_.Sync(s); !synced.ok()) return log.Done(ToGrpc(synced));
   // Advance moves the kept subtree and tops the root up, milliseconds on a
   // big tree: under admission control it is CPU work like a search, and
   // takes a slot rather than running beside two searches on two cores. It
@@ -454,10 +461,12 @@ grpc::Status PlannerService::Advance(grpc::ServerContext* context, const v1::Adv
   // behind 32 searches' turns it took 17 ms at p50 (docs/performance.md).
   CpuSlots::Hold core(search_slots_.get(), Deadline(*context, limits_.deadline_margin),
                       /*urgent=*/true, s.planner->options().search_threads);
-  if (absl::Status st = s.planner->Advance(*action, *observation); !st.ok()) {
-    return log.Done(ToGrpc(st));
-  }
-  ++s.steps;
+  absl::StatusOr<DurableSessions::Applied> applied = sessions_.Advance(
+      s, *action, *observation,
+      request->has_step() ? std::optional<int>(request->step()) : std::nullopt);
+  if (!applied.ok()) return log.Done(ToGrpc(applied.status()));
+  // A retry of the step last applied answers from the same root, which no
+  // Plan changes: the same answer as the first time.
   FillBelief(*s.planner, 10, response->mutable_belief());
   response->set_steps(s.steps);
   response->set_terminal(s.planner->terminal());
@@ -476,8 +485,8 @@ grpc::Status PlannerService::GetBelief(grpc::ServerContext* context, const v1::G
   absl::StatusOr<std::shared_ptr<Session>> session = FindForCaller(*context, request->session_id());
   if (!session.ok()) return log.Done(ToGrpc(session.status()));
   Session& s = **session;
-  std::lock_guard<std::mutex> lock(s.mu);
-  s.last_used = absl::Now();
+  MutexLock lock(&s.mu);
+  if (absl::Status synced = sessions_.Sync(s); !synced.ok()) return log.Done(ToGrpc(synced));
   FillBelief(*s.planner, request->top_k() == 0 ? 10 : request->top_k(), response);
   return log.Done(grpc::Status::OK);
 }
@@ -492,7 +501,7 @@ grpc::Status PlannerService::DeleteSession(grpc::ServerContext* context,
   absl::StatusOr<std::shared_ptr<Session>> session =
       FindForCaller(*context, request->session_id());
   if (!session.ok()) return log.Done(ToGrpc(session.status()));
-  return log.Done(ToGrpc(sessions_.Remove(request->session_id())));
+  return log.Done(ToGrpc(sessions_.Delete(request->session_id())));
 }
 
 grpc::Status PlannerService::ListSessions(grpc::ServerContext* context, const v1::ListSessionsRequest*,
@@ -502,16 +511,13 @@ grpc::Status PlannerService::ListSessions(grpc::ServerContext* context, const v1
     return log.Done(ToGrpc(auth));
   }
   const absl::Time now = absl::Now();
-  const std::vector<std::string> tokens = SessionTokens(*context);
-  for (const std::shared_ptr<Session>& s : sessions_.List()) {
-    if (!CheckSessionToken(tokens, s->token).ok()) continue;  // not the caller's
+  for (const std::shared_ptr<Session>& s : sessions_.List(SessionTokens(*context))) {
     v1::SessionSummary* out = response->add_sessions();
     out->set_session_id(s->id);
     out->set_domain(s->domain);
     out->set_params(s->params);
     // A session busy planning is listed without waiting for it.
-    std::unique_lock<std::mutex> lock(s->mu, std::try_to_lock);
-    if (!lock.owns_lock()) continue;
+    if (!s->mu.TryLock()) continue;
     out->set_algorithm(s->planner->options().algorithm == Algorithm::kPomcp ? v1::POMCP
                                                                            : v1::POMCPE);
     out->set_steps(s->steps);
@@ -519,6 +525,7 @@ grpc::Status PlannerService::ListSessions(grpc::ServerContext* context, const v1
     out->set_nodes(s->planner->node_count());
     *out->mutable_idle() =
         TimeUtil::NanosecondsToDuration(absl::ToInt64Nanoseconds(now - s->last_used));
+    s->mu.Unlock();
   }
   return log.Done(grpc::Status::OK);
 }

@@ -15,12 +15,17 @@
 #include "server/model_source.h"
 #include "server/cpu_slots.h"
 #include "server/search_workers.h"
+#include "server/durable_sessions.h"
 #include "server/session_manager.h"
+#include "store/session_store.h"
 
 namespace pomcpe {
 
 struct ServiceLimits {
   SessionLimits sessions;
+  // Where sessions outlive the process (server/durable_sessions.h); null:
+  // in memory only.
+  std::shared_ptr<SessionStore> store;
   int64_t max_nodes_per_session = 2'000'000;  // 0: unlimited
   absl::Duration max_budget = absl::Seconds(60);
   int64_t max_simulations = 100'000'000;  // per Plan call
@@ -85,13 +90,16 @@ class PlannerService final : public pomcpe::v1::Planner::Service {
                             const pomcpe::v1::ListSessionsRequest* request,
                             pomcpe::v1::ListSessionsResponse* response) override;
 
-  SessionManager& sessions() { return sessions_; }
+  SessionManager& sessions() { return sessions_.memory(); }
 
  private:
   // The session `id` when the call carries its token: NOT_FOUND,
   // UNAUTHENTICATED (no token) or PERMISSION_DENIED (wrong token) otherwise.
   absl::StatusOr<std::shared_ptr<Session>> FindForCaller(const grpc::ServerContext& context,
                                                          const std::string& id);
+  // A CreateSession request's model and planner, under this server's
+  // limits: for new sessions and for restored ones alike.
+  absl::StatusOr<DurableSessions::Built> Build(const pomcpe::v1::CreateSessionRequest& request);
 
   // Runs `budget`'s search on `planner` (the session's lock held) in turns
   // of the cores `core` holds: each turn is one Planner::Plan call, on a
@@ -103,7 +111,7 @@ class PlannerService final : public pomcpe::v1::Planner::Service {
                                     grpc::ServerContext* context, CpuSlots::Hold* core);
 
   const ServiceLimits limits_;
-  SessionManager sessions_;
+  DurableSessions sessions_;
   std::unique_ptr<CpuSlots> search_slots_;  // null: no admission control
   std::unique_ptr<SearchWorkers> search_workers_;  // null: searches on RPC threads
 };

@@ -10,7 +10,6 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
-#include "server/access.h"
 
 namespace pomcpe {
 
@@ -44,6 +43,7 @@ void SessionManager::HousekeepingLoop() {
     lock.unlock();
     if (now >= next_expiry) {
       ExpireIdle(absl::Now());
+      if (limits_.housekeeping) limits_.housekeeping();
       next_expiry = now + std::chrono::seconds(1);
     }
     if (trim) {
@@ -75,18 +75,9 @@ absl::Status SessionManager::CheckCapacity() const {
   return absl::OkStatus();
 }
 
-absl::StatusOr<std::shared_ptr<Session>> SessionManager::Add(
-    std::string domain, std::string params, std::shared_ptr<const Model> model,
-    std::unique_ptr<Planner> planner) {
-  auto session = std::make_shared<Session>();
-  session->id = NewSecret();
-  session->token = NewSecret();
-  session->domain = std::move(domain);
-  session->params = std::move(params);
-  session->model = std::move(model);
-  session->planner = std::move(planner);
-  session->last_used = absl::Now();
+absl::StatusOr<std::shared_ptr<Session>> SessionManager::Add(std::shared_ptr<Session> session) {
   std::lock_guard<std::mutex> lock(mu_);
+  if (auto it = sessions_.find(session->id); it != sessions_.end()) return it->second;
   if (static_cast<int>(sessions_.size()) >= limits_.max_sessions) return Full(limits_.max_sessions);
   sessions_.emplace(session->id, session);
   return session;
@@ -143,8 +134,9 @@ int SessionManager::ExpireIdle(absl::Time now) {
   std::vector<std::string> idle;
   for (const std::shared_ptr<Session>& s : List()) {
     // A session busy in a call holds its lock: it is not idle.
-    std::unique_lock<std::mutex> lock(s->mu, std::try_to_lock);
-    if (lock.owns_lock() && now - s->last_used > limits_.idle_timeout) idle.push_back(s->id);
+    if (!s->mu.TryLock()) continue;
+    if (now - s->last_used > limits_.idle_timeout) idle.push_back(s->id);
+    s->mu.Unlock();
   }
   int removed = 0;
   for (const std::string& id : idle) removed += Remove(id).ok();

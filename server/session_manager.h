@@ -11,6 +11,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -22,21 +23,37 @@
 #include "absl/time/time.h"
 #include "domains/model.h"
 #include "planner/planner.h"
+#include "port/mutex.h"
+#include "server/session_record.h"
 
 namespace pomcpe {
 
+// One session: its model and planner, and what a store keeps of it.
 struct Session {
-  std::string id;
-  std::string token;  // the caller's proof of ownership (server/access.h)
-  std::string domain;
-  std::string params;
-  std::shared_ptr<const Model> model;
+  Session(std::string id, std::string token_sha256, std::string domain, std::string params,
+          std::shared_ptr<const Model> model)
+      : id(std::move(id)), token_sha256(std::move(token_sha256)), domain(std::move(domain)),
+        params(std::move(params)), model(std::move(model)) {}
 
-  // Guards everything below. Held for the whole of a call on the session.
-  std::mutex mu;
-  std::unique_ptr<Planner> planner;
-  int steps = 0;
-  absl::Time last_used;
+  const std::string id;
+  // SHA-256 of the caller's proof of ownership (server/access.h): neither
+  // memory nor a store holds the token itself.
+  const std::string token_sha256;
+  const std::string domain;
+  const std::string params;
+  const std::shared_ptr<const Model> model;
+
+  // Held for the whole of a call on the session.
+  Mutex mu;
+  std::unique_ptr<Planner> planner ABSL_GUARDED_BY(mu);
+  int steps ABSL_GUARDED_BY(mu) = 0;
+  History history ABSL_GUARDED_BY(mu);  // every real step, in order
+  // The store's version of the state this copy holds (store/session_store.h).
+  int64_t version ABSL_GUARDED_BY(mu) = 0;
+  absl::Time last_used ABSL_GUARDED_BY(mu);
+  // When the store last heard of this session's use (CreateSession,
+  // Advance, or a Touch on a Plan), so that it does not expire it.
+  absl::Time store_touched ABSL_GUARDED_BY(mu);
 };
 
 struct SessionLimits {
@@ -46,6 +63,9 @@ struct SessionLimits {
   // SessionManager::Remove); a trim waits a tenth of this after the first
   // deletion it covers, so a burst of deletions costs one.
   absl::Duration trim_interval = absl::Seconds(1);
+  // Run by the manager's thread about once a second (the session store's
+  // own expiry); may be empty.
+  std::function<void()> housekeeping;
 };
 
 class SessionManager {
@@ -60,14 +80,15 @@ class SessionManager {
   // that want to refuse before building a planner; Add checks again).
   absl::Status CheckCapacity() const;
 
-  // Adds a session around `planner`; RESOURCE_EXHAUSTED at max_sessions.
-  absl::StatusOr<std::shared_ptr<Session>> Add(std::string domain, std::string params,
-                                               std::shared_ptr<const Model> model,
-                                               std::unique_ptr<Planner> planner);
+  // Holds `session`, or the session of the same id already held (a restore
+  // that raced another): returns the one held. RESOURCE_EXHAUSTED at
+  // max_sessions.
+  absl::StatusOr<std::shared_ptr<Session>> Add(std::shared_ptr<Session> session);
   // NOT_FOUND for an unknown id. The session stays valid while the caller
   // holds it, even if it is deleted meanwhile.
   absl::StatusOr<std::shared_ptr<Session>> Find(const std::string& id) const;
-  // Removes the session; its tree is freed once no call holds it. The freed
+  // Removes the session from memory (a store keeps its record); its tree is
+  // freed once no call holds it. The freed
   // memory goes back to the system soon after, not in this call: trimming
   // glibc's heap (malloc_trim) took 1-61 ms here (median 6 ms with 32 busy
   // sessions) and stalls every thread allocating meanwhile, so the manager's
@@ -76,7 +97,8 @@ class SessionManager {
   std::vector<std::shared_ptr<Session>> List() const;
   size_t size() const;
 
-  // Removes sessions idle for longer than the timeout; returns how many.
+  // Removes sessions idle for longer than the timeout from memory; returns
+  // how many.
   // Called every second by the manager's own thread, and by tests.
   int ExpireIdle(absl::Time now);
 

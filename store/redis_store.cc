@@ -12,7 +12,7 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
-#include "absl/synchronization/mutex.h"
+#include "port/mutex.h"
 
 namespace pomcpe {
 namespace {
@@ -261,7 +261,7 @@ class RedisStore final : public SessionStore {
 
   absl::StatusOr<Connection> Take() {
     {
-      absl::MutexLock lock(&mu_);
+      MutexLock lock(&mu_);
       if (!idle_.empty()) {
         Connection c = std::move(idle_.back());
         idle_.pop_back();
@@ -296,7 +296,7 @@ class RedisStore final : public SessionStore {
   }
 
   void Give(Connection c) {
-    absl::MutexLock lock(&mu_);
+    MutexLock lock(&mu_);
     // More idle connections than this are not worth keeping: each is a
     // client on the Redis server.
     if (idle_.size() < 16) idle_.push_back(std::move(c));
@@ -323,7 +323,7 @@ class RedisStore final : public SessionStore {
   const int port_;
   const int db_;
   const SessionStoreOptions options_;
-  absl::Mutex mu_;
+  Mutex mu_;
   std::vector<Connection> idle_ ABSL_GUARDED_BY(mu_);
 };
 

@@ -14,7 +14,7 @@
 
 #include "absl/base/thread_annotations.h"
 #include "absl/strings/str_cat.h"
-#include "absl/synchronization/mutex.h"
+#include "port/mutex.h"
 
 namespace pomcpe {
 namespace {
@@ -96,7 +96,7 @@ class SqliteStore final : public SessionStore {
 
   absl::Status Insert(absl::string_view id, absl::string_view token_hash, absl::string_view spec,
                       absl::string_view state, absl::Time now) override {
-    absl::MutexLock lock(&mu_);
+    MutexLock lock(&mu_);
     Query s = Bind(kInsert, {Text(id), BlobArg(token_hash), Int(now), BlobArg(spec),
                                      BlobArg(state)});
     const int rc = sqlite3_step(s);
@@ -108,7 +108,7 @@ class SqliteStore final : public SessionStore {
   }
 
   absl::StatusOr<StoredSession> Load(absl::string_view id) override {
-    absl::MutexLock lock(&mu_);
+    MutexLock lock(&mu_);
     Query s = Bind(kLoad, {Text(id)});
     const int rc = sqlite3_step(s);
     if (rc == SQLITE_DONE) return Missing(id);
@@ -122,7 +122,7 @@ class SqliteStore final : public SessionStore {
   }
 
   absl::StatusOr<StoredSession> LoadState(absl::string_view id) override {
-    absl::MutexLock lock(&mu_);
+    MutexLock lock(&mu_);
     Query s = Bind(kLoadState, {Text(id)});
     const int rc = sqlite3_step(s);
     if (rc == SQLITE_DONE) return Missing(id);
@@ -135,7 +135,7 @@ class SqliteStore final : public SessionStore {
   }
 
   absl::StatusOr<int64_t> Version(absl::string_view id) override {
-    absl::MutexLock lock(&mu_);
+    MutexLock lock(&mu_);
     Query s = Bind(kVersion, {Text(id)});
     const int rc = sqlite3_step(s);
     if (rc == SQLITE_DONE) return Missing(id);
@@ -145,7 +145,7 @@ class SqliteStore final : public SessionStore {
 
   absl::Status CompareAndSwap(absl::string_view id, absl::string_view, int64_t expected_version,
                               absl::string_view state, absl::Time now) override {
-    absl::MutexLock lock(&mu_);
+    MutexLock lock(&mu_);
     Query s = Bind(kSwap, {BlobArg(state), Int(now), Text(id), Int(expected_version)});
     if (sqlite3_step(s) != SQLITE_DONE) return Failure("write");
     if (sqlite3_changes(db_) == 1) return absl::OkStatus();
@@ -161,7 +161,7 @@ class SqliteStore final : public SessionStore {
   }
 
   absl::Status Touch(absl::string_view id, absl::string_view, absl::Time now) override {
-    absl::MutexLock lock(&mu_);
+    MutexLock lock(&mu_);
     Query s = Bind(kTouch, {Int(now), Text(id)});
     if (sqlite3_step(s) != SQLITE_DONE) return Failure("write");
     if (sqlite3_changes(db_) == 0) return Missing(id);
@@ -169,7 +169,7 @@ class SqliteStore final : public SessionStore {
   }
 
   absl::Status Delete(absl::string_view id) override {
-    absl::MutexLock lock(&mu_);
+    MutexLock lock(&mu_);
     Query s = Bind(kDelete, {Text(id)});
     if (sqlite3_step(s) != SQLITE_DONE) return Failure("delete");
     if (sqlite3_changes(db_) == 0) return Missing(id);
@@ -177,7 +177,7 @@ class SqliteStore final : public SessionStore {
   }
 
   absl::StatusOr<std::string> SessionForToken(absl::string_view token_hash) override {
-    absl::MutexLock lock(&mu_);
+    MutexLock lock(&mu_);
     Query s = Bind(kForToken, {BlobArg(token_hash)});
     const int rc = sqlite3_step(s);
     if (rc == SQLITE_DONE) return absl::NotFoundError("no session has this token");
@@ -186,14 +186,14 @@ class SqliteStore final : public SessionStore {
   }
 
   absl::StatusOr<int64_t> DeleteIdle(absl::Time cutoff) override {
-    absl::MutexLock lock(&mu_);
+    MutexLock lock(&mu_);
     Query s = Bind(kDeleteIdle, {Int(cutoff)});
     if (sqlite3_step(s) != SQLITE_DONE) return Failure("delete");
     return sqlite3_changes(db_);
   }
 
   absl::StatusOr<Usage> Measure() override {
-    absl::MutexLock lock(&mu_);
+    MutexLock lock(&mu_);
     Query s = Bind(kMeasure, {});
     if (sqlite3_step(s) != SQLITE_ROW) return Failure("read");
     return Usage{sqlite3_column_int64(s, 0), sqlite3_column_int64(s, 1)};
@@ -261,7 +261,7 @@ class SqliteStore final : public SessionStore {
   }
 
   const std::string name_;
-  absl::Mutex mu_;
+  Mutex mu_;
   sqlite3* const db_;  // one connection, used under mu_
   sqlite3_stmt* statements_[kStatements] ABSL_GUARDED_BY(mu_) = {};
 };

@@ -24,7 +24,8 @@ class PythonClientTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.server = subprocess.Popen([os.path.join(BIN, "pomcpe-server"), "--address=127.0.0.1:0",
-                                       "--models_dir=" + os.path.join(SOURCE, "models")],
+                                       "--models_dir=" + os.path.join(SOURCE, "models"),
+                                       "--session_store=memory"],
                                       stdout=subprocess.PIPE, text=True)
         line = cls.server.stdout.readline()
         assert line.startswith("listening on "), line

@@ -19,7 +19,7 @@ start_server() {
   # below would read the old address (a second server in one test then
   # failed now and then, "server printed no address").
   rm -f "$tmp/server.out" "$tmp/server.err"
-  "$bin/pomcpe-server" --address=127.0.0.1:0 "$@" >"$tmp/server.out" 2>"$tmp/server.err" &
+  "$bin/pomcpe-server" --address=127.0.0.1:0 --state_dir="$tmp/state" "$@" >"$tmp/server.out" 2>"$tmp/server.err" &
   server_pid=$!
   address=
   # Up to 20 s by the clock (a sanitizer build on a loaded machine starts

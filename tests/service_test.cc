@@ -492,15 +492,24 @@ TEST_F(ServiceTest, HealthServiceReportsServing) {
   EXPECT_EQ(response.status(), grpc::health::v1::HealthCheckResponse::SERVING);
 }
 
+// A session of Tiger, as CreateSession makes one, for the manager's tests.
+std::shared_ptr<Session> TigerSession(const std::shared_ptr<const Model>& model) {
+  auto session = std::make_shared<Session>(NewSecret(), "", "tiger", "", model);
+  MutexLock lock(&session->mu);
+  session->planner = *Planner::Create(model, PlannerOptions{});
+  session->last_used = absl::Now();
+  return session;
+}
+
 TEST(SessionManager, IdleSessionsExpireAndBusyOnesDoNot) {
   SessionLimits limits;
   limits.idle_timeout = absl::Seconds(10);
   SessionManager manager(limits);
   auto model = std::shared_ptr<const Model>(*MakeModel("tiger", ""));
-  auto a = *manager.Add("tiger", "", model, *Planner::Create(model, PlannerOptions{}));
-  auto b = *manager.Add("tiger", "", model, *Planner::Create(model, PlannerOptions{}));
+  auto a = *manager.Add(TigerSession(model));
+  auto b = *manager.Add(TigerSession(model));
   EXPECT_EQ(manager.ExpireIdle(absl::Now() + absl::Seconds(5)), 0);
-  std::lock_guard<std::mutex> busy(b->mu);  // b is in a call
+  MutexLock busy(&b->mu);  // b is in a call
   EXPECT_EQ(manager.ExpireIdle(absl::Now() + absl::Seconds(11)), 1);
   EXPECT_FALSE(manager.Find(a->id).ok());
   EXPECT_TRUE(manager.Find(b->id).ok());
@@ -518,7 +527,7 @@ TEST(SessionManager, DeletionsTrimTheHeapLaterAndOnceForABurst) {
   constexpr int kSessions = 20;
   std::vector<std::string> ids;
   for (int i = 0; i < kSessions; ++i) {
-    ids.push_back((*manager.Add("tiger", "", model, *Planner::Create(model, PlannerOptions{})))->id);
+    ids.push_back((*manager.Add(TigerSession(model)))->id);
   }
   EXPECT_EQ(manager.memory_trims(), 0);  // nothing was deleted yet
   const absl::Time start = absl::Now();
