@@ -156,6 +156,48 @@ class LocalRedis {
   ChildProcess process_;
 };
 
+// A pomcpe-server process on a free loopback port, its output in `log`.
+class ServerProcess {
+ public:
+  // Starts `binary` with --address=127.0.0.1:0 and `flags`; false (and the
+  // log's text in *error) when it prints no address within 20 s.
+  bool Start(const std::string& binary, const std::vector<std::string>& flags,
+             const std::string& log, std::string* error) {
+    std::vector<std::string> argv = {binary, "--address=127.0.0.1:0"};
+    argv.insert(argv.end(), flags.begin(), flags.end());
+    std::filesystem::remove(log);
+    if (!process_.Start(argv, log)) {
+      *error = "cannot start " + binary;
+      return false;
+    }
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (std::chrono::steady_clock::now() < deadline) {
+      FILE* f = std::fopen(log.c_str(), "r");
+      char line[256] = {};
+      while (f != nullptr && std::fgets(line, sizeof(line), f) != nullptr) {
+        const std::string text(line);
+        constexpr char kPrefix[] = "listening on 127.0.0.1:";
+        if (text.rfind(kPrefix, 0) == 0 && text.back() == '\n') {
+          port_ = std::atoi(text.c_str() + sizeof(kPrefix) - 1);
+          std::fclose(f);
+          return true;
+        }
+      }
+      if (f != nullptr) std::fclose(f);
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    *error = "no address in " + log;
+    return false;
+  }
+  void Kill(int signal) { process_.Kill(signal); }
+  int port() const { return port_; }
+  std::string address() const { return absl::StrCat("127.0.0.1:", port_); }
+
+ private:
+  ChildProcess process_;
+  int port_ = 0;
+};
+
 }  // namespace pomcpe
 
 #endif  // POMCPE_TESTS_LOCAL_PROCESS_H_
