@@ -1,5 +1,11 @@
+# What C++ clients share (client/connection.h): the CLI, pomcpe-load, tests.
+add_library(pomcpe_client connection.cc)
+target_include_directories(pomcpe_client PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(pomcpe_client PUBLIC pomcpe_proto gRPC::grpc++ absl::statusor absl::time
+  absl::strings)
+
 add_executable(pomcpe cli_main.cc)
-target_link_libraries(pomcpe PRIVATE pomcpe_run_flags pomcpe_planner_config grpc_health_proto
+target_link_libraries(pomcpe PRIVATE pomcpe_client pomcpe_run_flags pomcpe_planner_config grpc_health_proto
   gRPC::grpc++ absl::flags absl::flags_parse absl::flags_usage)
 
 # Python stubs, generated at build time with Debian's protoc and gRPC Python

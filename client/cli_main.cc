@@ -44,6 +44,7 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "absl/time/time.h"
+#include "client/connection.h"
 #include "domains/registry.h"
 #include "experiment/run_flags.h"
 #include "experiment/runner.h"
@@ -75,6 +76,12 @@ ABSL_FLAG(absl::Duration, timeout, absl::Seconds(120), "deadline of each call");
 ABSL_FLAG(bool, wait_for_server, false,
           "wait (up to --timeout) for an unreachable server instead of failing at once, "
           "e.g. when started beside it by compose");
+ABSL_FLAG(absl::Duration, retry_for, absl::Seconds(10),
+          "retry calls that fail UNAVAILABLE (a replica that died, a store briefly away) "
+          "for this long, with backoff (0: never)");
+ABSL_FLAG(int, step, -1,
+          "advance: the step the session is at (default: asked of the server first), so "
+          "that a retried Advance is never applied twice");
 ABSL_FLAG(int, sessions, 8, "load: concurrent sessions, one client thread each");
 ABSL_FLAG(int, rounds, 20, "load: Plan/Advance rounds per session");
 
@@ -102,95 +109,46 @@ int Fail(const absl::Status& status) {
 
 std::string Json(const google::protobuf::Message& m) { return pomcpe::ToJson(m); }
 
-// The contents of a PEM file named by a flag; exits with a message when it
-// cannot be read (a client without its certificates cannot do anything).
-std::string ReadPemOrDie(const std::string& path, const char* flag) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  if (!in || text.str().find("-----BEGIN") == std::string::npos) {
-    std::cerr << "pomcpe: " << flag << ": cannot read a PEM file at " << path << "\n";
-    std::exit(2);
-  }
-  return text.str();
-}
+using pomcpe::Connection;
+using pomcpe::SessionHandle;
 
-// Plaintext, or TLS when --tls_ca is given (and a client certificate for
-// mutual TLS with --tls_cert / --tls_key).
-std::shared_ptr<grpc::ChannelCredentials> ChannelCredentials() {
-  const std::string ca = absl::GetFlag(FLAGS_tls_ca);
-  if (ca.empty()) return grpc::InsecureChannelCredentials();
-  grpc::SslCredentialsOptions options;
-  options.pem_root_certs = ReadPemOrDie(ca, "--tls_ca");
-  if (!absl::GetFlag(FLAGS_tls_cert).empty()) {
-    options.pem_cert_chain = ReadPemOrDie(absl::GetFlag(FLAGS_tls_cert), "--tls_cert");
-    options.pem_private_key = ReadPemOrDie(absl::GetFlag(FLAGS_tls_key), "--tls_key");
-  }
-  return grpc::SslCredentials(options);
-}
-
-// A session as the CLI names it: "ID:TOKEN", what `create` prints. The token
-// is what makes the session the caller's (server/access.h); an id alone gets
-// UNAUTHENTICATED from the server.
-std::string HandleOf(const v1::Session& session) {
-  return absl::StrCat(session.session_id(), ":", session.session_token());
-}
-std::string IdOf(const std::string& handle) { return handle.substr(0, handle.find(':')); }
+std::string IdOf(const std::string& handle) { return SessionHandle::Parse(handle).id; }
 std::vector<std::string> TokenOf(const std::string& handle) {
-  const size_t colon = handle.find(':');
-  if (colon == std::string::npos) return {};
-  return {handle.substr(colon + 1)};
+  return {SessionHandle::Parse(handle).token};
 }
 
-// --auth_token_file's token, or "" without the flag.
-std::string ReadAuthToken() {
-  const std::string path = absl::GetFlag(FLAGS_auth_token_file);
-  if (path.empty()) return "";
-  std::ifstream in(path);
-  std::string token;
-  if (!(in >> token)) {
-    std::cerr << "pomcpe: --auth_token_file: cannot read a token from " << path << "\n";
+// The connection the flags describe; exits when a file they name cannot be
+// read (a client without its certificates or token cannot do anything).
+std::unique_ptr<Connection> ConnectOrDie() {
+  pomcpe::ConnectionOptions options;
+  options.address = absl::GetFlag(FLAGS_server);
+  options.tls_ca = absl::GetFlag(FLAGS_tls_ca);
+  options.tls_cert = absl::GetFlag(FLAGS_tls_cert);
+  options.tls_key = absl::GetFlag(FLAGS_tls_key);
+  options.timeout = absl::GetFlag(FLAGS_timeout);
+  options.wait_for_server = absl::GetFlag(FLAGS_wait_for_server);
+  options.retry_for = absl::GetFlag(FLAGS_retry_for);
+  if (const std::string path = absl::GetFlag(FLAGS_auth_token_file); !path.empty()) {
+    std::ifstream in(path);
+    if (!(in >> options.auth_token)) {
+      std::cerr << "pomcpe: --auth_token_file: cannot read a token from " << path << "\n";
+      std::exit(2);
+    }
+  }
+  absl::StatusOr<std::unique_ptr<Connection>> connection = Connection::Open(options);
+  if (!connection.ok()) {
+    std::cerr << "pomcpe: " << connection.status().message() << "\n";
     std::exit(2);
   }
-  return token;
+  return *std::move(connection);
 }
-
-class Client {
- public:
-  explicit Client(const std::string& address)
-      : channel_(grpc::CreateChannel(address, ChannelCredentials())),
-        api_(v1::Planner::NewStub(channel_)) {}
-
-  v1::Planner::StubInterface& api() { return *api_; }
-  std::shared_ptr<grpc::Channel> channel() { return channel_; }
-
-  // A context whose deadline is --timeout from now, carrying the server's
-  // auth token (--auth_token_file) and `session_tokens`.
-  static std::unique_ptr<grpc::ClientContext> Context(
-      const std::vector<std::string>& session_tokens = {}) {
-    auto context = std::make_unique<grpc::ClientContext>();
-    static const std::string* auth = new std::string(ReadAuthToken());
-    if (!auth->empty()) context->AddMetadata("authorization", "Bearer " + *auth);
-    for (const std::string& t : session_tokens) {
-      if (!t.empty()) context->AddMetadata("pomcpe-session-token", t);
-    }
-    context->set_deadline(std::chrono::system_clock::now() +
-                          absl::ToChronoMilliseconds(absl::GetFlag(FLAGS_timeout)));
-    context->set_wait_for_ready(absl::GetFlag(FLAGS_wait_for_server));
-    return context;
-  }
-
- private:
-  std::shared_ptr<grpc::Channel> channel_;
-  std::unique_ptr<v1::Planner::StubInterface> api_;
-};
 
 // Best effort: a session left behind expires after the server's idle timeout.
-void DeleteQuietly(Client& client, const std::string& session) {
+void DeleteQuietly(Connection& client, const std::string& session) {
   v1::DeleteSessionRequest request;
   request.set_session_id(IdOf(session));
   v1::DeleteSessionResponse r;
-  (void)client.api().DeleteSession(Client::Context(TokenOf(session)).get(), request, &r);
+  (void)client.api().DeleteSession(client.Context(TokenOf(session)).get(), request, &r);
 }
 
 void PrintPlan(const v1::PlanResponse& r) {
@@ -214,9 +172,9 @@ void PrintBelief(const v1::Belief& b) {
   }
 }
 
-int Domains(Client& client) {
+int Domains(Connection& client) {
   v1::ListDomainsResponse r;
-  grpc::Status s = client.api().ListDomains(Client::Context().get(), {}, &r);
+  grpc::Status s = client.api().ListDomains(client.Context().get(), {}, &r);
   if (!s.ok()) return Fail(s);
   if (absl::GetFlag(FLAGS_json)) {
     std::cout << Json(r) << "\n";
@@ -248,7 +206,7 @@ absl::StatusOr<std::string> ModelText(std::string* domain) {
   return text.str();
 }
 
-int Describe(Client& client, std::string domain) {
+int Describe(Connection& client, std::string domain) {
   absl::StatusOr<std::string> text = ModelText(&domain);
   if (!text.ok()) return Fail(text.status());
   v1::DescribeDomainRequest request;
@@ -256,7 +214,7 @@ int Describe(Client& client, std::string domain) {
   request.set_params(absl::GetFlag(FLAGS_params));
   request.set_model_text(*text);
   v1::DomainDescription r;
-  grpc::Status s = client.api().DescribeDomain(Client::Context().get(), request, &r);
+  grpc::Status s = client.api().DescribeDomain(client.Context().get(), request, &r);
   if (!s.ok()) return Fail(s);
   if (absl::GetFlag(FLAGS_json)) {
     std::cout << Json(r) << "\n";
@@ -274,7 +232,7 @@ int Describe(Client& client, std::string domain) {
   return 0;
 }
 
-int Create(Client& client, std::string domain) {
+int Create(Connection& client, std::string domain) {
   absl::StatusOr<pomcpe::ExperimentConfig> config = pomcpe::ExperimentConfigFromFlags();
   if (!config.ok()) return Fail(config.status());
   absl::StatusOr<std::string> text = ModelText(&domain);
@@ -286,12 +244,12 @@ int Create(Client& client, std::string domain) {
   config->planner.seed = absl::GetFlag(FLAGS_seed);
   *request.mutable_planner() = pomcpe::ConfigFromOptions(config->planner, config->variant);
   v1::Session r;
-  grpc::Status s = client.api().CreateSession(Client::Context().get(), request, &r);
+  grpc::Status s = client.api().CreateSession(client.Context().get(), request, &r);
   if (!s.ok()) return Fail(s);
   if (absl::GetFlag(FLAGS_json)) {
     std::cout << Json(r) << "\n";
   } else {
-    std::cout << HandleOf(r) << "\n";
+    std::cout << SessionHandle::Of(r).ToString() << "\n";
   }
   return 0;
 }
@@ -305,14 +263,14 @@ v1::PlanRequest MakePlanRequest(const std::string& session) {
   return request;
 }
 
-int Plan(Client& client, const std::string& session) {
+int Plan(Connection& client, const std::string& session) {
   const bool json = absl::GetFlag(FLAGS_json);
   if (absl::GetFlag(FLAGS_stream)) {
     v1::PlanStreamRequest request;
     *request.mutable_plan() = MakePlanRequest(session);
     *request.mutable_report_interval() =
         TimeUtil::NanosecondsToDuration(absl::ToInt64Nanoseconds(absl::GetFlag(FLAGS_interval)));
-    auto context = Client::Context(TokenOf(session));
+    auto context = client.Context(TokenOf(session));
     auto reader = client.api().PlanStream(context.get(), request);
     v1::PlanResponse r;
     while (reader->Read(&r)) {
@@ -329,7 +287,10 @@ int Plan(Client& client, const std::string& session) {
     return s.ok() ? 0 : Fail(s);
   }
   v1::PlanResponse r;
-  grpc::Status s = client.api().Plan(Client::Context(TokenOf(session)).get(), MakePlanRequest(session), &r);
+  const v1::PlanRequest request = MakePlanRequest(session);
+  grpc::Status s = client.Retry(TokenOf(session), [&](grpc::ClientContext* context) {
+    return client.api().Plan(context, request, &r);
+  });
   if (!s.ok()) return Fail(s);
   if (json) {
     std::cout << Json(r) << "\n";
@@ -339,7 +300,7 @@ int Plan(Client& client, const std::string& session) {
   return 0;
 }
 
-int Advance(Client& client, const std::string& session, const std::string& action,
+int Advance(Connection& client, const std::string& session, const std::string& action,
             const std::string& observation) {
   v1::AdvanceRequest request;
   request.set_session_id(IdOf(session));
@@ -354,8 +315,24 @@ int Advance(Client& client, const std::string& session, const std::string& actio
   } else {
     request.set_observation_name(observation);
   }
+  int step = absl::GetFlag(FLAGS_step);
+  if (step < 0) {
+    // The step makes a retry safe; ask the server where the session is.
+    v1::ListSessionsResponse listed;
+    grpc::Status s = client.Retry(TokenOf(session), [&](grpc::ClientContext* context) {
+      return client.api().ListSessions(context, {}, &listed);
+    });
+    if (!s.ok()) return Fail(s);
+    for (const v1::SessionSummary& x : listed.sessions()) {
+      if (x.session_id() == request.session_id()) step = x.steps();
+    }
+    if (step < 0) return Fail(grpc::Status(grpc::StatusCode::NOT_FOUND, "no such session"));
+  }
+  request.set_step(step);
   v1::AdvanceResponse r;
-  grpc::Status s = client.api().Advance(Client::Context(TokenOf(session)).get(), request, &r);
+  grpc::Status s = client.Retry(TokenOf(session), [&](grpc::ClientContext* context) {
+    return client.api().Advance(context, request, &r);
+  });
   if (!s.ok()) return Fail(s);
   if (absl::GetFlag(FLAGS_json)) {
     std::cout << Json(r) << "\n";
@@ -366,12 +343,14 @@ int Advance(Client& client, const std::string& session, const std::string& actio
   return 0;
 }
 
-int Belief(Client& client, const std::string& session) {
+int Belief(Connection& client, const std::string& session) {
   v1::GetBeliefRequest request;
   request.set_session_id(IdOf(session));
   request.set_top_k(absl::GetFlag(FLAGS_top_k));
   v1::Belief r;
-  grpc::Status s = client.api().GetBelief(Client::Context(TokenOf(session)).get(), request, &r);
+  grpc::Status s = client.Retry(TokenOf(session), [&](grpc::ClientContext* context) {
+    return client.api().GetBelief(context, request, &r);
+  });
   if (!s.ok()) return Fail(s);
   if (absl::GetFlag(FLAGS_json)) {
     std::cout << Json(r) << "\n";
@@ -383,13 +362,13 @@ int Belief(Client& client, const std::string& session) {
 
 // Lists the sessions whose handles are given (a server shows a caller only
 // the sessions whose tokens it sends).
-int Sessions(Client& client, const std::vector<std::string>& handles) {
+int Sessions(Connection& client, const std::vector<std::string>& handles) {
   std::vector<std::string> tokens;
   for (const std::string& h : handles) {
     for (const std::string& t : TokenOf(h)) tokens.push_back(t);
   }
   v1::ListSessionsResponse r;
-  grpc::Status s = client.api().ListSessions(Client::Context(tokens).get(), {}, &r);
+  grpc::Status s = client.api().ListSessions(client.Context(tokens).get(), {}, &r);
   if (!s.ok()) return Fail(s);
   if (absl::GetFlag(FLAGS_json)) {
     std::cout << Json(r) << "\n";
@@ -405,21 +384,21 @@ int Sessions(Client& client, const std::vector<std::string>& handles) {
   return 0;
 }
 
-int Delete(Client& client, const std::string& session) {
+int Delete(Connection& client, const std::string& session) {
   v1::DeleteSessionRequest request;
   request.set_session_id(IdOf(session));
   v1::DeleteSessionResponse r;
-  grpc::Status s = client.api().DeleteSession(Client::Context(TokenOf(session)).get(), request, &r);
+  grpc::Status s = client.api().DeleteSession(client.Context(TokenOf(session)).get(), request, &r);
   if (!s.ok()) return Fail(s);
   if (!absl::GetFlag(FLAGS_json)) std::cout << "deleted " << session << "\n";
   return 0;
 }
 
-int Health(Client& client) {
+int Health(Connection& client) {
   auto health = grpc::health::v1::Health::NewStub(client.channel());
   grpc::health::v1::HealthCheckRequest request;
   grpc::health::v1::HealthCheckResponse r;
-  grpc::Status s = health->Check(Client::Context().get(), request, &r);
+  grpc::Status s = health->Check(client.Context().get(), request, &r);
   if (!s.ok()) return Fail(s);
   const bool serving = r.status() == grpc::health::v1::HealthCheckResponse::SERVING;
   std::cout << (serving ? "SERVING" : "NOT_SERVING") << "\n";
@@ -430,7 +409,7 @@ int Health(Client& client) {
 class RemotePlanner final : public pomcpe::EpisodePlanner {
  public:
   // `session`: the handle ID:TOKEN.
-  RemotePlanner(Client& client, std::string session, v1::PlanRequest plan)
+  RemotePlanner(Connection& client, std::string session, v1::PlanRequest plan)
       : client_(client), session_(std::move(session)), plan_(std::move(plan)) {
     plan_.set_session_id(IdOf(session_));
   }
@@ -438,7 +417,9 @@ class RemotePlanner final : public pomcpe::EpisodePlanner {
 
   absl::StatusOr<pomcpe::PlanResult> Plan() override {
     v1::PlanResponse r;
-    grpc::Status s = client_.api().Plan(Client::Context(TokenOf(session_)).get(), plan_, &r);
+    grpc::Status s = client_.Retry(TokenOf(session_), [&](grpc::ClientContext* context) {
+      return client_.api().Plan(context, plan_, &r);
+    });
     if (!s.ok()) return ToAbsl(s);
     pomcpe::PlanResult out;
     out.best_action = r.best_action();
@@ -457,20 +438,28 @@ class RemotePlanner final : public pomcpe::EpisodePlanner {
     request.set_session_id(IdOf(session_));
     request.set_action_index(action);
     request.set_observation_index(observation);
+    // With the step, a retry after a lost answer (a replica that died after
+    // its store had the step) is answered, not applied again.
+    request.set_step(steps_);
     v1::AdvanceResponse r;
-    return ToAbsl(client_.api().Advance(Client::Context(TokenOf(session_)).get(), request, &r));
+    absl::Status s = ToAbsl(client_.Retry(TokenOf(session_), [&](grpc::ClientContext* context) {
+      return client_.api().Advance(context, request, &r);
+    }));
+    if (s.ok()) steps_ = r.steps();
+    return s;
   }
 
  private:
   static absl::Status ToAbsl(const grpc::Status& s) {
     return absl::Status(static_cast<absl::StatusCode>(s.error_code()), s.error_message());
   }
-  Client& client_;
+  Connection& client_;
   std::string session_;
   v1::PlanRequest plan_;
+  int steps_ = 0;  // Advance calls applied so far
 };
 
-int Run(Client& client) {
+int Run(Connection& client) {
   absl::StatusOr<pomcpe::ExperimentConfig> made = pomcpe::ExperimentConfigFromFlags();
   if (!made.ok()) return Fail(made.status());
   pomcpe::ExperimentConfig config = *std::move(made);
@@ -510,12 +499,16 @@ int Run(Client& client) {
         request.set_model_text(text);
         *request.mutable_planner() = pomcpe::ConfigFromOptions(options, config.variant);
         v1::Session session;
-        grpc::Status s = client.api().CreateSession(Client::Context().get(), request, &session);
+        // Retried too: an answer lost with a replica leaves a session that
+        // nobody uses, which the idle timeout removes.
+        grpc::Status s = client.Retry({}, [&](grpc::ClientContext* context) {
+          return client.api().CreateSession(context, request, &session);
+        });
         if (!s.ok()) {
           return absl::Status(static_cast<absl::StatusCode>(s.error_code()),
                               absl::StrCat("CreateSession: ", s.error_message()));
         }
-        RemotePlanner remote(client, HandleOf(session), plan);
+        RemotePlanner remote(client, SessionHandle::Of(session).ToString(), plan);
         return pomcpe::PlayEpisode(**model, remote, config.max_steps,
                                    pomcpe::WorldSeed(config.seed, i));
       },
@@ -541,7 +534,7 @@ int Run(Client& client) {
 // Concurrent sessions, each looping Plan(--budget) / Advance against the
 // server, with a world simulated here; prints the distribution of how much
 // each Plan's wall time (as the client sees it) exceeded the budget.
-int Load(Client& client) {
+int Load(Connection& client) {
   const int sessions = absl::GetFlag(FLAGS_sessions), rounds = absl::GetFlag(FLAGS_rounds);
   const absl::Duration budget = absl::GetFlag(FLAGS_budget);
   if (sessions < 1 || sessions > 1000 || rounds < 1 || rounds > 100000 ||
@@ -561,11 +554,11 @@ int Load(Client& client) {
       request.set_params(params);
       request.mutable_planner()->set_seed(i + 1);
       v1::Session session;
-      errors[i] = client.api().CreateSession(Client::Context().get(), request, &session);
+      errors[i] = client.api().CreateSession(client.Context().get(), request, &session);
       if (!errors[i].ok()) return;
       pomcpe::Rng world(i + 1);
       pomcpe::State state = (*model)->SampleInitialState(world);
-      std::string handle = HandleOf(session);
+      std::string handle = SessionHandle::Of(session).ToString();
       v1::PlanRequest plan;
       plan.set_session_id(session.session_id());
       *plan.mutable_time_budget() =
@@ -573,7 +566,7 @@ int Load(Client& client) {
       for (int r = 0; r < rounds; ++r) {
         v1::PlanResponse response;
         const auto start = std::chrono::steady_clock::now();
-        errors[i] = client.api().Plan(Client::Context(TokenOf(handle)).get(), plan, &response);
+        errors[i] = client.api().Plan(client.Context(TokenOf(handle)).get(), plan, &response);
         const double ms = std::chrono::duration<double, std::milli>(
                               std::chrono::steady_clock::now() - start)
                               .count();
@@ -587,12 +580,12 @@ int Load(Client& client) {
         advance.set_observation_index(step.observation);
         v1::AdvanceResponse ignored;
         if (step.terminal ||
-            !client.api().Advance(Client::Context(TokenOf(handle)).get(), advance, &ignored).ok()) {
+            !client.api().Advance(client.Context(TokenOf(handle)).get(), advance, &ignored).ok()) {
           // The episode ended: start the world and the session's belief over.
           DeleteQuietly(client, handle);
-          errors[i] = client.api().CreateSession(Client::Context().get(), request, &session);
+          errors[i] = client.api().CreateSession(client.Context().get(), request, &session);
           if (!errors[i].ok()) break;
-          handle = HandleOf(session);
+          handle = SessionHandle::Of(session).ToString();
           plan.set_session_id(session.session_id());
           state = (*model)->SampleInitialState(world);
         } else {
@@ -644,7 +637,8 @@ int main(int argc, char** argv) {
     Usage(absl::StrCat(command, " takes ", what));
     return false;
   };
-  Client client(absl::GetFlag(FLAGS_server));
+  std::unique_ptr<Connection> connection = ConnectOrDie();
+  Connection& client = *connection;
   if (command == "domains") return need(0, "no arguments") ? Domains(client) : 2;
   if (command == "describe") return need(1, "DOMAIN") ? Describe(client, rest[0]) : 2;
   if (command == "create") return need(1, "DOMAIN") ? Create(client, rest[0]) : 2;

@@ -1,0 +1,85 @@
+// Copyright 2026 The pomcpe Authors.
+//
+// What every C++ client of pomcpe-server needs (the CLI, the load
+// generator, the tests): a channel with its credentials, call contexts that
+// carry the server's auth token and session tokens, session handles
+// ("ID:TOKEN"), and retries of UNAVAILABLE, so that a client rides through
+// a replica's death or a store that is briefly away.
+
+#ifndef POMCPE_CLIENT_CONNECTION_H_
+#define POMCPE_CLIENT_CONNECTION_H_
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "absl/time/time.h"
+#include "grpcpp/grpcpp.h"
+#include "pomcpe/v1/planner_service.grpc.pb.h"
+
+namespace pomcpe {
+
+struct ConnectionOptions {
+  std::string address = "127.0.0.1:50051";
+  // PEM files: with tls_ca the channel speaks TLS and verifies the server;
+  // with tls_cert and tls_key too it presents a client certificate.
+  std::string tls_ca;
+  std::string tls_cert;
+  std::string tls_key;
+  // The server's --auth_token_file token ("" for none).
+  std::string auth_token;
+  absl::Duration timeout = absl::Seconds(120);  // each call's deadline
+  bool wait_for_server = false;  // an unreachable server is waited for, up to timeout
+  // How long calls that fail UNAVAILABLE are retried, with backoff (zero:
+  // never).
+  absl::Duration retry_for = absl::Seconds(10);
+};
+
+// A session as clients name it: "ID:TOKEN", what `pomcpe create` prints.
+struct SessionHandle {
+  std::string id;
+  std::string token;
+
+  static SessionHandle Of(const pomcpe::v1::Session& session) {
+    return {session.session_id(), session.session_token()};
+  }
+  // "ID:TOKEN" -> handle; an id alone gets an empty token (and the server's
+  // UNAUTHENTICATED).
+  static SessionHandle Parse(const std::string& text);
+  std::string ToString() const { return id + ":" + token; }
+};
+
+class Connection {
+ public:
+  // INVALID_ARGUMENT when a TLS file cannot be read.
+  static absl::StatusOr<std::unique_ptr<Connection>> Open(const ConnectionOptions& options);
+
+  pomcpe::v1::Planner::StubInterface& api() { return *api_; }
+  std::shared_ptr<grpc::Channel> channel() const { return channel_; }
+  const ConnectionOptions& options() const { return options_; }
+
+  // A context whose deadline is the timeout from now, carrying the auth
+  // token and `session_tokens`.
+  std::unique_ptr<grpc::ClientContext> Context(
+      const std::vector<std::string>& session_tokens = {}) const;
+
+  // Runs `call` with a fresh Context(session_tokens) until it returns
+  // anything but UNAVAILABLE or retry_for has passed since the first try;
+  // waits 50 ms, doubling to 1 s, with jitter, between tries. Only for
+  // calls that are safe to repeat: Plan, GetBelief, Advance with its step.
+  grpc::Status Retry(const std::vector<std::string>& session_tokens,
+                     const std::function<grpc::Status(grpc::ClientContext*)>& call) const;
+
+ private:
+  Connection(ConnectionOptions options, std::shared_ptr<grpc::Channel> channel);
+
+  const ConnectionOptions options_;
+  std::shared_ptr<grpc::Channel> channel_;
+  std::unique_ptr<pomcpe::v1::Planner::StubInterface> api_;
+};
+
+}  // namespace pomcpe
+
+#endif  // POMCPE_CLIENT_CONNECTION_H_
