@@ -5,8 +5,13 @@ arrive as grpc.RpcError with the right code, and examples/agent.py plays
 episodes. Bounded: every call has a timeout and the server is stopped."""
 
 import os
+import shutil
+import socket
 import subprocess
 import sys
+import tempfile
+import threading
+import time
 import unittest
 
 BIN, SOURCE = sys.argv[1], sys.argv[2]
@@ -98,6 +103,66 @@ class PythonClientTest(unittest.TestCase):
         self.assertEqual([s.session_id for s in self.client.list_sessions()], [session.session_id])
         stranger.close()
         self.client.delete_session(session.session_id)
+
+    def test_a_retried_advance_is_answered_not_applied_twice(self):
+        session = self.client.create_session("tiger", seed=5)
+        sid = session.session_id
+        first = self.client.advance(sid, "listen", 0)
+        self.assertEqual(first.steps, 1)
+        self.client._steps[sid] = 0  # as if the answer had been lost
+        again = self.client.advance(sid, "listen", 0)
+        self.assertEqual(again.steps, 1)
+        self.assertEqual(again.belief, first.belief)
+        self.client._steps[sid] = 0
+        with self.assertRaises(grpc.RpcError) as caught:
+            self.client.advance(sid, "listen", 1)  # step 0 was heard otherwise
+        self.assertEqual(caught.exception.code(), grpc.StatusCode.FAILED_PRECONDITION)
+        self.client.delete_session(sid)
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+class RestartTest(unittest.TestCase):
+    """A server SIGKILLed and started again on its SQLite file, at the same
+    address, while the client calls: the calls are retried and the session
+    goes on where it was."""
+
+    def start(self):
+        server = subprocess.Popen([os.path.join(BIN, "pomcpe-server"),
+                                   "--address=" + self.address, "--state_dir=" + self.state],
+                                  stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+        assert server.stdout.readline().startswith("listening on ")
+        return server
+
+    def test_calls_ride_through_a_restart(self):
+        self.state = tempfile.mkdtemp()
+        self.address = "127.0.0.1:%d" % free_port()
+        server = self.start()
+        try:
+            client = PomcpeClient(self.address, timeout_s=10, retry_for_s=20)
+            session = client.create_session("tiger", seed=6)
+            sid = session.session_id
+            client.advance(sid, "listen", 0)
+            before = client.belief(sid, top_k=2)
+            server.kill()
+            server.wait()
+            restarted = []
+            threading.Thread(target=lambda: (time.sleep(0.5), restarted.append(self.start()))
+                             ).start()
+            # The server is down: these are retried until it is back.
+            after = client.belief(sid, top_k=2)
+            self.assertEqual(after, before)
+            self.assertEqual(client.advance(sid, "listen", 1).steps, 2)
+            client.close()
+            server = restarted[0]
+        finally:
+            server.kill()
+            server.wait()
+            shutil.rmtree(self.state, ignore_errors=True)
 
 
 if __name__ == "__main__":

@@ -11,8 +11,14 @@ sees python3-grpcio.
     client.advance(session.session_id, plan.best_action, observation)
 
 Every method raises grpc.RpcError with the server's status code and message
-on failure (INVALID_ARGUMENT, NOT_FOUND, FAILED_PRECONDITION, ...).
+on failure (INVALID_ARGUMENT, NOT_FOUND, FAILED_PRECONDITION, ...). Calls
+that fail UNAVAILABLE (a replica that died, a session store briefly away)
+are retried with backoff for up to retry_for_s seconds first; advance()
+sends the step the session is at, so a retried step is never applied twice.
 """
+
+import random
+import time
 
 import grpc
 from google.protobuf import duration_pb2
@@ -23,7 +29,7 @@ from pomcpe.v1 import planner_service_pb2_grpc as pb_grpc
 
 class PomcpeClient:
     def __init__(self, address, timeout_s=60.0, channel=None, tls_ca=None, tls_cert=None,
-                 tls_key=None, auth_token=None):
+                 tls_key=None, auth_token=None, retry_for_s=10.0):
         """tls_ca: path of PEM CA certificates to verify a TLS server with (None:
         plaintext); tls_cert / tls_key: a client certificate for mutual TLS;
         auth_token: the server's --auth_token_file token, if it has one.
@@ -32,6 +38,8 @@ class PomcpeClient:
         with every call on that session (metadata "pomcpe-session-token")."""
         self._auth = [("authorization", "Bearer " + auth_token)] if auth_token else []
         self._tokens = {}
+        self._steps = {}  # session id -> steps applied, for Advance's step
+        self._retry_for = retry_for_s
         if channel is None and tls_ca:
             def read(path):
                 with open(path, "rb") as f:
@@ -44,6 +52,21 @@ class PomcpeClient:
         self._channel = channel or grpc.insecure_channel(address)
         self._stub = pb_grpc.PlannerStub(self._channel)
         self._timeout = timeout_s
+
+    def _retry(self, call, *args, **kwargs):
+        """call(*args, **kwargs), again after UNAVAILABLE until retry_for_s has
+        passed: waits 50 ms doubling to 1 s, with jitter."""
+        give_up = time.monotonic() + self._retry_for
+        wait = 0.05
+        while True:
+            try:
+                return call(*args, **kwargs)
+            except grpc.RpcError as error:
+                now = time.monotonic()
+                if error.code() != grpc.StatusCode.UNAVAILABLE or now >= give_up:
+                    raise
+                time.sleep(min(give_up - now, wait * random.uniform(0.5, 1.0)))
+                wait = min(wait * 2, 1.0)
 
     @property
     def channel(self):
@@ -70,12 +93,22 @@ class PomcpeClient:
         file's text) or params="path=NAME" (a file under the server's
         --models_dir)."""
         config = pb.PlannerConfig(algorithm=pb.Algorithm.Value(algorithm), seed=seed, **planner)
-        session = self._stub.CreateSession(
+        # Retried too: an answer lost with a replica leaves an unused session,
+        # which the server's idle timeout removes.
+        session = self._retry(
+            self._stub.CreateSession,
             pb.CreateSessionRequest(domain=domain, params=params, planner=config,
                                     model_text=model_text),
             timeout=self._timeout, metadata=self._auth)
         self._tokens[session.session_id] = session.session_token
+        self._steps[session.session_id] = session.steps
         return session
+
+    def add_session(self, session_id, session_token, steps):
+        """Uses a session created elsewhere (another client, before a restart):
+        its token, and the step it is at."""
+        self._tokens[session_id] = session_token
+        self._steps[session_id] = steps
 
     def _metadata(self, session_id=None):
         """The auth token, and the token of `session_id` (None: of every session)."""
@@ -86,7 +119,8 @@ class PomcpeClient:
     def plan(self, session_id, time_budget_ms=0, max_simulations=0):
         budget = duration_pb2.Duration()
         budget.FromMilliseconds(int(time_budget_ms))
-        return self._stub.Plan(
+        return self._retry(
+            self._stub.Plan,
             pb.PlanRequest(session_id=session_id, time_budget=budget,
                            max_simulations=max_simulations),
             timeout=self._timeout, metadata=self._metadata(session_id))
@@ -94,6 +128,8 @@ class PomcpeClient:
     def advance(self, session_id, action, observation):
         """action / observation: an index (int) or a name (str)."""
         request = pb.AdvanceRequest(session_id=session_id)
+        if session_id in self._steps:
+            request.step = self._steps[session_id]
         if isinstance(action, str):
             request.action_name = action
         else:
@@ -102,11 +138,14 @@ class PomcpeClient:
             request.observation_name = observation
         else:
             request.observation_index = observation
-        return self._stub.Advance(request, timeout=self._timeout,
-                                  metadata=self._metadata(session_id))
+        response = self._retry(self._stub.Advance, request, timeout=self._timeout,
+                               metadata=self._metadata(session_id))
+        self._steps[session_id] = response.steps
+        return response
 
     def belief(self, session_id, top_k=10):
-        return self._stub.GetBelief(
+        return self._retry(
+            self._stub.GetBelief,
             pb.GetBeliefRequest(session_id=session_id, top_k=top_k), timeout=self._timeout,
             metadata=self._metadata(session_id))
 
@@ -114,6 +153,7 @@ class PomcpeClient:
         self._stub.DeleteSession(pb.DeleteSessionRequest(session_id=session_id),
                                  timeout=self._timeout, metadata=self._metadata(session_id))
         self._tokens.pop(session_id, None)
+        self._steps.pop(session_id, None)
 
     def list_sessions(self):
         """The sessions this client created (the server lists only those)."""
