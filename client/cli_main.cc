@@ -32,6 +32,7 @@
 #include <sstream>
 #include <algorithm>
 #include <memory>
+#include <mutex>
 #include <thread>
 #include <string>
 #include <vector>
@@ -82,6 +83,11 @@ ABSL_FLAG(absl::Duration, retry_for, absl::Seconds(10),
 ABSL_FLAG(int, step, -1,
           "advance: the step the session is at (default: asked of the server first), so "
           "that a retried Advance is never applied twice");
+ABSL_FLAG(bool, keep_sessions, false,
+          "run: leave each episode's session on the server instead of deleting it");
+ABSL_FLAG(std::string, history_out, "",
+          "run: write each episode's session id and its steps (action:observation ...) to "
+          "this file, one line per episode");
 ABSL_FLAG(int, sessions, 8, "load: concurrent sessions, one client thread each");
 ABSL_FLAG(int, rounds, 20, "load: Plan/Advance rounds per session");
 
@@ -405,15 +411,39 @@ int Health(Connection& client) {
   return serving ? 0 : 1;
 }
 
+// --history_out: one line per episode, "SESSION_ID a:o a:o ...", written
+// as episodes end (from several threads).
+class HistoryFile {
+ public:
+  explicit HistoryFile(const std::string& path) : out_(path) {}
+  bool ok() const { return static_cast<bool>(out_); }
+  void Write(const std::string& id, const std::vector<std::string>& steps) {
+    std::lock_guard<std::mutex> lock(mu_);
+    out_ << id;
+    for (const std::string& step : steps) out_ << " " << step;
+    out_ << std::endl;
+  }
+
+ private:
+  std::mutex mu_;
+  std::ofstream out_;
+};
+
 // One session on the server behind the runner's EpisodePlanner interface.
 class RemotePlanner final : public pomcpe::EpisodePlanner {
  public:
   // `session`: the handle ID:TOKEN.
-  RemotePlanner(Connection& client, std::string session, v1::PlanRequest plan)
-      : client_(client), session_(std::move(session)), plan_(std::move(plan)) {
+  // `history`: where the episode's steps are written when it ends (null: nowhere).
+  RemotePlanner(Connection& client, std::string session, v1::PlanRequest plan,
+                HistoryFile* history)
+      : client_(client), session_(std::move(session)), plan_(std::move(plan)),
+        history_(history) {
     plan_.set_session_id(IdOf(session_));
   }
-  ~RemotePlanner() override { DeleteQuietly(client_, session_); }
+  ~RemotePlanner() override {
+    if (history_ != nullptr) history_->Write(IdOf(session_), steps_taken_);
+    if (!absl::GetFlag(FLAGS_keep_sessions)) DeleteQuietly(client_, session_);
+  }
 
   absl::StatusOr<pomcpe::PlanResult> Plan() override {
     v1::PlanResponse r;
@@ -445,7 +475,10 @@ class RemotePlanner final : public pomcpe::EpisodePlanner {
     absl::Status s = ToAbsl(client_.Retry(TokenOf(session_), [&](grpc::ClientContext* context) {
       return client_.api().Advance(context, request, &r);
     }));
-    if (s.ok()) steps_ = r.steps();
+    if (s.ok()) {
+      steps_ = r.steps();
+      steps_taken_.push_back(absl::StrCat(action, ":", observation));
+    }
     return s;
   }
 
@@ -457,6 +490,8 @@ class RemotePlanner final : public pomcpe::EpisodePlanner {
   std::string session_;
   v1::PlanRequest plan_;
   int steps_ = 0;  // Advance calls applied so far
+  HistoryFile* history_;
+  std::vector<std::string> steps_taken_;  // "action:observation" per step
 };
 
 int Run(Connection& client) {
@@ -486,6 +521,11 @@ int Run(Connection& client) {
   *plan.mutable_time_budget() =
       TimeUtil::NanosecondsToDuration(absl::ToInt64Nanoseconds(config.time_per_step));
 
+  std::unique_ptr<HistoryFile> history;
+  if (const std::string path = absl::GetFlag(FLAGS_history_out); !path.empty()) {
+    history = std::make_unique<HistoryFile>(path);
+    if (!history->ok()) return Usage(absl::StrCat("--history_out: cannot write ", path));
+  }
   const bool tty = isatty(STDERR_FILENO);
   const auto start = std::chrono::steady_clock::now();
   auto results = pomcpe::RunEpisodesInParallel(
@@ -508,7 +548,7 @@ int Run(Connection& client) {
           return absl::Status(static_cast<absl::StatusCode>(s.error_code()),
                               absl::StrCat("CreateSession: ", s.error_message()));
         }
-        RemotePlanner remote(client, SessionHandle::Of(session).ToString(), plan);
+        RemotePlanner remote(client, SessionHandle::Of(session).ToString(), plan, history.get());
         return pomcpe::PlayEpisode(**model, remote, config.max_steps,
                                    pomcpe::WorldSeed(config.seed, i));
       },

@@ -85,3 +85,10 @@ target_link_libraries(durable_sessions_test PRIVATE pomcpe_service SQLite::SQLit
 target_compile_definitions(durable_sessions_test PRIVATE POMCPE_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 add_dependencies(durable_sessions_test pomcpe-server)
 gtest_discover_tests(durable_sessions_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+
+add_executable(failover_test failover_test.cc)
+target_link_libraries(failover_test PRIVATE pomcpe_service GTest::gtest_main)
+target_compile_definitions(failover_test PRIVATE POMCPE_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+  POMCPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(failover_test pomcpe-server pomcpe)
+gtest_discover_tests(failover_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -79,6 +79,16 @@ class ChildProcess {
     return rc == 0;
   }
 
+  // Waits for the process to end by itself; its exit code, or 128 + the
+  // signal that ended it.
+  int Wait() {
+    if (pid_ <= 0) return -1;
+    int status = 0;
+    ::waitpid(pid_, &status, 0);
+    pid_ = -1;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  }
+
   // Sends `signal` and waits for the process to end.
   void Kill(int signal) {
     if (pid_ <= 0) return;
