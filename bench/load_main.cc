@@ -42,6 +42,7 @@
 #include "planner/planner.h"
 #include "pomcpe/v1/planner_service.grpc.pb.h"
 #include "server/planner_config.h"
+#include "store/session_store.h"
 
 ABSL_FLAG(std::string, server, "127.0.0.1:50051", "host:port of the server (loopback only)");
 ABSL_FLAG(int, sessions, 8, "concurrent sessions, one client thread each");
@@ -56,6 +57,14 @@ ABSL_FLAG(int, overhead_samples, 500,
 ABSL_FLAG(int, server_pid, 0, "the server's process id, to report its RSS (0: not reported)");
 ABSL_FLAG(int, max_seconds, 600, "stop every session after this long");
 ABSL_FLAG(bool, json, false, "print one JSON object instead of a table");
+ABSL_FLAG(std::string, store, "",
+          "with --idle_sessions: the server's --session_store (sqlite:PATH, redis://...), to "
+          "report the records it holds and their bytes per session");
+ABSL_FLAG(int, restores, 0,
+          "instead of the load: create this many sessions on --server, take 3 steps in each, "
+          "then time each one's first call on --restore_server (a replica on the same store, "
+          "which loads it) and a second call there");
+ABSL_FLAG(std::string, restore_server, "", "with --restores: host:port of the other replica");
 ABSL_FLAG(int, idle_sessions, 0,
           "instead of the load: create this many sessions, never plan, and report the "
           "server's RSS per session (needs --server_pid), then delete them");
@@ -293,6 +302,21 @@ int RunIdle(PlannerClient* client, int count, int pid) {
     made.emplace_back(session.session_id(), session.session_token());
   }
   const double with = ProcMiB(pid, "VmRSS");
+  pomcpe::SessionStore::Usage stored;
+  if (const std::string spec = absl::GetFlag(FLAGS_store); !spec.empty()) {
+    absl::StatusOr<std::unique_ptr<pomcpe::SessionStore>> store =
+        pomcpe::OpenSessionStore(spec, {});
+    absl::StatusOr<pomcpe::SessionStore::Usage> usage =
+        store.ok() && *store != nullptr ? (*store)->Measure()
+                                        : absl::StatusOr<pomcpe::SessionStore::Usage>(
+                                              absl::InvalidArgumentError("no store"));
+    if (usage.ok()) {
+      stored = *usage;
+    } else {
+      std::cerr << "--store " << spec << ": " << usage.status() << "\n";
+      ++errors;
+    }
+  }
   for (const auto& [id, token] : made) {
     v1::DeleteSessionRequest request;
     request.set_session_id(id);
@@ -305,9 +329,11 @@ int RunIdle(PlannerClient* client, int count, int pid) {
     std::cout << absl::StrFormat(
         "{\"idle_sessions\": %d, \"domain\": \"%s\", \"particles\": %d, \"errors\": %d, "
         "\"server_rss_before_mib\": %.1f, \"server_rss_with_sessions_mib\": %.1f, "
-        "\"server_rss_after_delete_mib\": %.1f, \"kib_per_session\": %.2f}\n",
+        "\"server_rss_after_delete_mib\": %.1f, \"kib_per_session\": %.2f, "
+        "\"store_records\": %d, \"store_bytes_per_session\": %.0f}\n",
         made.size(), absl::GetFlag(FLAGS_domain), absl::GetFlag(FLAGS_particles), errors, before,
-        with, after, per);
+        with, after, per, stored.records,
+        stored.records > 0 ? static_cast<double>(stored.bytes) / stored.records : 0.0);
   } else {
     std::cout << absl::StrFormat(
         "%d idle %s sessions (%d particles): server RSS %.1f MiB before, %.1f MiB with them "
@@ -315,6 +341,68 @@ int RunIdle(PlannerClient* client, int count, int pid) {
         made.size(), absl::GetFlag(FLAGS_domain), absl::GetFlag(FLAGS_particles), before, with,
         per, after, errors);
   }
+  return errors == 0 ? 0 : 1;
+}
+
+// What a restore costs: sessions made and advanced on one replica, then
+// called on another that must load them from the shared store (the record
+// read, the model and planner rebuilt, the particles restored) before it
+// answers; a second call there is the same call without the restore.
+int RunRestores(PlannerClient* origin, PlannerClient* other, const pomcpe::Model& world,
+                int count) {
+  const absl::Duration timeout = absl::Seconds(30);
+  std::vector<double> first_ms, second_ms;
+  int errors = 0;
+  pomcpe::Rng rng(7);
+  for (int i = 0; i < count; ++i) {
+    v1::Session session;
+    grpc::Status s = origin->CreateSession(Context("", timeout).get(),
+                                           SessionRequest(static_cast<uint64_t>(i)), &session);
+    if (!s.ok()) {
+      if (++errors <= 3) std::cerr << "CreateSession: " << s.error_message() << "\n";
+      continue;
+    }
+    const std::string& token = session.session_token();
+    pomcpe::State state = world.SampleInitialState(rng);
+    for (int step = 0; step < 3 && s.ok(); ++step) {
+      v1::PlanRequest plan;
+      plan.set_session_id(session.session_id());
+      plan.set_max_simulations(100);
+      v1::PlanResponse planned;
+      s = origin->Plan(Context(token, timeout).get(), plan, &planned);
+      if (!s.ok()) break;
+      const pomcpe::StepResult result = world.Step(state, planned.best_action(), rng);
+      state = result.next;
+      v1::AdvanceRequest advance;
+      advance.set_session_id(session.session_id());
+      advance.set_action_index(planned.best_action());
+      advance.set_observation_index(result.observation);
+      advance.set_step(step);
+      v1::AdvanceResponse advanced;
+      s = origin->Advance(Context(token, timeout).get(), advance, &advanced);
+      if (result.terminal) break;
+    }
+    v1::GetBeliefRequest belief;
+    belief.set_session_id(session.session_id());
+    for (std::vector<double>* samples : {&first_ms, &second_ms}) {
+      v1::Belief answer;
+      const Clock::time_point sent = Clock::now();
+      grpc::Status b = other->GetBelief(Context(token, timeout).get(), belief, &answer);
+      samples->push_back(std::chrono::duration<double, std::milli>(Clock::now() - sent).count());
+      if (!b.ok()) s = b;
+    }
+    if (!s.ok() && ++errors <= 3) std::cerr << "restore: " << s.error_message() << "\n";
+    v1::DeleteSessionRequest del;
+    del.set_session_id(session.session_id());
+    v1::DeleteSessionResponse deleted;
+    origin->DeleteSession(Context(token, timeout).get(), del, &deleted);
+  }
+  const double first = Percentile(first_ms, 0.5), second = Percentile(second_ms, 0.5);
+  std::cout << absl::StrFormat(
+      "{\"restores\": %d, \"particles\": %d, \"errors\": %d, \"restoring_call_p50_ms\": %.3f, "
+      "\"restoring_call_p99_ms\": %.3f, \"plain_call_p50_ms\": %.3f, \"restore_p50_ms\": %.3f}\n",
+      first_ms.size(), absl::GetFlag(FLAGS_particles), errors, first,
+      Percentile(first_ms, 0.99), second, first - second);
   return errors == 0 ? 0 : 1;
 }
 
@@ -360,6 +448,16 @@ int main(int argc, char** argv) {
       return 2;
     }
     return RunIdle(clients[0].get(), absl::GetFlag(FLAGS_idle_sessions), pid);
+  }
+  if (absl::GetFlag(FLAGS_restores) > 0) {
+    const std::string other = absl::GetFlag(FLAGS_restore_server);
+    if (!IsLoopback(other)) {
+      std::cerr << "pomcpe-load: --restores needs --restore_server, a loopback address\n";
+      return 2;
+    }
+    std::unique_ptr<PlannerClient> second =
+        v1::Planner::NewStub(grpc::CreateChannel(other, grpc::InsecureChannelCredentials()));
+    return RunRestores(clients[0].get(), second.get(), *model, absl::GetFlag(FLAGS_restores));
   }
   const double rss_before = ProcMiB(pid, "VmRSS");
   Totals totals;

@@ -208,6 +208,16 @@ PlannerService::PlannerService(ServiceLimits limits)
   if (limits_.background_searches) search_workers_ = std::make_unique<SearchWorkers>();
 }
 
+grpc::Status PlannerService::Serve(const grpc::ServerContext& context, const char* method,
+                                   const std::string& session,
+                                   absl::FunctionRef<grpc::Status()> handler) {
+  RpcLog log(limits_.verbosity, method, session);
+  if (absl::Status auth = CheckServerToken(context, limits_.auth_token); !auth.ok()) {
+    return log.Done(ToGrpc(auth));
+  }
+  return log.Done(handler());
+}
+
 absl::StatusOr<PlanResult> PlannerService::Search(Planner& planner, Budget budget,
                                                   grpc::ServerContext* context,
                                                   CpuSlots::Hold* core) {
@@ -253,36 +263,32 @@ absl::StatusOr<PlanResult> PlannerService::Search(Planner& planner, Budget budge
 
 grpc::Status PlannerService::ListDomains(grpc::ServerContext* context, const v1::ListDomainsRequest*,
                                          v1::ListDomainsResponse* response) {
-  RpcLog log(limits_.verbosity, "ListDomains", "");
-  if (absl::Status auth = CheckServerToken(*context, limits_.auth_token); !auth.ok()) {
-    return log.Done(ToGrpc(auth));
-  }
-  for (const DomainInfo& info : BuiltinDomains()) {
-    v1::DomainInfo* d = response->add_domains();
-    d->set_name(info.name);
-    d->set_description(info.description);
-    for (const DomainParameter& p : info.parameters) {
-      v1::DomainParameter* q = d->add_parameters();
-      q->set_name(p.name);
-      q->set_default_value(p.default_value);
-      q->set_description(p.description);
+  return Serve(*context, "ListDomains", "", [&]() -> grpc::Status {
+    for (const DomainInfo& info : BuiltinDomains()) {
+      v1::DomainInfo* d = response->add_domains();
+      d->set_name(info.name);
+      d->set_description(info.description);
+      for (const DomainParameter& p : info.parameters) {
+        v1::DomainParameter* q = d->add_parameters();
+        q->set_name(p.name);
+        q->set_default_value(p.default_value);
+        q->set_description(p.description);
+      }
     }
-  }
-  return log.Done(grpc::Status::OK);
+    return grpc::Status::OK;
+  });
 }
 
 grpc::Status PlannerService::DescribeDomain(grpc::ServerContext* context,
                                             const v1::DescribeDomainRequest* request,
                                             v1::DomainDescription* response) {
-  RpcLog log(limits_.verbosity, "DescribeDomain", "");
-  if (absl::Status auth = CheckServerToken(*context, limits_.auth_token); !auth.ok()) {
-    return log.Done(ToGrpc(auth));
-  }
-  absl::StatusOr<std::unique_ptr<Model>> model =
-      LoadModel(request->domain(), request->params(), request->model_text(), limits_.models);
-  if (!model.ok()) return log.Done(ToGrpc(model.status()));
-  Describe(**model, request->domain(), request->params(), response);
-  return log.Done(grpc::Status::OK);
+  return Serve(*context, "DescribeDomain", "", [&]() -> grpc::Status {
+    absl::StatusOr<std::unique_ptr<Model>> model =
+        LoadModel(request->domain(), request->params(), request->model_text(), limits_.models);
+    if (!model.ok()) return ToGrpc(model.status());
+    Describe(**model, request->domain(), request->params(), response);
+    return grpc::Status::OK;
+  });
 }
 
 absl::StatusOr<DurableSessions::Built> PlannerService::Build(
@@ -315,23 +321,21 @@ absl::StatusOr<DurableSessions::Built> PlannerService::Build(
 grpc::Status PlannerService::CreateSession(grpc::ServerContext* context,
                                            const v1::CreateSessionRequest* request,
                                            v1::Session* response) {
-  RpcLog log(limits_.verbosity, "CreateSession", "");
-  if (absl::Status auth = CheckServerToken(*context, limits_.auth_token); !auth.ok()) {
-    return log.Done(ToGrpc(auth));
-  }
-  absl::StatusOr<DurableSessions::Created> created = sessions_.Create(*request);
-  if (!created.ok()) return log.Done(ToGrpc(created.status()));
-  Session& s = *created->session;
-  MutexLock lock(&s.mu);
-  response->set_session_id(s.id);
-  response->set_session_token(created->token);
-  Describe(*s.model, request->domain(), request->params(), response->mutable_domain());
-  *response->mutable_planner() =
-      ConfigFromOptions(s.planner->options(), request->planner().variant());
-  response->set_steps(0);
-  response->set_terminal(s.planner->terminal());
-  response->set_nodes(s.planner->node_count());
-  return log.Done(grpc::Status::OK);
+  return Serve(*context, "CreateSession", "", [&]() -> grpc::Status {
+    absl::StatusOr<DurableSessions::Created> created = sessions_.Create(*request);
+    if (!created.ok()) return ToGrpc(created.status());
+    Session& s = *created->session;
+    MutexLock lock(&s.mu);
+    response->set_session_id(s.id);
+    response->set_session_token(created->token);
+    Describe(*s.model, request->domain(), request->params(), response->mutable_domain());
+    *response->mutable_planner() =
+        ConfigFromOptions(s.planner->options(), request->planner().variant());
+    response->set_steps(0);
+    response->set_terminal(s.planner->terminal());
+    response->set_nodes(s.planner->node_count());
+    return grpc::Status::OK;
+  });
 }
 
 absl::StatusOr<std::shared_ptr<Session>> PlannerService::FindForCaller(
@@ -344,190 +348,178 @@ grpc::Status PlannerService::Plan(grpc::ServerContext* context, const v1::PlanRe
   // The budget counts from here: time spent waiting for the session or for
   // a core is the caller's time too.
   const absl::Time arrived = absl::Now();
-  RpcLog log(limits_.verbosity, "Plan", request->session_id());
-  if (absl::Status auth = CheckServerToken(*context, limits_.auth_token); !auth.ok()) {
-    return log.Done(ToGrpc(auth));
-  }
-  absl::StatusOr<Budget> budget = ToBudget(*request, limits_);
-  if (!budget.ok()) return log.Done(ToGrpc(budget.status()));
-  absl::StatusOr<std::shared_ptr<Session>> session = FindForCaller(*context, request->session_id());
-  if (!session.ok()) return log.Done(ToGrpc(session.status()));
-  Session& s = **session;
-  MutexLock lock(&s.mu);
-  if (absl::Status synced = sessions_.Sync(s); !synced.ok()) return log.Done(ToGrpc(synced));
-  budget->deadline = Deadline(*context, limits_.deadline_margin);
-  budget->started = arrived;
-  const absl::Time end =
-      std::min(budget->deadline, budget->time > absl::ZeroDuration() ? arrived + budget->time
-                                                                     : absl::InfiniteFuture());
-  CpuSlots::Hold core(search_slots_.get(), end, /*urgent=*/false,
-                      s.planner->options().search_threads);
-  absl::StatusOr<PlanResult> result = Search(*s.planner, *budget, context, &core);
-  if (!result.ok()) return log.Done(ToGrpc(result.status()));
-  FillPlan(*s.model, *result, response);
-  response->set_final(true);
-  s.last_used = absl::Now();
-  return log.Done(grpc::Status::OK);
+  return Serve(*context, "Plan", request->session_id(), [&]() -> grpc::Status {
+    absl::StatusOr<Budget> budget = ToBudget(*request, limits_);
+    if (!budget.ok()) return ToGrpc(budget.status());
+    absl::StatusOr<std::shared_ptr<Session>> session = FindForCaller(*context, request->session_id());
+    if (!session.ok()) return ToGrpc(session.status());
+    Session& s = **session;
+    MutexLock lock(&s.mu);
+    if (absl::Status synced = sessions_.Sync(s); !synced.ok()) return ToGrpc(synced);
+    budget->deadline = Deadline(*context, limits_.deadline_margin);
+    budget->started = arrived;
+    const absl::Time end =
+        std::min(budget->deadline, budget->time > absl::ZeroDuration() ? arrived + budget->time
+                                                                       : absl::InfiniteFuture());
+    CpuSlots::Hold core(search_slots_.get(), end, /*urgent=*/false,
+                        s.planner->options().search_threads);
+    absl::StatusOr<PlanResult> result = Search(*s.planner, *budget, context, &core);
+    if (!result.ok()) return ToGrpc(result.status());
+    FillPlan(*s.model, *result, response);
+    response->set_final(true);
+    s.last_used = absl::Now();
+    return grpc::Status::OK;
+  });
 }
 
 grpc::Status PlannerService::PlanStream(grpc::ServerContext* context,
                                         const v1::PlanStreamRequest* request,
                                         grpc::ServerWriter<v1::PlanResponse>* writer) {
-  RpcLog log(limits_.verbosity, "PlanStream", request->plan().session_id());
-  if (absl::Status auth = CheckServerToken(*context, limits_.auth_token); !auth.ok()) {
-    return log.Done(ToGrpc(auth));
-  }
-  absl::StatusOr<Budget> total = ToBudget(request->plan(), limits_);
-  if (!total.ok()) return log.Done(ToGrpc(total.status()));
-  absl::Duration interval = absl::Milliseconds(100);
-  if (request->has_report_interval()) {
-    const auto& d = request->report_interval();
-    interval = absl::Seconds(d.seconds()) + absl::Nanoseconds(d.nanos());
-    if (interval < absl::Milliseconds(1)) {
-      return log.Done(Invalid("report_interval must be at least 1ms"));
+  return Serve(*context, "PlanStream", request->plan().session_id(), [&]() -> grpc::Status {
+    absl::StatusOr<Budget> total = ToBudget(request->plan(), limits_);
+    if (!total.ok()) return ToGrpc(total.status());
+    absl::Duration interval = absl::Milliseconds(100);
+    if (request->has_report_interval()) {
+      const auto& d = request->report_interval();
+      interval = absl::Seconds(d.seconds()) + absl::Nanoseconds(d.nanos());
+      if (interval < absl::Milliseconds(1)) {
+        return Invalid("report_interval must be at least 1ms");
+      }
     }
-  }
-  absl::StatusOr<std::shared_ptr<Session>> session =
-      FindForCaller(*context, request->plan().session_id());
-  if (!session.ok()) return log.Done(ToGrpc(session.status()));
-  Session& s = **session;
-  MutexLock lock(&s.mu);
-  if (absl::Status synced = sessions_.Sync(s); !synced.ok()) return log.Done(ToGrpc(synced));
-  // The search runs in slices of one interval each; the tree persists, so the
-  // slices are one search. Statistics accumulate across slices.
-  const absl::Time start = absl::Now();
-  const absl::Time end = total->time > absl::ZeroDuration() ? start + total->time
-                                                            : absl::InfiniteFuture();
-  const absl::Time deadline = Deadline(*context, limits_.deadline_margin);
-  CpuSlots::Hold core(search_slots_.get(), std::min(end, deadline), /*urgent=*/false,
-                      s.planner->options().search_threads);
-  int64_t simulations = 0;
-  PlanResult last;
-  bool done = false;
-  while (!done) {
-    Budget slice;
-    slice.time = std::min(interval, end - absl::Now());
-    if (slice.time <= absl::ZeroDuration()) slice.time = absl::Nanoseconds(1);
-    if (total->simulations > 0) slice.simulations = total->simulations - simulations;
-    slice.deadline = deadline;
-    absl::StatusOr<PlanResult> r = Search(*s.planner, slice, context, &core);
-    if (!r.ok()) return log.Done(ToGrpc(r.status()));
-    simulations += r->simulations;
-    last = *r;
-    done = r->stopped_early || absl::Now() >= end ||
-           (total->simulations > 0 && simulations >= total->simulations);
-    v1::PlanResponse message;
-    FillPlan(*s.model, last, &message);
-    message.set_simulations(simulations);
-    *message.mutable_elapsed() =
-        TimeUtil::NanosecondsToDuration(absl::ToInt64Nanoseconds(absl::Now() - start));
-    message.set_final(done);
-    if (!writer->Write(message)) break;  // the client went away
-  }
-  s.last_used = absl::Now();
-  if (context->IsCancelled()) return log.Done(grpc::Status::CANCELLED);
-  return log.Done(grpc::Status::OK);
+    absl::StatusOr<std::shared_ptr<Session>> session =
+        FindForCaller(*context, request->plan().session_id());
+    if (!session.ok()) return ToGrpc(session.status());
+    Session& s = **session;
+    MutexLock lock(&s.mu);
+    if (absl::Status synced = sessions_.Sync(s); !synced.ok()) return ToGrpc(synced);
+    // The search runs in slices of one interval each; the tree persists, so the
+    // slices are one search. Statistics accumulate across slices.
+    const absl::Time start = absl::Now();
+    const absl::Time end = total->time > absl::ZeroDuration() ? start + total->time
+                                                              : absl::InfiniteFuture();
+    const absl::Time deadline = Deadline(*context, limits_.deadline_margin);
+    CpuSlots::Hold core(search_slots_.get(), std::min(end, deadline), /*urgent=*/false,
+                        s.planner->options().search_threads);
+    int64_t simulations = 0;
+    PlanResult last;
+    bool done = false;
+    while (!done) {
+      Budget slice;
+      slice.time = std::min(interval, end - absl::Now());
+      if (slice.time <= absl::ZeroDuration()) slice.time = absl::Nanoseconds(1);
+      if (total->simulations > 0) slice.simulations = total->simulations - simulations;
+      slice.deadline = deadline;
+      absl::StatusOr<PlanResult> r = Search(*s.planner, slice, context, &core);
+      if (!r.ok()) return ToGrpc(r.status());
+      simulations += r->simulations;
+      last = *r;
+      done = r->stopped_early || absl::Now() >= end ||
+             (total->simulations > 0 && simulations >= total->simulations);
+      v1::PlanResponse message;
+      FillPlan(*s.model, last, &message);
+      message.set_simulations(simulations);
+      *message.mutable_elapsed() =
+          TimeUtil::NanosecondsToDuration(absl::ToInt64Nanoseconds(absl::Now() - start));
+      message.set_final(done);
+      if (!writer->Write(message)) break;  // the client went away
+    }
+    s.last_used = absl::Now();
+    if (context->IsCancelled()) return grpc::Status::CANCELLED;
+    return grpc::Status::OK;
+  });
 }
 
 grpc::Status PlannerService::Advance(grpc::ServerContext* context, const v1::AdvanceRequest* request,
                                      v1::AdvanceResponse* response) {
-  RpcLog log(limits_.verbosity, "Advance", request->session_id());
-  if (absl::Status auth = CheckServerToken(*context, limits_.auth_token); !auth.ok()) {
-    return log.Done(ToGrpc(auth));
-  }
-  absl::StatusOr<std::shared_ptr<Session>> session = FindForCaller(*context, request->session_id());
-  if (!session.ok()) return log.Done(ToGrpc(session.status()));
-  Session& s = **session;
-  if (request->action_case() == v1::AdvanceRequest::ACTION_NOT_SET) {
-    return log.Done(Invalid("give the action as action_index or action_name"));
-  }
-  if (request->observation_case() == v1::AdvanceRequest::OBSERVATION_NOT_SET) {
-    return log.Done(Invalid("give the observation as observation_index or observation_name"));
-  }
-  absl::StatusOr<int> action =
-      Resolve(*s.model, true, request->action_case() == v1::AdvanceRequest::kActionName,
-              request->action_name(), request->action_index());
-  if (!action.ok()) return log.Done(ToGrpc(action.status()));
-  absl::StatusOr<int> observation = Resolve(
-      *s.model, false, request->observation_case() == v1::AdvanceRequest::kObservationName,
-      request->observation_name(), request->observation_index());
-  if (!observation.ok()) return log.Done(ToGrpc(observation.status()));
-  MutexLock lock(&s.mu);
-  if (absl::Status synced = sessions_.Sync(s); !synced.ok()) return log.Done(ToGrpc(synced));
-  // Advance moves the kept subtree and tops the root up, milliseconds on a
-  // big tree: under admission control it is CPU work like a search, and
-  // takes a slot rather than running beside two searches on two cores. It
-  // goes ahead of the waiting searches (urgent): an agent waits on it, and
-  // behind 32 searches' turns it took 17 ms at p50 (docs/performance.md).
-  CpuSlots::Hold core(search_slots_.get(), Deadline(*context, limits_.deadline_margin),
-                      /*urgent=*/true, s.planner->options().search_threads);
-  absl::StatusOr<DurableSessions::Applied> applied = sessions_.Advance(
-      s, *action, *observation,
-      request->has_step() ? std::optional<int>(request->step()) : std::nullopt);
-  if (!applied.ok()) return log.Done(ToGrpc(applied.status()));
-  // A retry of the step last applied answers from the same root, which no
-  // Plan changes: the same answer as the first time.
-  FillBelief(*s.planner, 10, response->mutable_belief());
-  response->set_steps(s.steps);
-  response->set_terminal(s.planner->terminal());
-  return log.Done(grpc::Status::OK);
+  return Serve(*context, "Advance", request->session_id(), [&]() -> grpc::Status {
+    absl::StatusOr<std::shared_ptr<Session>> session = FindForCaller(*context, request->session_id());
+    if (!session.ok()) return ToGrpc(session.status());
+    Session& s = **session;
+    if (request->action_case() == v1::AdvanceRequest::ACTION_NOT_SET) {
+      return Invalid("give the action as action_index or action_name");
+    }
+    if (request->observation_case() == v1::AdvanceRequest::OBSERVATION_NOT_SET) {
+      return Invalid("give the observation as observation_index or observation_name");
+    }
+    absl::StatusOr<int> action =
+        Resolve(*s.model, true, request->action_case() == v1::AdvanceRequest::kActionName,
+                request->action_name(), request->action_index());
+    if (!action.ok()) return ToGrpc(action.status());
+    absl::StatusOr<int> observation = Resolve(
+        *s.model, false, request->observation_case() == v1::AdvanceRequest::kObservationName,
+        request->observation_name(), request->observation_index());
+    if (!observation.ok()) return ToGrpc(observation.status());
+    MutexLock lock(&s.mu);
+    if (absl::Status synced = sessions_.Sync(s); !synced.ok()) return ToGrpc(synced);
+    // Advance moves the kept subtree and tops the root up, milliseconds on a
+    // big tree: under admission control it is CPU work like a search, and
+    // takes a slot rather than running beside two searches on two cores. It
+    // goes ahead of the waiting searches (urgent): an agent waits on it, and
+    // behind 32 searches' turns it took 17 ms at p50 (docs/performance.md).
+    CpuSlots::Hold core(search_slots_.get(), Deadline(*context, limits_.deadline_margin),
+                        /*urgent=*/true, s.planner->options().search_threads);
+    absl::StatusOr<DurableSessions::Applied> applied = sessions_.Advance(
+        s, *action, *observation,
+        request->has_step() ? std::optional<int>(request->step()) : std::nullopt);
+    if (!applied.ok()) return ToGrpc(applied.status());
+    // A retry of the step last applied answers from the same root, which no
+    // Plan changes: the same answer as the first time.
+    FillBelief(*s.planner, 10, response->mutable_belief());
+    response->set_steps(s.steps);
+    response->set_terminal(s.planner->terminal());
+    return grpc::Status::OK;
+  });
 }
 
 grpc::Status PlannerService::GetBelief(grpc::ServerContext* context, const v1::GetBeliefRequest* request,
                                        v1::Belief* response) {
-  RpcLog log(limits_.verbosity, "GetBelief", request->session_id());
-  if (absl::Status auth = CheckServerToken(*context, limits_.auth_token); !auth.ok()) {
-    return log.Done(ToGrpc(auth));
-  }
-  if (request->top_k() < 0 || request->top_k() > 1000) {
-    return log.Done(Invalid(absl::StrCat("top_k must be in [0, 1000], got ", request->top_k())));
-  }
-  absl::StatusOr<std::shared_ptr<Session>> session = FindForCaller(*context, request->session_id());
-  if (!session.ok()) return log.Done(ToGrpc(session.status()));
-  Session& s = **session;
-  MutexLock lock(&s.mu);
-  if (absl::Status synced = sessions_.Sync(s); !synced.ok()) return log.Done(ToGrpc(synced));
-  FillBelief(*s.planner, request->top_k() == 0 ? 10 : request->top_k(), response);
-  return log.Done(grpc::Status::OK);
+  return Serve(*context, "GetBelief", request->session_id(), [&]() -> grpc::Status {
+    if (request->top_k() < 0 || request->top_k() > 1000) {
+      return Invalid(absl::StrCat("top_k must be in [0, 1000], got ", request->top_k()));
+    }
+    absl::StatusOr<std::shared_ptr<Session>> session = FindForCaller(*context, request->session_id());
+    if (!session.ok()) return ToGrpc(session.status());
+    Session& s = **session;
+    MutexLock lock(&s.mu);
+    if (absl::Status synced = sessions_.Sync(s); !synced.ok()) return ToGrpc(synced);
+    FillBelief(*s.planner, request->top_k() == 0 ? 10 : request->top_k(), response);
+    return grpc::Status::OK;
+  });
 }
 
 grpc::Status PlannerService::DeleteSession(grpc::ServerContext* context,
                                            const v1::DeleteSessionRequest* request,
                                            v1::DeleteSessionResponse*) {
-  RpcLog log(limits_.verbosity, "DeleteSession", request->session_id());
-  if (absl::Status auth = CheckServerToken(*context, limits_.auth_token); !auth.ok()) {
-    return log.Done(ToGrpc(auth));
-  }
-  absl::StatusOr<std::shared_ptr<Session>> session =
-      FindForCaller(*context, request->session_id());
-  if (!session.ok()) return log.Done(ToGrpc(session.status()));
-  return log.Done(ToGrpc(sessions_.Delete(request->session_id())));
+  return Serve(*context, "DeleteSession", request->session_id(), [&]() -> grpc::Status {
+    absl::StatusOr<std::shared_ptr<Session>> session =
+        FindForCaller(*context, request->session_id());
+    if (!session.ok()) return ToGrpc(session.status());
+    return ToGrpc(sessions_.Delete(request->session_id()));
+  });
 }
 
 grpc::Status PlannerService::ListSessions(grpc::ServerContext* context, const v1::ListSessionsRequest*,
                                           v1::ListSessionsResponse* response) {
-  RpcLog log(limits_.verbosity, "ListSessions", "");
-  if (absl::Status auth = CheckServerToken(*context, limits_.auth_token); !auth.ok()) {
-    return log.Done(ToGrpc(auth));
-  }
-  const absl::Time now = absl::Now();
-  for (const std::shared_ptr<Session>& s : sessions_.List(SessionTokens(*context))) {
-    v1::SessionSummary* out = response->add_sessions();
-    out->set_session_id(s->id);
-    out->set_domain(s->domain);
-    out->set_params(s->params);
-    // A session busy planning is listed without waiting for it.
-    if (!s->mu.TryLock()) continue;
-    out->set_algorithm(s->planner->options().algorithm == Algorithm::kPomcp ? v1::POMCP
-                                                                           : v1::POMCPE);
-    out->set_steps(s->steps);
-    out->set_terminal(s->planner->terminal());
-    out->set_nodes(s->planner->node_count());
-    *out->mutable_idle() =
-        TimeUtil::NanosecondsToDuration(absl::ToInt64Nanoseconds(now - s->last_used));
-    s->mu.Unlock();
-  }
-  return log.Done(grpc::Status::OK);
+  return Serve(*context, "ListSessions", "", [&]() -> grpc::Status {
+    const absl::Time now = absl::Now();
+    for (const std::shared_ptr<Session>& s : sessions_.List(SessionTokens(*context))) {
+      v1::SessionSummary* out = response->add_sessions();
+      out->set_session_id(s->id);
+      out->set_domain(s->domain);
+      out->set_params(s->params);
+      // A session busy planning is listed without waiting for it.
+      if (!s->mu.TryLock()) continue;
+      out->set_algorithm(s->planner->options().algorithm == Algorithm::kPomcp ? v1::POMCP
+                                                                             : v1::POMCPE);
+      out->set_steps(s->steps);
+      out->set_terminal(s->planner->terminal());
+      out->set_nodes(s->planner->node_count());
+      *out->mutable_idle() =
+          TimeUtil::NanosecondsToDuration(absl::ToInt64Nanoseconds(now - s->last_used));
+      s->mu.Unlock();
+    }
+    return grpc::Status::OK;
+  });
 }
 
 }  // namespace pomcpe

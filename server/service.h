@@ -10,6 +10,7 @@
 
 #include <memory>
 
+#include "absl/functional/function_ref.h"
 #include "absl/time/time.h"
 #include "pomcpe/v1/planner_service.grpc.pb.h"
 #include "server/model_source.h"
@@ -93,6 +94,12 @@ class PlannerService final : public pomcpe::v1::Planner::Service {
   SessionManager& sessions() { return sessions_.memory(); }
 
  private:
+  // What every call shares: the server-wide token (--auth_token_file)
+  // checked before the handler runs, and one log line per call with its
+  // method, session, code and duration (at --v=1).
+  grpc::Status Serve(const grpc::ServerContext& context, const char* method,
+                     const std::string& session, absl::FunctionRef<grpc::Status()> handler);
+
   // The session `id` when the call carries its token: NOT_FOUND,
   // UNAUTHENTICATED (no token) or PERMISSION_DENIED (wrong token) otherwise.
   absl::StatusOr<std::shared_ptr<Session>> FindForCaller(const grpc::ServerContext& context,
