@@ -59,7 +59,10 @@ std::string DurableSessions::SealedState(int steps, const History& history,
 
 absl::StatusOr<DurableSessions::Created> DurableSessions::Create(
     const v1::CreateSessionRequest& request) {
-  // Refuse before building a planner (its particles cost time); Add checks again.
+  // Refuse before building a planner (its particles cost time); Add checks
+  // again. With a store, memory holds the sessions in use and the store the
+  // rest: the least recently used leaves memory to make room.
+  if (store_ != nullptr) memory_.MakeRoom();
   if (absl::Status full = memory_.CheckCapacity(); !full.ok()) return full;
   absl::StatusOr<Built> built = build_(request);
   if (!built.ok()) return built.status();
@@ -156,6 +159,7 @@ absl::StatusOr<std::shared_ptr<Session>> DurableSessions::Restore(
     session->last_used = absl::Now();
     session->store_touched = record->last_write;
   }
+  memory_.MakeRoom();
   return memory_.Add(std::move(session));
 }
 

@@ -17,6 +17,9 @@
 //    the winner stored.
 //  - Whatever the store refuses leaves memory as it was: a step is applied
 //    in memory only after the store has it.
+//  - Memory holds at most --max_sessions sessions; with a store, the least
+//    recently used one that no call holds leaves memory (not the store) to
+//    make room for another, and is loaded again on its next call.
 //
 // Without a store (--session_store=memory) the same calls keep sessions in
 // memory only.

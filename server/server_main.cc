@@ -22,7 +22,10 @@
 
 ABSL_FLAG(std::string, address, "127.0.0.1:50051",
           "host:port to listen on; port 0 picks a free one");
-ABSL_FLAG(int, max_sessions, 1000, "sessions the server holds at most");
+ABSL_FLAG(int, max_sessions, 1000,
+          "sessions held in memory at most; with a session store the least recently used "
+          "idle one leaves memory (it stays stored) to make room, with --session_store=memory "
+          "CreateSession is refused instead");
 ABSL_FLAG(int64_t, max_nodes_per_session, 2000000,
           "belief nodes per session tree; the tree stops growing there (0: unlimited)");
 ABSL_FLAG(absl::Duration, max_budget, absl::Seconds(60), "longest time budget a Plan may ask");

@@ -116,6 +116,23 @@ absl::Status SessionManager::Remove(const std::string& id) {
   return absl::OkStatus();
 }
 
+bool SessionManager::MakeRoom() {
+  if (size() < static_cast<size_t>(limits_.max_sessions)) return true;
+  std::shared_ptr<Session> oldest;
+  absl::Time oldest_use = absl::InfiniteFuture();
+  for (const std::shared_ptr<Session>& s : List()) {
+    // A session in a call holds its lock and stays.
+    if (!s->mu.TryLock()) continue;
+    if (s->last_used < oldest_use) {
+      oldest_use = s->last_used;
+      oldest = s;
+    }
+    s->mu.Unlock();
+  }
+  if (oldest != nullptr) (void)Remove(oldest->id);
+  return size() < static_cast<size_t>(limits_.max_sessions);
+}
+
 std::vector<std::shared_ptr<Session>> SessionManager::List() const {
   std::lock_guard<std::mutex> lock(mu_);
   std::vector<std::shared_ptr<Session>> out;

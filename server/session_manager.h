@@ -84,6 +84,12 @@ class SessionManager {
   // that raced another): returns the one held. RESOURCE_EXHAUSTED at
   // max_sessions.
   absl::StatusOr<std::shared_ptr<Session>> Add(std::shared_ptr<Session> session);
+  // When max_sessions sessions are held, removes the least recently used one
+  // that no call holds, to make room for another (for sessions that a store
+  // keeps: the one removed is loaded again on its next call). Returns whether
+  // there is room now.
+  bool MakeRoom();
+
   // NOT_FOUND for an unknown id. The session stays valid while the caller
   // holds it, even if it is deleted meanwhile.
   absl::StatusOr<std::shared_ptr<Session>> Find(const std::string& id) const;

@@ -279,6 +279,31 @@ TEST(SqliteStore, ARetriedAdvanceAnswersAsTheFirstAndAppliesNothing) {
   ExpectSameBelief(first.belief(), Belief(client, s));
 }
 
+TEST(SqliteStore, AtMaxSessionsTheLeastRecentlyUsedLeavesMemoryNotTheStore) {
+  Dir dir;
+  ServerProcess server;
+  std::string error;
+  ASSERT_TRUE(server.Start(ServerBinary(), {"--state_dir=" + (dir / "state"), "--max_sessions=2"},
+                           dir / "log", &error)) << error;
+  Client client(server.address());
+  std::vector<v1::Session> sessions(4);
+  std::vector<World> worlds(4);  // each session's own
+  for (size_t i = 0; i < sessions.size(); ++i) {
+    ASSERT_TRUE(client->CreateSession(client.Context("").get(), Request(), &sessions[i]).ok());
+    Play(client, sessions[i], worlds[i], 1);
+  }
+  // Every one of them is still there, with its step, two at a time in memory.
+  for (size_t i = 0; i < sessions.size(); ++i) {
+    const v1::Session& s = sessions[i];
+    v1::ListSessionsRequest list;
+    v1::ListSessionsResponse listed;
+    ASSERT_TRUE(client->ListSessions(client.Context(s.session_token()).get(), list, &listed).ok());
+    ASSERT_EQ(listed.sessions_size(), 1);
+    EXPECT_EQ(listed.sessions(0).steps(), 1);
+    Play(client, s, worlds[i], 1, 1);
+  }
+}
+
 // Runs `sql` on the SQLite file at `path` (the server must not be running).
 void Sql(const std::string& path, const std::string& sql) {
   sqlite3* db = nullptr;
