@@ -34,7 +34,7 @@ CREATE INDEX IF NOT EXISTS pomcpe_sessions_by_last_write ON pomcpe_sessions (las
 // The statements, prepared once; the ? are bound in this order.
 enum Statement {
   kInsert,      // id, token_hash, last_write_us, spec, state
-  kLoad,        // id -> version, last_write_us, spec, state
+  kLoad,        // id -> version, last_write_us, state, spec
   kLoadState,   // id -> version, last_write_us, state
   kVersion,     // id -> version
   kSwap,        // state, last_write_us, id, expected version
@@ -48,7 +48,7 @@ enum Statement {
 constexpr const char* kSql[kStatements] = {
     "INSERT INTO pomcpe_sessions (id, token_hash, version, last_write_us, spec, state) "
     "VALUES (?, ?, 0, ?, ?, ?)",
-    "SELECT version, last_write_us, spec, state FROM pomcpe_sessions WHERE id = ?",
+    "SELECT version, last_write_us, state, spec FROM pomcpe_sessions WHERE id = ?",
     "SELECT version, last_write_us, state FROM pomcpe_sessions WHERE id = ?",
     "SELECT version FROM pomcpe_sessions WHERE id = ?",
     "UPDATE pomcpe_sessions SET state = ?, last_write_us = ?, version = version + 1 "
@@ -108,30 +108,10 @@ class SqliteStore final : public SessionStore {
   }
 
   absl::StatusOr<StoredSession> Load(absl::string_view id) override {
-    MutexLock lock(&mu_);
-    Query s = Bind(kLoad, {Text(id)});
-    const int rc = sqlite3_step(s);
-    if (rc == SQLITE_DONE) return Missing(id);
-    if (rc != SQLITE_ROW) return Failure("load");
-    StoredSession out;
-    out.version = sqlite3_column_int64(s, 0);
-    out.last_write = absl::FromUnixMicros(sqlite3_column_int64(s, 1));
-    out.spec = Blob(s, 2);
-    out.state = Blob(s, 3);
-    return out;
+    return Fetch(id, /*with_spec=*/true);
   }
-
   absl::StatusOr<StoredSession> LoadState(absl::string_view id) override {
-    MutexLock lock(&mu_);
-    Query s = Bind(kLoadState, {Text(id)});
-    const int rc = sqlite3_step(s);
-    if (rc == SQLITE_DONE) return Missing(id);
-    if (rc != SQLITE_ROW) return Failure("load");
-    StoredSession out;
-    out.version = sqlite3_column_int64(s, 0);
-    out.last_write = absl::FromUnixMicros(sqlite3_column_int64(s, 1));
-    out.state = Blob(s, 2);
-    return out;
+    return Fetch(id, /*with_spec=*/false);
   }
 
   absl::StatusOr<int64_t> Version(absl::string_view id) override {
@@ -250,6 +230,21 @@ class SqliteStore final : public SessionStore {
       ++i;
     }
     return Query(s);
+  }
+
+  // kLoad or kLoadState: version, last write, then the state (and the spec).
+  absl::StatusOr<StoredSession> Fetch(absl::string_view id, bool with_spec) {
+    MutexLock lock(&mu_);
+    Query s = Bind(with_spec ? kLoad : kLoadState, {Text(id)});
+    const int rc = sqlite3_step(s);
+    if (rc == SQLITE_DONE) return Missing(id);
+    if (rc != SQLITE_ROW) return Failure("load");
+    StoredSession out;
+    out.version = sqlite3_column_int64(s, 0);
+    out.last_write = absl::FromUnixMicros(sqlite3_column_int64(s, 1));
+    out.state = Blob(s, 2);
+    if (with_spec) out.spec = Blob(s, 3);
+    return out;
   }
 
   absl::Status Failure(absl::string_view what) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {

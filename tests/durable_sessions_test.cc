@@ -36,22 +36,6 @@ constexpr char kParams[] = "k1=1,k2=1";
 
 std::string ServerBinary() { return std::string(POMCPE_BIN_DIR) + "/pomcpe-server"; }
 
-class Dir {
- public:
-  Dir() {
-    char dir[] = "/tmp/pomcpe-durable-XXXXXX";
-    path_ = ::mkdtemp(dir);
-  }
-  ~Dir() {
-    std::error_code ignored;
-    std::filesystem::remove_all(path_, ignored);
-  }
-  std::string operator/(const std::string& name) const { return path_ + "/" + name; }
-
- private:
-  std::string path_;
-};
-
 // A client of one server address, holding the tokens it was given.
 class Client {
  public:
@@ -186,7 +170,7 @@ void ExpectPlan(const PlanResult& expected, const v1::PlanResponse& got) {
 }
 
 TEST(SqliteStore, ASessionSurvivesSigkillWithItsBeliefTokenAndNextPlan) {
-  Dir dir;
+  TempDir dir;
   const std::vector<std::string> flags = {"--state_dir=" + (dir / "state")};
   ServerProcess server;
   std::string error;
@@ -250,7 +234,7 @@ TEST(SqliteStore, ASessionSurvivesSigkillWithItsBeliefTokenAndNextPlan) {
 }
 
 TEST(SqliteStore, ARetriedAdvanceAnswersAsTheFirstAndAppliesNothing) {
-  Dir dir;
+  TempDir dir;
   ServerProcess server;
   std::string error;
   ASSERT_TRUE(server.Start(ServerBinary(), {"--state_dir=" + (dir / "state")}, dir / "log",
@@ -280,7 +264,7 @@ TEST(SqliteStore, ARetriedAdvanceAnswersAsTheFirstAndAppliesNothing) {
 }
 
 TEST(SqliteStore, AtMaxSessionsTheLeastRecentlyUsedLeavesMemoryNotTheStore) {
-  Dir dir;
+  TempDir dir;
   ServerProcess server;
   std::string error;
   ASSERT_TRUE(server.Start(ServerBinary(), {"--state_dir=" + (dir / "state"), "--max_sessions=2"},
@@ -316,7 +300,7 @@ void Sql(const std::string& path, const std::string& sql) {
 }
 
 TEST(SqliteStore, CorruptOrTruncatedRecordsAreRefusedForTheirSessionAlone) {
-  Dir dir;
+  TempDir dir;
   const std::vector<std::string> flags = {"--state_dir=" + (dir / "state")};
   ServerProcess server;
   std::string error;
@@ -367,7 +351,7 @@ class RedisReplicas : public ::testing::Test {
     }
   }
 
-  Dir dir_;
+  TempDir dir_;
   LocalRedis redis_;
   ServerProcess replicas_[2];
   std::vector<std::unique_ptr<Client>> clients_;

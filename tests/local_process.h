@@ -56,6 +56,26 @@ inline bool Listening(int port) {
   return ok;
 }
 
+// A directory of its own under /tmp, removed with everything in it.
+class TempDir {
+ public:
+  TempDir() {
+    char dir[] = "/tmp/pomcpe-test-XXXXXX";
+    path_ = ::mkdtemp(dir);
+  }
+  ~TempDir() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path_, ignored);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::string& path() const { return path_; }
+  std::string operator/(const std::string& name) const { return path_ + "/" + name; }
+
+ private:
+  std::string path_;
+};
+
 // A child process; killed (SIGKILL) and reaped when this goes away.
 class ChildProcess {
  public:
@@ -108,15 +128,7 @@ class ChildProcess {
 // on) in a temporary directory of its own, removed at the end.
 class LocalRedis {
  public:
-  LocalRedis() {
-    char dir[] = "/tmp/pomcpe-redis-XXXXXX";
-    dir_ = ::mkdtemp(dir);
-  }
-  ~LocalRedis() {
-    Stop();
-    std::error_code ignored;
-    std::filesystem::remove_all(dir_, ignored);
-  }
+  ~LocalRedis() { Stop(); }
 
   // Starts it (on the same port and files as before, after a Stop); false
   // when it does not listen within 10 s.
@@ -125,10 +137,10 @@ class LocalRedis {
     extra_.clear();
     if (!password_.empty()) extra_ = {"--requirepass", password_};
     std::vector<std::string> argv = {"redis-server", "--port", absl::StrCat(port_), "--bind",
-                                     "127.0.0.1", "--dir", dir_, "--save", "",
+                                     "127.0.0.1", "--dir", dir_.path(), "--save", "",
                                      "--appendonly", "yes", "--daemonize", "no"};
     argv.insert(argv.end(), extra_.begin(), extra_.end());
-    if (!process_.Start(argv, dir_ + "/redis.log")) return false;
+    if (!process_.Start(argv, dir_ / "redis.log")) return false;
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
     while (std::chrono::steady_clock::now() < deadline) {
       if (Listening(port_) && Pong()) return true;
@@ -156,10 +168,9 @@ class LocalRedis {
 
   std::string url() const { return absl::StrCat("redis://127.0.0.1:", port_); }
   int port() const { return port_; }
-  const std::string& dir() const { return dir_; }
 
  private:
-  std::string dir_;
+  TempDir dir_;  // destroyed after process_, which is stopped first
   int port_ = 0;
   std::string password_;
   std::vector<std::string> extra_;

@@ -23,22 +23,6 @@
 namespace pomcpe {
 namespace {
 
-class TempDir {
- public:
-  TempDir() {
-    char dir[] = "/tmp/pomcpe-store-XXXXXX";
-    path_ = ::mkdtemp(dir);
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    std::filesystem::remove_all(path_, ignored);
-  }
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-};
-
 class SessionStoreContract : public ::testing::TestWithParam<std::string> {
  protected:
   void SetUp() override {
