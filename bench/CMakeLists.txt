@@ -8,6 +8,6 @@ target_compile_definitions(pomcpe-bench PRIVATE POMCPE_MODELS_DIR="${PROJECT_SOU
 
 # Load generator against a running server: `build/bin/pomcpe-load --help`.
 add_executable(pomcpe-load load_main.cc)
-target_link_libraries(pomcpe-load PRIVATE pomcpe_planner_config pomcpe_domains pomcpe_store
+target_link_libraries(pomcpe-load PRIVATE pomcpe_client pomcpe_planner_config pomcpe_domains pomcpe_store
   gRPC::grpc++
   absl::flags absl::flags_parse absl::flags_usage absl::synchronization)

@@ -37,6 +37,7 @@
 #include "absl/strings/str_format.h"
 #include "absl/synchronization/mutex.h"
 #include "bench/sample_stats.h"
+#include "client/connection.h"
 #include "domains/registry.h"
 #include "grpcpp/grpcpp.h"
 #include "planner/planner.h"
@@ -73,8 +74,6 @@ namespace {
 
 namespace v1 = ::pomcpe::v1;
 using Clock = std::chrono::steady_clock;
-// gRPC's generated client interface for the Planner service.
-using PlannerClient = v1::Planner::StubInterface;
 using ::pomcpe::Percentile;
 
 // VmRSS or VmHWM of a process, in MiB; 0 when it cannot be read.
@@ -107,19 +106,23 @@ v1::CreateSessionRequest SessionRequest(uint64_t seed) {
   return request;
 }
 
-std::unique_ptr<grpc::ClientContext> Context(const std::string& token, absl::Duration timeout) {
-  auto c = std::make_unique<grpc::ClientContext>();
-  c->set_deadline(std::chrono::system_clock::now() + absl::ToChronoNanoseconds(timeout));
-  // Debian's gRPC 1.51 can report a non-blocking connect(2) that is under way
-  // as failed (it reads errno after other calls, as grpc/grpc#35064
-  // describes): about one run in 20 of 32 new connections here, as "failed to
-  // connect to all addresses ... No such file or directory". Failing fast
-  // would count that as the server's error; waiting reconnects after gRPC's
-  // 1 s backoff, within the deadline. Only a call on a channel that is not
-  // connected yet waits: CreateSession, which is not timed.
-  c->set_wait_for_ready(true);
-  if (!token.empty()) c->AddMetadata("pomcpe-session-token", token);
-  return c;
+// One connection per session, as separate agents would have. Calls wait
+// for the connection: Debian's gRPC 1.51 can report a non-blocking
+// connect(2) that is under way as failed (it reads errno after other calls,
+// as grpc/grpc#35064 describes): about one run in 20 of 32 new connections
+// here, as "failed to connect to all addresses ... No such file or
+// directory". Failing fast would count that as the server's error; waiting
+// reconnects after gRPC's 1 s backoff, within the deadline. Only a call on a
+// channel that is not connected yet waits: CreateSession, which is not
+// timed. No retries: an error is counted as one.
+std::unique_ptr<pomcpe::Connection> Connect(const std::string& address) {
+  pomcpe::ConnectionOptions options;
+  options.address = address;
+  options.own_connection = true;
+  options.wait_for_server = true;
+  options.timeout = absl::Milliseconds(absl::GetFlag(FLAGS_budget_ms)) + absl::Seconds(30);
+  options.retry_for = absl::ZeroDuration();
+  return *pomcpe::Connection::Open(options);
 }
 
 struct Totals {
@@ -142,17 +145,16 @@ struct Totals {
 
 // One agent: plays episodes in its own copy of the world, asking the server
 // for each action.
-void RunSession(PlannerClient* client, const pomcpe::Model& world, int index,
+void RunSession(pomcpe::Connection* client, const pomcpe::Model& world, int index,
                 Clock::time_point stop_at, Totals* totals) {
   const absl::Duration budget = absl::Milliseconds(absl::GetFlag(FLAGS_budget_ms));
-  const absl::Duration timeout = budget + absl::Seconds(30);
   pomcpe::Rng rng(pomcpe::DeriveSeed(1, static_cast<uint64_t>(index)));
   std::string id, token;
   pomcpe::State state = 0;
   bool first_plan = true;  // the next Plan is its session's first
   auto start_episode = [&]() -> bool {
     v1::Session session;
-    grpc::Status s = client->CreateSession(Context("", timeout).get(),
+    grpc::Status s = client->api().CreateSession(client->Context().get(),
                                          SessionRequest(rng.Next() % 1000000), &session);
     if (!s.ok()) {
       totals->Error("CreateSession", s);
@@ -168,7 +170,7 @@ void RunSession(PlannerClient* client, const pomcpe::Model& world, int index,
     v1::DeleteSessionRequest request;
     request.set_session_id(id);
     v1::DeleteSessionResponse response;
-    grpc::Status s = client->DeleteSession(Context(token, timeout).get(), request, &response);
+    grpc::Status s = client->api().DeleteSession(client->Context({token}).get(), request, &response);
     if (!s.ok()) totals->Error("DeleteSession", s);
     id.clear();
   };
@@ -181,7 +183,7 @@ void RunSession(PlannerClient* client, const pomcpe::Model& world, int index,
         static_cast<int32_t>(absl::ToInt64Nanoseconds(budget) % 1'000'000'000));
     v1::PlanResponse response;
     const Clock::time_point sent = Clock::now();
-    grpc::Status s = client->Plan(Context(token, timeout).get(), plan, &response);
+    grpc::Status s = client->api().Plan(client->Context({token}).get(), plan, &response);
     const double wall_ms =
         std::chrono::duration<double, std::milli>(Clock::now() - sent).count();
     if (!s.ok()) {
@@ -208,7 +210,7 @@ void RunSession(PlannerClient* client, const pomcpe::Model& world, int index,
     advance.set_observation_index(step.observation);
     v1::AdvanceResponse advanced;
     const Clock::time_point advance_sent = Clock::now();
-    s = client->Advance(Context(token, timeout).get(), advance, &advanced);
+    s = client->api().Advance(client->Context({token}).get(), advance, &advanced);
     if (!s.ok()) {
       totals->Error("Advance", s);
     } else {
@@ -228,13 +230,12 @@ struct Overhead {
 
 // p50 of a 1-simulation Plan over gRPC and in process, on sessions created
 // the same way.
-Overhead MeasureOverhead(PlannerClient* client,
+Overhead MeasureOverhead(pomcpe::Connection* client,
                          std::shared_ptr<const pomcpe::Model> model, int samples,
                          Totals* totals) {
   Overhead out;
-  const absl::Duration timeout = absl::Seconds(10);
   v1::Session session;
-  grpc::Status s = client->CreateSession(Context("", timeout).get(), SessionRequest(1), &session);
+  grpc::Status s = client->api().CreateSession(client->Context().get(), SessionRequest(1), &session);
   if (!s.ok()) {
     totals->Error("CreateSession", s);
     return out;
@@ -245,16 +246,16 @@ Overhead MeasureOverhead(PlannerClient* client,
   plan.set_max_simulations(1);
   for (int i = 0; i < samples; ++i) {
     v1::PlanResponse response;
-    auto context = Context(session.session_token(), timeout);
+    auto context = client->Context({session.session_token()});
     const Clock::time_point sent = Clock::now();
-    s = client->Plan(context.get(), plan, &response);
+    s = client->api().Plan(context.get(), plan, &response);
     rpc.push_back(std::chrono::duration<double, std::micro>(Clock::now() - sent).count());
     if (!s.ok()) totals->Error("Plan(1)", s);
   }
   v1::DeleteSessionRequest del;
   del.set_session_id(session.session_id());
   v1::DeleteSessionResponse deleted;
-  client->DeleteSession(Context(session.session_token(), timeout).get(), del, &deleted);
+  client->api().DeleteSession(client->Context({session.session_token()}).get(), del, &deleted);
 
   absl::StatusOr<pomcpe::PlannerOptions> options =
       pomcpe::OptionsFromConfig(SessionRequest(1).planner(), 10000000);
@@ -286,14 +287,13 @@ double RssAfterDeletions(int pid) {
 
 // Memory of sessions that exist but do not plan: the server's RSS before,
 // with `count` sessions, and after they are deleted.
-int RunIdle(PlannerClient* client, int count, int pid) {
-  const absl::Duration timeout = absl::Seconds(30);
+int RunIdle(pomcpe::Connection* client, int count, int pid) {
   const double before = ProcMiB(pid, "VmRSS");
   std::vector<std::pair<std::string, std::string>> made;
   int errors = 0;
   for (int i = 0; i < count; ++i) {
     v1::Session session;
-    grpc::Status s = client->CreateSession(Context("", timeout).get(),
+    grpc::Status s = client->api().CreateSession(client->Context().get(),
                                          SessionRequest(static_cast<uint64_t>(i)), &session);
     if (!s.ok()) {
       if (++errors <= 3) std::cerr << "CreateSession: " << s.error_message() << "\n";
@@ -321,7 +321,7 @@ int RunIdle(PlannerClient* client, int count, int pid) {
     v1::DeleteSessionRequest request;
     request.set_session_id(id);
     v1::DeleteSessionResponse response;
-    client->DeleteSession(Context(token, timeout).get(), request, &response);
+    client->api().DeleteSession(client->Context({token}).get(), request, &response);
   }
   const double after = RssAfterDeletions(pid);
   const double per = made.empty() ? 0.0 : (with - before) * 1024.0 / made.size();
@@ -348,15 +348,14 @@ int RunIdle(PlannerClient* client, int count, int pid) {
 // called on another that must load them from the shared store (the record
 // read, the model and planner rebuilt, the particles restored) before it
 // answers; a second call there is the same call without the restore.
-int RunRestores(PlannerClient* origin, PlannerClient* other, const pomcpe::Model& world,
+int RunRestores(pomcpe::Connection* origin, pomcpe::Connection* other, const pomcpe::Model& world,
                 int count) {
-  const absl::Duration timeout = absl::Seconds(30);
   std::vector<double> first_ms, second_ms;
   int errors = 0;
   pomcpe::Rng rng(7);
   for (int i = 0; i < count; ++i) {
     v1::Session session;
-    grpc::Status s = origin->CreateSession(Context("", timeout).get(),
+    grpc::Status s = origin->api().CreateSession(origin->Context().get(),
                                            SessionRequest(static_cast<uint64_t>(i)), &session);
     if (!s.ok()) {
       if (++errors <= 3) std::cerr << "CreateSession: " << s.error_message() << "\n";
@@ -369,7 +368,7 @@ int RunRestores(PlannerClient* origin, PlannerClient* other, const pomcpe::Model
       plan.set_session_id(session.session_id());
       plan.set_max_simulations(100);
       v1::PlanResponse planned;
-      s = origin->Plan(Context(token, timeout).get(), plan, &planned);
+      s = origin->api().Plan(origin->Context({token}).get(), plan, &planned);
       if (!s.ok()) break;
       const pomcpe::StepResult result = world.Step(state, planned.best_action(), rng);
       state = result.next;
@@ -379,7 +378,7 @@ int RunRestores(PlannerClient* origin, PlannerClient* other, const pomcpe::Model
       advance.set_observation_index(result.observation);
       advance.set_step(step);
       v1::AdvanceResponse advanced;
-      s = origin->Advance(Context(token, timeout).get(), advance, &advanced);
+      s = origin->api().Advance(origin->Context({token}).get(), advance, &advanced);
       if (result.terminal) break;
     }
     v1::GetBeliefRequest belief;
@@ -387,7 +386,7 @@ int RunRestores(PlannerClient* origin, PlannerClient* other, const pomcpe::Model
     for (std::vector<double>* samples : {&first_ms, &second_ms}) {
       v1::Belief answer;
       const Clock::time_point sent = Clock::now();
-      grpc::Status b = other->GetBelief(Context(token, timeout).get(), belief, &answer);
+      grpc::Status b = other->api().GetBelief(other->Context({token}).get(), belief, &answer);
       samples->push_back(std::chrono::duration<double, std::milli>(Clock::now() - sent).count());
       if (!b.ok()) s = b;
     }
@@ -395,7 +394,7 @@ int RunRestores(PlannerClient* origin, PlannerClient* other, const pomcpe::Model
     v1::DeleteSessionRequest del;
     del.set_session_id(session.session_id());
     v1::DeleteSessionResponse deleted;
-    origin->DeleteSession(Context(token, timeout).get(), del, &deleted);
+    origin->api().DeleteSession(origin->Context({token}).get(), del, &deleted);
   }
   const double first = Percentile(first_ms, 0.5), second = Percentile(second_ms, 0.5);
   std::cout << absl::StrFormat(
@@ -432,15 +431,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::shared_ptr<const pomcpe::Model> model(*std::move(made));
-  grpc::ChannelArguments args;
-  // One connection per session, as separate agents would have.
-  args.SetInt(GRPC_ARG_USE_LOCAL_SUBCHANNEL_POOL, 1);
-  std::vector<std::unique_ptr<PlannerClient>> clients;
-  for (int i = 0; i < sessions; ++i) {
-    args.SetInt("pomcpe.load.channel", i);  // distinct args: distinct channels
-    clients.push_back(v1::Planner::NewStub(
-        grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args)));
-  }
+  std::vector<std::unique_ptr<pomcpe::Connection>> clients;
+  for (int i = 0; i < sessions; ++i) clients.push_back(Connect(address));
   const int pid = absl::GetFlag(FLAGS_server_pid);
   if (absl::GetFlag(FLAGS_idle_sessions) > 0) {
     if (pid <= 0) {
@@ -455,8 +447,7 @@ int main(int argc, char** argv) {
       std::cerr << "pomcpe-load: --restores needs --restore_server, a loopback address\n";
       return 2;
     }
-    std::unique_ptr<PlannerClient> second =
-        v1::Planner::NewStub(grpc::CreateChannel(other, grpc::InsecureChannelCredentials()));
+    std::unique_ptr<pomcpe::Connection> second = Connect(other);
     return RunRestores(clients[0].get(), second.get(), *model, absl::GetFlag(FLAGS_restores));
   }
   const double rss_before = ProcMiB(pid, "VmRSS");

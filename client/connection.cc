@@ -3,6 +3,7 @@
 #include "client/connection.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <fstream>
 #include <random>
@@ -50,8 +51,14 @@ absl::StatusOr<std::unique_ptr<Connection>> Connection::Open(const ConnectionOpt
     }
     credentials = grpc::SslCredentials(ssl);
   }
+  grpc::ChannelArguments args;
+  if (options.own_connection) {
+    static std::atomic<int> channels{0};
+    args.SetInt(GRPC_ARG_USE_LOCAL_SUBCHANNEL_POOL, 1);
+    args.SetInt("pomcpe.channel", channels.fetch_add(1));  // distinct args: distinct channels
+  }
   return std::unique_ptr<Connection>(
-      new Connection(options, grpc::CreateChannel(options.address, credentials)));
+      new Connection(options, grpc::CreateCustomChannel(options.address, credentials, args)));
 }
 
 Connection::Connection(ConnectionOptions options, std::shared_ptr<grpc::Channel> channel)

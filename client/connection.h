@@ -32,6 +32,9 @@ struct ConnectionOptions {
   std::string auth_token;
   absl::Duration timeout = absl::Seconds(120);  // each call's deadline
   bool wait_for_server = false;  // an unreachable server is waited for, up to timeout
+  // A TCP connection of its own, not shared with other Connections to the
+  // same address (gRPC shares them by default), as separate agents have.
+  bool own_connection = false;
   // How long calls that fail UNAVAILABLE are retried, with backoff (zero:
   // never).
   absl::Duration retry_for = absl::Seconds(10);
