@@ -81,7 +81,8 @@ gtest_discover_tests(session_store_test DISCOVERY_TIMEOUT 60)
 # and stopped by the test.
 find_package(SQLite3 REQUIRED)
 add_executable(durable_sessions_test durable_sessions_test.cc)
-target_link_libraries(durable_sessions_test PRIVATE pomcpe_service SQLite::SQLite3 GTest::gtest_main)
+target_link_libraries(durable_sessions_test PRIVATE pomcpe_service pomcpe_client SQLite::SQLite3
+  GTest::gtest_main)
 target_compile_definitions(durable_sessions_test PRIVATE POMCPE_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 add_dependencies(durable_sessions_test pomcpe-server)
 gtest_discover_tests(durable_sessions_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "client/connection.h"
 #include "domains/registry.h"
 #include "grpcpp/grpcpp.h"
 #include "gtest/gtest.h"
@@ -36,24 +37,24 @@ constexpr char kParams[] = "k1=1,k2=1";
 
 std::string ServerBinary() { return std::string(POMCPE_BIN_DIR) + "/pomcpe-server"; }
 
-// A client of one server address, holding the tokens it was given.
+// A client of one server address (client/connection.h), without retries:
+// the tests see every error.
 class Client {
  public:
-  explicit Client(const std::string& address)
-      : stub_(v1::Planner::NewStub(
-            grpc::CreateChannel(address, grpc::InsecureChannelCredentials()))) {}
-
-  std::unique_ptr<grpc::ClientContext> Context(const std::string& token) const {
-    auto c = std::make_unique<grpc::ClientContext>();
-    c->set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));
-    if (!token.empty()) c->AddMetadata("pomcpe-session-token", token);
-    return c;
+  explicit Client(const std::string& address) {
+    ConnectionOptions options;
+    options.address = address;
+    options.timeout = absl::Seconds(30);
+    options.retry_for = absl::ZeroDuration();
+    connection_ = *Connection::Open(options);
   }
-  v1::Planner::Stub& operator*() { return *stub_; }
-  v1::Planner::Stub* operator->() { return stub_.get(); }
+  std::unique_ptr<grpc::ClientContext> Context(const std::string& token) const {
+    return connection_->Context({token});
+  }
+  v1::Planner::StubInterface* operator->() { return &connection_->api(); }
 
  private:
-  std::unique_ptr<v1::Planner::Stub> stub_;
+  std::unique_ptr<Connection> connection_;
 };
 
 v1::CreateSessionRequest Request() {
