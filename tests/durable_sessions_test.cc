@@ -11,6 +11,7 @@
 
 #include <atomic>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <optional>
 #include <string>
@@ -447,6 +448,34 @@ TEST_F(RedisReplicas, WhileRedisIsDownCallsFailUnavailableAndNothingDiverges) {
   ExpectSameBelief(before, Belief(a, s));
   ExpectSameBelief(before, Belief(*clients_[1], s));
   Play(a, s, world, 1, 1);
+}
+
+TEST(RedisStore, TheServerAuthenticatesWithItsPasswordFile) {
+  LocalRedis redis;
+  redis.set_password("a password with spaces");
+  ASSERT_TRUE(redis.Start());
+  TempDir dir;
+  std::ofstream(dir / "good") << "a password with spaces\n";
+  std::ofstream(dir / "bad") << "not it\n";
+  ServerProcess good, bad;
+  std::string error;
+  ASSERT_TRUE(good.Start(ServerBinary(),
+                         {"--session_store=" + redis.url(),
+                          "--session_store_password_file=" + (dir / "good")},
+                         dir / "good.log", &error)) << error;
+  ASSERT_TRUE(bad.Start(ServerBinary(),
+                        {"--session_store=" + redis.url(),
+                         "--session_store_password_file=" + (dir / "bad")},
+                        dir / "bad.log", &error)) << error;
+  Client ok(good.address()), refused(bad.address());
+  v1::Session s;
+  ASSERT_TRUE(ok->CreateSession(ok.Context("").get(), Request(), &s).ok());
+  World world;
+  Play(ok, s, world, 1);
+  grpc::Status denied = refused->CreateSession(refused.Context("").get(), Request(), &s);
+  EXPECT_EQ(denied.error_code(), grpc::StatusCode::UNAVAILABLE);
+  EXPECT_NE(denied.error_message().find("authentication failed"), std::string::npos)
+      << denied.error_message();
 }
 
 }  // namespace
