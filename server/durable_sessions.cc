@@ -185,10 +185,7 @@ absl::Status DurableSessions::Reload(Session& s) {
   return absl::OkStatus();
 }
 
-absl::Status DurableSessions::Sync(Session& s) {
-  const absl::Time now = absl::Now();
-  s.last_used = now;
-  if (store_ == nullptr) return absl::OkStatus();
+absl::Status DurableSessions::Refresh(Session& s) {
   absl::StatusOr<int64_t> version = store_->Version(s.id);
   if (!version.ok()) {
     if (version.status().code() == absl::StatusCode::kNotFound) {
@@ -197,9 +194,14 @@ absl::Status DurableSessions::Sync(Session& s) {
     }
     return version.status();
   }
-  if (*version != s.version) {
-    if (absl::Status r = Reload(s); !r.ok()) return r;
-  }
+  return *version == s.version ? absl::OkStatus() : Reload(s);
+}
+
+absl::Status DurableSessions::Sync(Session& s) {
+  const absl::Time now = absl::Now();
+  s.last_used = now;
+  if (store_ == nullptr) return absl::OkStatus();
+  if (absl::Status r = Refresh(s); !r.ok()) return r;
   if (idle_timeout_ > absl::ZeroDuration() && now - s.store_touched > TouchInterval(idle_timeout_)) {
     // Only keeps the record from expiring; a failure here costs nothing now.
     if (store_->Touch(s.id, s.token_sha256, now).ok()) s.store_touched = now;
@@ -210,10 +212,24 @@ absl::Status DurableSessions::Sync(Session& s) {
 absl::StatusOr<DurableSessions::Applied> DurableSessions::Advance(Session& s, int action,
                                                                   int observation,
                                                                   std::optional<int> step) {
+  s.last_used = absl::Now();
+  // The compare-and-swap finds a stale copy by itself, so the usual step
+  // costs one store call; only an answer other than "applied" (a step
+  // mismatch, a retry, the planner's refusal) is first checked against the
+  // store's version, since a stale copy would give it wrongly.
+  bool current = store_ == nullptr;
+  auto refresh = [&]() {
+    current = true;
+    return Refresh(s);
+  };
   // A lost compare-and-swap reloads and decides again; another replica
   // would have to win every round for this to give up.
   for (int round = 0;; ++round) {
     if (step.has_value() && *step != s.steps) {
+      if (!current) {
+        if (absl::Status r = refresh(); !r.ok()) return r;
+        continue;
+      }
       if (*step == s.steps - 1 && !s.history.empty() &&
           s.history.back() == std::pair{action, observation}) {
         return Applied::kAlready;
@@ -223,7 +239,13 @@ absl::StatusOr<DurableSessions::Applied> DurableSessions::Advance(Session& s, in
           *step < s.steps ? " (that step was applied with another action or observation)" : ""));
     }
     absl::StatusOr<PendingAdvance> pending = s.planner->PrepareAdvance(action, observation);
-    if (!pending.ok()) return pending.status();
+    if (!pending.ok()) {
+      if (!current) {
+        if (absl::Status r = refresh(); !r.ok()) return r;
+        continue;
+      }
+      return pending.status();
+    }
     if (store_ != nullptr) {
       const absl::Time now = absl::Now();
       s.history.emplace_back(action, observation);
@@ -233,6 +255,7 @@ absl::StatusOr<DurableSessions::Applied> DurableSessions::Advance(Session& s, in
       absl::Status swapped = store_->CompareAndSwap(s.id, s.token_sha256, s.version, state, now);
       if (swapped.code() == absl::StatusCode::kAborted && round < 3) {
         if (absl::Status r = Reload(s); !r.ok()) return r;
+        current = true;
         continue;
       }
       if (swapped.code() == absl::StatusCode::kNotFound) (void)memory_.Remove(s.id);

@@ -80,7 +80,9 @@ class DurableSessions {
   // elsewhere (it leaves memory too).
   absl::Status Sync(Session& session) ABSL_EXCLUSIVE_LOCKS_REQUIRED(session.mu);
 
-  // Applies the real step (action, observation), durable first. With
+  // Applies the real step (action, observation), durable first, on a copy
+  // that need not be Synced first (the store's compare-and-swap finds a
+  // stale one). With
   // `step`, the step the caller believes the session is at: a repeat of the
   // last step applied with the same action and observation returns
   // kAlreadyApplied and changes nothing; another step is
@@ -100,6 +102,9 @@ class DurableSessions {
 
  private:
   absl::Status Reload(Session& session) ABSL_EXCLUSIVE_LOCKS_REQUIRED(session.mu);
+  // Reload when the store's version differs; NOT_FOUND (and out of memory)
+  // when the session is gone from the store.
+  absl::Status Refresh(Session& session) ABSL_EXCLUSIVE_LOCKS_REQUIRED(session.mu);
   absl::StatusOr<std::shared_ptr<Session>> Restore(const std::string& id,
                                                    const std::vector<std::string>& tokens);
   static std::string SealedState(int steps, const History& history,

@@ -450,7 +450,6 @@ grpc::Status PlannerService::Advance(grpc::ServerContext* context, const v1::Adv
         request->observation_name(), request->observation_index());
     if (!observation.ok()) return ToGrpc(observation.status());
     MutexLock lock(&s.mu);
-    if (absl::Status synced = sessions_.Sync(s); !synced.ok()) return ToGrpc(synced);
     // Advance moves the kept subtree and tops the root up, milliseconds on a
     // big tree: under admission control it is CPU work like a search, and
     // takes a slot rather than running beside two searches on two cores. It

@@ -371,15 +371,20 @@ TEST_F(RedisReplicas, AStepOnOneReplicaIsContinuedOnTheOther) {
   v1::PlanResponse plan;
   ASSERT_TRUE(b->Plan(b.Context(s.session_token()).get(), Sims(s.session_id(), 2000), &plan).ok());
   ExpectPlan(ExpectedPlanAfterRestore(history, 2000), plan);
-  // b takes a step; a notices by the version and answers from b's state.
+  // b takes a step; a notices by the version.
   const int observation = world.Act(plan.best_action());
   v1::AdvanceResponse advanced;
   ASSERT_TRUE(Advance(b, s, plan.best_action(), observation, 2, &advanced).ok());
-  ExpectSameBelief(advanced.belief(), Belief(a, s));
-  Play(a, s, world, 1, 3);
+  // a's copy is stale now; its next Advance finds that out by itself.
+  const int seen = world.Act(0);  // wait
+  v1::AdvanceResponse stale_step;
+  ASSERT_TRUE(Advance(a, s, 0, seen, 3, &stale_step).ok());
+  EXPECT_EQ(stale_step.steps(), 4);
+  ExpectSameBelief(stale_step.belief(), Belief(b, s));
+  Play(a, s, world, 1, 4);
   // A replica SIGKILLed loses nothing: the other goes on.
   replicas_[0].Kill(SIGKILL);
-  Play(b, s, world, 1, 4);
+  Play(b, s, world, 1, 5);
 }
 
 TEST_F(RedisReplicas, OfTwoReplicasRacingOneStepExactlyOneAppliesIt) {
