@@ -1,5 +1,6 @@
 add_library(pomcpe_planner
   checkpoint.cc
+  deep_stack.cc
   entropy.cc
   options.cc
   particle_counts.cc

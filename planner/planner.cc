@@ -10,6 +10,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "planner/budget_loop.h"
+#include "planner/deep_stack.h"
 #include "planner/entropy.h"
 #include "planner/tree_step.h"
 
@@ -295,7 +296,7 @@ Planner::SimResult Planner::Simulate(State s, int32_t b, int depth, double gamma
 
   double future = 0.0, below = 0.0;
   if (!step.terminal) {
-    if (child >= 0) {
+    if (child >= 0 && depth + 1 < tree_depth_limit_) {
       const SimResult sub = Simulate(step.next, child, depth + 1, gamma_pow * gamma_, h_child);
       future = sub.value;
       below = sub.offer;
@@ -403,7 +404,29 @@ absl::StatusOr<PlanResult> Planner::Plan(const Budget& budget) {
   return PlanOneTree(budget);
 }
 
+int Planner::Horizon() const {
+  // gamma^depth < epsilon ends a simulation before max_depth when gamma < 1.
+  if (gamma_ < 1.0) {
+    const double levels = std::ceil(std::log(options_.epsilon) / std::log(gamma_));
+    if (levels < options_.max_depth) return static_cast<int>(levels) + 1;
+  }
+  return options_.max_depth;
+}
+
 PlanResult Planner::PlanOneTree(const Budget& budget) {
+  const int horizon = Horizon();
+  tree_depth_limit_ = horizon;
+  if (horizon <= kDepthOnAnyStack) return SearchOneTree(budget);
+  PlanResult result;
+  const size_t stack = static_cast<size_t>(horizon) * kStackBytesPerLevel + (size_t{1} << 20);
+  if (RunOnStack(stack, [&] { result = SearchOneTree(budget); })) return result;
+  // No thread for the deep stack: the tree grows no deeper than any stack
+  // holds, and simulations roll out below it, as at the node limit.
+  tree_depth_limit_ = kDepthOnAnyStack;
+  return SearchOneTree(budget);
+}
+
+PlanResult Planner::SearchOneTree(const Budget& budget) {
   const std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
   max_depth_seen_ = 0;
   steps_ = 0;

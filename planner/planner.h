@@ -237,6 +237,17 @@ class Planner {
   // holds k_threshold particles, else its parent's estimate.
   // One tree's search and step; Plan and Advance add the other trees'.
   PlanResult PlanOneTree(const Budget& budget);
+  // PlanOneTree's search, on the calling thread's stack.
+  PlanResult SearchOneTree(const Budget& budget);
+  // The deepest level a simulation can reach: max_depth, or sooner where
+  // gamma^depth falls below epsilon.
+  int Horizon() const;
+  // Simulate recurses once per tree level. A search no deeper than this runs
+  // on the caller's stack (a few hundred bytes a level, under a MiB even in a
+  // sanitizer build); a deeper one on a thread of its own with
+  // kStackBytesPerLevel a level (planner/deep_stack.h).
+  static constexpr int kDepthOnAnyStack = 1000;
+  static constexpr size_t kStackBytesPerLevel = 2048;
   absl::Status AdvanceOneTree(int action, int observation);
   void CommitOneTree(PendingAdvance pending);
   // planner/root_parallel.cc: every tree searches in its own thread, and the
@@ -334,6 +345,8 @@ class Planner {
   bool terminal_ = false;
   // Per Plan call.
   int max_depth_seen_ = 0;
+  // The deepest tree level a simulation descends to on this search's stack.
+  int tree_depth_limit_ = 0;
   int64_t steps_ = 0;
   bool tree_full_ = false;
   // The other trees of a root-parallel search (search_threads - 1 of them).
