@@ -14,6 +14,7 @@
 #include "domains/pomdp_file/pomdp.h"
 #include "domains/rocksample.h"
 #include "domains/tiger.h"
+#include "port/quote.h"
 
 namespace pomcpe {
 namespace {
@@ -36,7 +37,7 @@ absl::StatusOr<Params> Complete(const DomainInfo& info, Params given) {
     for (const DomainParameter& p : info.parameters) known |= p.name == key;
     if (!known) {
       return absl::InvalidArgumentError(absl::StrCat(
-          info.name, ": unknown parameter '", key, "'; allowed: ",
+          info.name, ": unknown parameter ", Quote(key), "; allowed: ",
           allowed.empty() ? "none" : absl::StrJoin(allowed, ", ")));
     }
   }
@@ -51,7 +52,7 @@ absl::StatusOr<int> IntParam(const DomainInfo& info, const Params& params,
   if (!absl::SimpleAtoi(text, &value) || value < lo || value > hi) {
     return absl::InvalidArgumentError(absl::StrCat(info.name, ": parameter ", key,
                                                    " must be an integer in [", lo, ", ",
-                                                   hi, "], got '", text, "'"));
+                                                   hi, "], got ", Quote(text)));
   }
   return value;
 }
@@ -65,7 +66,7 @@ absl::StatusOr<std::unique_ptr<Model>> MakeLongHallway(const DomainInfo& info,
   const std::string start = absl::AsciiStrToUpper(p.at("start"));
   if (start != "A" && start != "E") {
     return absl::InvalidArgumentError(absl::StrCat(
-        "long_hallway: parameter start must be A or E, got '", p.at("start"), "'"));
+        "long_hallway: parameter start must be A or E, got ", Quote(p.at("start"))));
   }
   return std::make_unique<LongHallway>(*k1, *k2, start == "E");
 }
@@ -91,7 +92,7 @@ absl::StatusOr<std::unique_ptr<Model>> MakeRockSample(const DomainInfo& info,
   const std::string& rollout = p.at("rollout");
   if (rollout != "preferred" && rollout != "random") {
     return absl::InvalidArgumentError(absl::StrCat(
-        info.name, ": parameter rollout must be preferred or random, got '", rollout, "'"));
+        info.name, ": parameter rollout must be preferred or random, got ", Quote(rollout)));
   }
   absl::StatusOr<RockSample> model = RockSample::Create(*n, *k, rollout == "preferred");
   if (!model.ok()) return model.status();
@@ -110,7 +111,7 @@ absl::StatusOr<std::unique_ptr<Model>> MakeFileModel(const DomainInfo& info, con
   const std::string& rollout = p.at("rollout");
   if (rollout != "random" && rollout != "mdp") {
     return absl::InvalidArgumentError(absl::StrCat(
-        info.name, ": parameter rollout must be random or mdp, got '", rollout, "'"));
+        info.name, ": parameter rollout must be random or mdp, got ", Quote(rollout)));
   }
   options.mdp_rollout = rollout == "mdp";
   absl::StatusOr<std::unique_ptr<FileModel>> model =
@@ -135,7 +136,7 @@ absl::StatusOr<RowSampling> ParseRowSampling(absl::string_view name) {
   if (name == "alias") return RowSampling::kAlias;
   if (name == "cumulative") return RowSampling::kCumulative;
   return absl::InvalidArgumentError(absl::StrCat(
-      "pomdp_file: parameter sampler must be alias or cumulative, got '", name, "'"));
+      "pomdp_file: parameter sampler must be alias or cumulative, got ", Quote(name)));
 }
 
 const std::vector<DomainInfo>& BuiltinDomains() {
@@ -172,17 +173,17 @@ absl::StatusOr<std::map<std::string, std::string>> ParseDomainParams(
     const size_t eq = item.find('=');
     if (eq == absl::string_view::npos) {
       return absl::InvalidArgumentError(absl::StrCat(
-          "domain parameters: expected key=value, got '", item, "'"));
+          "domain parameters: expected key=value, got ", Quote(item)));
     }
     const std::string key(absl::StripAsciiWhitespace(item.substr(0, eq)));
     const std::string value(absl::StripAsciiWhitespace(item.substr(eq + 1)));
     if (key.empty()) {
       return absl::InvalidArgumentError(
-          absl::StrCat("domain parameters: empty key in '", item, "'"));
+          absl::StrCat("domain parameters: empty key in ", Quote(item)));
     }
     if (!params.emplace(key, value).second) {
       return absl::InvalidArgumentError(
-          absl::StrCat("domain parameters: '", key, "' given twice"));
+          absl::StrCat("domain parameters: ", Quote(key), " given twice"));
     }
   }
   return params;
@@ -195,8 +196,8 @@ absl::StatusOr<std::unique_ptr<Model>> MakeModel(absl::string_view name,
   if (info == nullptr) {
     std::vector<std::string> names;
     for (const DomainInfo& d : BuiltinDomains()) names.push_back(d.name);
-    return absl::NotFoundError(absl::StrCat("unknown domain '", name,
-                                            "'; available: ", absl::StrJoin(names, ", ")));
+    return absl::NotFoundError(absl::StrCat("unknown domain ", Quote(name),
+                                            "; available: ", absl::StrJoin(names, ", ")));
   }
   absl::StatusOr<Params> given = ParseDomainParams(params_text);
   if (!given.ok()) return given.status();

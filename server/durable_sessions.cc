@@ -7,6 +7,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "google/protobuf/util/time_util.h"
+#include "port/quote.h"
 #include "server/access.h"
 #include "server/digest.h"
 #include "server/session_record.h"
@@ -21,14 +22,14 @@ namespace v1 = ::pomcpe::v1;
 absl::Duration TouchInterval(absl::Duration idle_timeout) { return idle_timeout / 10; }
 
 std::string What(const SessionStore& store, const std::string& id, const char* part) {
-  return absl::StrCat("session '", id, "'s ", part, " in ", store.name());
+  return absl::StrCat("session ", Quote(id), "s ", part, " in ", store.name());
 }
 
 // A stored session that cannot become a session again: the code stays (so
 // an operator sees DATA_LOSS or FAILED_PRECONDITION), the message says which.
 absl::Status CannotRestore(const std::string& id, const absl::Status& why) {
   return absl::Status(why.code(),
-                      absl::StrCat("session '", id, "' cannot be restored: ", why.message()));
+                      absl::StrCat("session ", Quote(id), " cannot be restored: ", why.message()));
 }
 
 }  // namespace

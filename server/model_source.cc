@@ -13,6 +13,7 @@
 #include "absl/strings/str_join.h"
 #include "domains/pomdp_file/pomdp.h"
 #include "domains/registry.h"
+#include "port/quote.h"
 #include "server/digest.h"
 
 namespace pomcpe {
@@ -28,12 +29,12 @@ absl::StatusOr<std::string> ResolveUnder(const std::string& dir, const std::stri
   const fs::path path(relative);
   if (path.is_absolute()) {
     return absl::PermissionDeniedError(absl::StrCat(
-        "pomdp_file: path must be relative to the server's --models_dir, got '", relative, "'"));
+        "pomdp_file: path must be relative to the server's --models_dir, got ", Quote(relative)));
   }
   for (const fs::path& part : path) {
     if (part == "..") {
       return absl::PermissionDeniedError(
-          absl::StrCat("pomdp_file: path may not contain '..', got '", relative, "'"));
+          absl::StrCat("pomdp_file: path may not contain '..', got ", Quote(relative)));
     }
   }
   std::error_code error;
@@ -44,14 +45,14 @@ absl::StatusOr<std::string> ResolveUnder(const std::string& dir, const std::stri
   }
   const fs::path target = fs::canonical(root / path, error);
   if (error) {
-    return absl::NotFoundError(absl::StrCat("pomdp_file: no model '", relative,
-                                            "' under the server's --models_dir"));
+    return absl::NotFoundError(absl::StrCat("pomdp_file: no model ", Quote(relative),
+                                            " under the server's --models_dir"));
   }
   // Symlinks are followed by canonical(); what they lead to must stay inside.
   const std::string root_text = root.string() + "/";
   if (target.string().compare(0, root_text.size(), root_text) != 0) {
     return absl::PermissionDeniedError(absl::StrCat(
-        "pomdp_file: '", relative, "' leads outside the server's --models_dir"));
+        "pomdp_file: ", Quote(relative), " leads outside the server's --models_dir"));
   }
   return target.string();
 }
@@ -67,7 +68,7 @@ absl::StatusOr<std::unique_ptr<Model>> LoadModel(absl::string_view domain,
   if (!model_text.empty()) {
     if (domain != "pomdp_file") {
       return absl::InvalidArgumentError(absl::StrCat(
-          "model_text is the text of a .pomdp file, for domain pomdp_file, not '", domain, "'"));
+          "model_text is the text of a .pomdp file, for domain pomdp_file, not ", Quote(domain)));
     }
     if (static_cast<int64_t>(model_text.size()) > options.max_model_bytes) {
       return absl::ResourceExhaustedError(absl::StrCat(
@@ -104,7 +105,7 @@ absl::StatusOr<std::string> ModelFileSha256(absl::string_view domain, absl::stri
   std::ostringstream text;
   text << in.rdbuf();
   if (!in.good() && !in.eof()) {
-    return absl::UnavailableError(absl::StrCat("pomdp_file: cannot read '", (*given)["path"], "'"));
+    return absl::UnavailableError(absl::StrCat("pomdp_file: cannot read ", Quote((*given)["path"])));
   }
   return Sha256(text.str());
 }

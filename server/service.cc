@@ -2,6 +2,7 @@
 
 #include "server/service.h"
 
+#include "port/quote.h"
 #include "server/access.h"
 
 #include <algorithm>
@@ -14,6 +15,7 @@
 #include <string>
 #include <thread>
 
+#include "absl/strings/escaping.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
@@ -47,9 +49,11 @@ class RpcLog {
       const double ms = std::chrono::duration<double, std::milli>(
                             std::chrono::steady_clock::now() - start_)
                             .count();
+      // The session id is the client's text: quoted, so that it cannot
+      // forge a line (messages quote client text themselves).
       std::fprintf(stderr, "rpc method=%s session=%s code=%d duration_ms=%.3f%s%s\n", method_,
-                   session_.empty() ? "-" : session_.c_str(), status.error_code(), ms,
-                   status.ok() ? "" : " error=", status.error_message().c_str());
+                   session_.empty() ? "-" : Quote(session_).c_str(), status.error_code(), ms,
+                   status.ok() ? "" : " error=", absl::CHexEscape(status.error_message()).c_str());
     }
     return status;
   }
@@ -169,8 +173,8 @@ absl::StatusOr<int> Resolve(const Model& model, bool action, bool by_name,
     for (int i = 0; i < n; ++i) {
       if ((action ? model.ActionName(i) : model.ObservationName(i)) == name) return i;
     }
-    return absl::InvalidArgumentError(absl::StrCat("unknown ", what, " '", name,
-                                                   "'; allowed: ", NameList(model, action)));
+    return absl::InvalidArgumentError(absl::StrCat("unknown ", what, " ", Quote(name),
+                                                   "; allowed: ", NameList(model, action)));
   }
   if (index < 0 || index >= n) {
     return absl::InvalidArgumentError(

@@ -10,6 +10,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "port/quote.h"
 
 namespace pomcpe {
 
@@ -87,7 +88,7 @@ absl::StatusOr<std::shared_ptr<Session>> SessionManager::Find(const std::string&
   std::lock_guard<std::mutex> lock(mu_);
   auto it = sessions_.find(id);
   if (it == sessions_.end()) {
-    return absl::NotFoundError(absl::StrCat("no session '", id, "'"));
+    return absl::NotFoundError(absl::StrCat("no session ", Quote(id)));
   }
   return it->second;
 }
@@ -97,7 +98,7 @@ absl::Status SessionManager::Remove(const std::string& id) {
   {
     std::lock_guard<std::mutex> lock(mu_);
     auto it = sessions_.find(id);
-    if (it == sessions_.end()) return absl::NotFoundError(absl::StrCat("no session '", id, "'"));
+    if (it == sessions_.end()) return absl::NotFoundError(absl::StrCat("no session ", Quote(id)));
     removed = std::move(it->second);
     sessions_.erase(it);
   }

@@ -13,6 +13,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "port/mutex.h"
+#include "port/quote.h"
 
 namespace pomcpe {
 namespace {
@@ -102,7 +103,7 @@ class RedisStore final : public SessionStore {
     if (!r.ok()) return r.status();
     if ((*r)->type != REDIS_REPLY_INTEGER) return Unexpected("insert");
     if ((*r)->integer == 0) {
-      return absl::AlreadyExistsError(absl::StrCat("session store ", name_, " holds '", id, "'"));
+      return absl::AlreadyExistsError(absl::StrCat("session store ", name_, " holds ", Quote(id)));
     }
     return absl::OkStatus();
   }
@@ -137,7 +138,7 @@ class RedisStore final : public SessionStore {
     const long long result = (*r)->integer;
     if (result == 1) return absl::OkStatus();
     if (result == -1) return Missing(id);
-    return absl::AbortedError(absl::StrCat("session '", id, "' is at version ", -2 - result,
+    return absl::AbortedError(absl::StrCat("session ", Quote(id), " is at version ", -2 - result,
                                            " in ", name_, ", not ", expected_version));
   }
 
@@ -214,7 +215,7 @@ class RedisStore final : public SessionStore {
       // ours does that) or a hand left behind: the caller sees a corrupt
       // record, not an empty one.
       if (reply->element[i]->type != REDIS_REPLY_STRING) {
-        return absl::DataLossError(absl::StrCat("session '", id, "' in ", name_,
+        return absl::DataLossError(absl::StrCat("session ", Quote(id), " in ", name_,
                                                 " lacks field ", command[i + 2]));
       }
     }
@@ -225,7 +226,7 @@ class RedisStore final : public SessionStore {
     int64_t last_write_us = 0;
     if (!absl::SimpleAtoi(text(0), &out.version) || !absl::SimpleAtoi(text(1), &last_write_us)) {
       return absl::DataLossError(
-          absl::StrCat("session '", id, "' in ", name_, " has a malformed version or time"));
+          absl::StrCat("session ", Quote(id), " in ", name_, " has a malformed version or time"));
     }
     out.last_write = absl::FromUnixMicros(last_write_us);
     out.state = text(2);
@@ -311,7 +312,7 @@ class RedisStore final : public SessionStore {
         absl::StrCat("session store ", name_, ": unexpected reply to ", what));
   }
   absl::Status Missing(absl::string_view id) const {
-    return absl::NotFoundError(absl::StrCat("no session '", id, "'"));
+    return absl::NotFoundError(absl::StrCat("no session ", Quote(id)));
   }
   static timeval ToTimeval(absl::Duration d) {
     const int64_t us = absl::ToInt64Microseconds(d);
@@ -334,7 +335,7 @@ absl::StatusOr<std::unique_ptr<SessionStore>> OpenRedisStore(const std::string& 
   constexpr absl::string_view kScheme = "redis://";
   const auto invalid = [&] {
     return absl::InvalidArgumentError(absl::StrCat(
-        "--session_store: a Redis store is redis://HOST:PORT[/DB], got '", url, "'"));
+        "--session_store: a Redis store is redis://HOST:PORT[/DB], got ", Quote(url)));
   };
   if (!absl::StartsWith(url, kScheme)) return invalid();
   absl::string_view rest = absl::string_view(url).substr(kScheme.size());

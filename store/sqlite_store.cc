@@ -15,6 +15,7 @@
 #include "absl/base/thread_annotations.h"
 #include "absl/strings/str_cat.h"
 #include "port/mutex.h"
+#include "port/quote.h"
 
 namespace pomcpe {
 namespace {
@@ -101,7 +102,7 @@ class SqliteStore final : public SessionStore {
                                      BlobArg(state)});
     const int rc = sqlite3_step(s);
     if (rc == SQLITE_CONSTRAINT) {
-      return absl::AlreadyExistsError(absl::StrCat("session store ", name_, " holds '", id, "'"));
+      return absl::AlreadyExistsError(absl::StrCat("session store ", name_, " holds ", Quote(id)));
     }
     if (rc != SQLITE_DONE) return Failure("insert");
     return absl::OkStatus();
@@ -135,7 +136,7 @@ class SqliteStore final : public SessionStore {
     const int rc = sqlite3_step(v);
     if (rc == SQLITE_DONE) return Missing(id);
     if (rc != SQLITE_ROW) return Failure("read");
-    return absl::AbortedError(absl::StrCat("session '", id, "' is at version ",
+    return absl::AbortedError(absl::StrCat("session ", Quote(id), " is at version ",
                                            sqlite3_column_int64(v, 0), " in ", name_,
                                            ", not ", expected_version));
   }
@@ -252,7 +253,7 @@ class SqliteStore final : public SessionStore {
         absl::StrCat("session store ", name_, ": ", what, " failed: ", sqlite3_errmsg(db_)));
   }
   absl::Status Missing(absl::string_view id) const {
-    return absl::NotFoundError(absl::StrCat("no session '", id, "'"));
+    return absl::NotFoundError(absl::StrCat("no session ", Quote(id)));
   }
 
   const std::string name_;

@@ -107,6 +107,49 @@ TEST_F(ServiceFaultsTest, AFullTreeStillAnswersAndSaysItStoppedGrowing) {
   EXPECT_FALSE(r.tree_full());
 }
 
+// A client's long text must come back as our error, not as gRPC's refusal
+// of an answer too big to send (the message once quoted the whole value).
+TEST_F(ServiceFaultsTest, LongClientTextIsQuotedShortAndEscaped) {
+  const std::string huge = std::string(16 << 10, 'x') + "\nforged log line";
+  auto expect_short = [&](const grpc::Status& s, grpc::StatusCode code, const char* what) {
+    EXPECT_EQ(s.error_code(), code) << what << ": " << s.error_message().substr(0, 200);
+    EXPECT_LT(s.error_message().size(), 1024u) << what;
+    EXPECT_EQ(s.error_message().find('\n'), std::string::npos) << what;
+    EXPECT_NE(s.error_message().find("bytes"), std::string::npos) << what << ": the length is said";
+  };
+  v1::CreateSessionRequest bad_domain;
+  bad_domain.set_domain(huge);
+  v1::Session ignored;
+  expect_short(stub_->CreateSession(Context().get(), bad_domain, &ignored),
+               grpc::StatusCode::NOT_FOUND, "domain");
+  // A short one with a newline: escaped, so it cannot start a line of its own.
+  v1::CreateSessionRequest forged;
+  forged.set_domain("x\nrpc method=Plan code=0");
+  grpc::Status escaped = stub_->CreateSession(Context().get(), forged, &ignored);
+  EXPECT_EQ(escaped.error_message().find('\n'), std::string::npos) << escaped.error_message();
+  EXPECT_NE(escaped.error_message().find("x\\nrpc"), std::string::npos) << escaped.error_message();
+  v1::CreateSessionRequest bad_params;
+  bad_params.set_domain("tiger");
+  bad_params.set_params(huge + "=1");
+  expect_short(stub_->CreateSession(Context().get(), bad_params, &ignored),
+               grpc::StatusCode::INVALID_ARGUMENT, "params");
+  v1::GetBeliefRequest bad_id;
+  bad_id.set_session_id(huge);
+  v1::Belief belief;
+  expect_short(stub_->GetBelief(Context().get(), bad_id, &belief), grpc::StatusCode::NOT_FOUND,
+               "session id");
+  v1::CreateSessionRequest tiger;
+  tiger.set_domain("tiger");
+  const v1::Session session = CreateSession(tiger);
+  v1::AdvanceRequest bad_action;
+  bad_action.set_session_id(session.session_id());
+  bad_action.set_action_name(huge);
+  bad_action.set_observation_index(0);
+  v1::AdvanceResponse advanced;
+  expect_short(stub_->Advance(Context().get(), bad_action, &advanced),
+               grpc::StatusCode::INVALID_ARGUMENT, "action name");
+}
+
 TEST(ServerStartup, ASecondServerOnATakenPortFailsInsteadOfSharingIt) {
   absl::StatusOr<RunningServer> first = StartServer("127.0.0.1:0", ServiceLimits());
   ASSERT_TRUE(first.ok()) << first.status();
