@@ -45,6 +45,17 @@ TEST(PomdpErrors, TruncatedEntryPointsAtTheEndOfFile) {
               "expected 2 probabilities for the row 'T: a : s', found 0 and then end of file");
 }
 
+TEST(PomdpErrors, RewardsBeyondWhatThePlannerCanSumAreRefused) {
+  // Finite, but the reward range would be 2e308 = inf and c with it.
+  ExpectError(std::string(kPreamble) + kBody + "R: go : a : * : * 1e308\n", 8, 19,
+              "reward 1e+308 is beyond +-1e+100");
+  ExpectError(std::string(kPreamble) + kBody + "R: go : a : * : * -1e101\n", 8, 19,
+              "reward -1e+101 is beyond");
+  ExpectError(std::string(kPreamble) + kBody + "R: go : a : b 2e200\n", 8, 15, "beyond");
+  EXPECT_TRUE(ParsePomdp(std::string(kPreamble) + kBody + "R: go : a : * : * -1e100\n",
+                         "m.pomdp").ok());
+}
+
 TEST(PomdpErrors, UnknownKeyword) {
   ExpectError(std::string(kPreamble) + kBody + "Q: go : a : b 1\n", 8, 1,
               "unknown keyword 'Q'");

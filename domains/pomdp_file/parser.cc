@@ -22,6 +22,9 @@
 namespace pomcpe {
 namespace {
 
+// Largest reward magnitude a file may give (see Parser::ParseNumbers).
+constexpr double kMaxRewardMagnitude = 1e100;
+
 using pomdp_file::Lexer;
 using pomdp_file::RowStore;
 using pomdp_file::Token;
@@ -453,8 +456,16 @@ absl::Status Parser::ParseNumbers(int64_t n, absl::string_view what,
       return Error(tok_, absl::StrCat("more than ", limits_.max_reward_values,
                                       " reward values in the file"));
     }
+    const Token at = tok_;
     double v = 0;
     POMCPE_RETURN_IF_ERROR(ParseSignedNumber(&v));
+    // A finite reward can still break the planner: the reward range (its
+    // exploration constant) and discounted sums over 10^5 steps must stay
+    // finite, or every Q becomes inf or NaN.
+    if (!(std::abs(v) <= kMaxRewardMagnitude)) {
+      return Error(at, absl::StrCat("reward ", v, " is beyond +-", kMaxRewardMagnitude,
+                                    ", where the planner's sums of rewards would overflow"));
+    }
     out->push_back(v);
   }
   if (static_cast<int64_t>(out->size()) < n) {
