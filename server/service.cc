@@ -165,6 +165,18 @@ absl::Time Deadline(const grpc::ServerContext& context, absl::Duration margin) {
   return end - std::max(margin, absl::ZeroDuration());
 }
 
+// DEADLINE_EXCEEDED (or CANCELLED) when the caller can no longer get an
+// answer: a call that waited that long for its session does nothing, so a
+// client that gave up can retry without its first try landing late.
+absl::Status Late(const grpc::ServerContext& context) {
+  if (context.IsCancelled()) return absl::CancelledError("the caller cancelled the call");
+  if (context.deadline() <= std::chrono::system_clock::now()) {
+    return absl::DeadlineExceededError(
+        "the call's deadline passed while it waited for the session; nothing was done");
+  }
+  return absl::OkStatus();
+}
+
 absl::StatusOr<int> Resolve(const Model& model, bool action, bool by_name,
                             const std::string& name, int index) {
   const int n = action ? model.num_actions() : model.num_observations();
@@ -359,6 +371,7 @@ grpc::Status PlannerService::Plan(grpc::ServerContext* context, const v1::PlanRe
     if (!session.ok()) return ToGrpc(session.status());
     Session& s = **session;
     MutexLock lock(&s.mu);
+    if (absl::Status late = Late(*context); !late.ok()) return ToGrpc(late);
     if (absl::Status synced = sessions_.Sync(s); !synced.ok()) return ToGrpc(synced);
     budget->deadline = Deadline(*context, limits_.deadline_margin);
     budget->started = arrived;
@@ -395,6 +408,7 @@ grpc::Status PlannerService::PlanStream(grpc::ServerContext* context,
     if (!session.ok()) return ToGrpc(session.status());
     Session& s = **session;
     MutexLock lock(&s.mu);
+    if (absl::Status late = Late(*context); !late.ok()) return ToGrpc(late);
     if (absl::Status synced = sessions_.Sync(s); !synced.ok()) return ToGrpc(synced);
     // The search runs in slices of one interval each; the tree persists, so the
     // slices are one search. Statistics accumulate across slices.
@@ -454,6 +468,7 @@ grpc::Status PlannerService::Advance(grpc::ServerContext* context, const v1::Adv
         request->observation_name(), request->observation_index());
     if (!observation.ok()) return ToGrpc(observation.status());
     MutexLock lock(&s.mu);
+    if (absl::Status late = Late(*context); !late.ok()) return ToGrpc(late);
     // Advance moves the kept subtree and tops the root up, milliseconds on a
     // big tree: under admission control it is CPU work like a search, and
     // takes a slot rather than running beside two searches on two cores. It
@@ -484,6 +499,7 @@ grpc::Status PlannerService::GetBelief(grpc::ServerContext* context, const v1::G
     if (!session.ok()) return ToGrpc(session.status());
     Session& s = **session;
     MutexLock lock(&s.mu);
+    if (absl::Status late = Late(*context); !late.ok()) return ToGrpc(late);
     if (absl::Status synced = sessions_.Sync(s); !synced.ok()) return ToGrpc(synced);
     FillBelief(*s.planner, request->top_k() == 0 ? 10 : request->top_k(), response);
     return grpc::Status::OK;

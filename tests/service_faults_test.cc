@@ -8,6 +8,7 @@
 #include <chrono>
 #include <thread>
 
+#include "domains/long_hallway.h"
 #include "google/protobuf/util/time_util.h"
 #include "gtest/gtest.h"
 #include "tests/service_fixture.h"
@@ -105,6 +106,39 @@ TEST_F(ServiceFaultsTest, AFullTreeStillAnswersAndSaysItStoppedGrowing) {
   request.set_max_simulations(10);
   ASSERT_TRUE(stub_->Plan(Context().get(), request, &r).ok());
   EXPECT_FALSE(r.tree_full());
+}
+
+// A call whose caller gave up while it waited for the session (behind a
+// long Plan) does nothing when it gets the session: an Advance then applied
+// would be applied again by the client's retry.
+TEST_F(ServiceFaultsTest, ACallWhoseDeadlinePassedWhileItWaitedDoesNothing) {
+  const std::string id = Create();
+  v1::PlanRequest plan = Long(id);
+  plan.mutable_time_budget()->set_seconds(1);
+  std::thread busy([&] {
+    v1::PlanResponse r;
+    EXPECT_TRUE(stub_->Plan(Context().get(), plan, &r).ok());
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // the Plan holds the session
+  v1::AdvanceRequest advance;
+  advance.set_session_id(id);
+  advance.set_action_name("wait");
+  // What waiting in room A facing north sees: a step the session would take.
+  const LongHallway world(2, 2, /*start_at_e=*/false);
+  advance.set_observation_index(world.ObservationOf(
+      world.MakeState(LongHallway::kLeftHallway, 0, 0, LongHallway::kNorth)));
+  v1::AdvanceResponse advanced;
+  grpc::Status late = stub_->Advance(Context(std::chrono::milliseconds(200)).get(), advance,
+                                     &advanced);
+  EXPECT_EQ(late.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
+  busy.join();
+  // By now the Advance has had the session; it must not have stepped.
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  v1::ListSessionsRequest list;
+  v1::ListSessionsResponse listed;
+  ASSERT_TRUE(stub_->ListSessions(Context().get(), list, &listed).ok());
+  ASSERT_EQ(listed.sessions_size(), 1);
+  EXPECT_EQ(listed.sessions(0).steps(), 0);
 }
 
 // A client's long text must come back as our error, not as gRPC's refusal
