@@ -234,9 +234,10 @@ grpc::Status PlannerService::Serve(const grpc::ServerContext& context, const cha
   return log.Done(handler());
 }
 
-absl::StatusOr<PlanResult> PlannerService::Search(Planner& planner, Budget budget,
+absl::StatusOr<PlanResult> PlannerService::Search(Session& session, Budget budget,
                                                   grpc::ServerContext* context,
                                                   CpuSlots::Hold* core) {
+  Planner& planner = *session.planner;
   const absl::Time started = absl::Now();
   // Every turn counts the time from the same start.
   if (budget.started == absl::InfinitePast()) budget.started = started;
@@ -247,7 +248,8 @@ absl::StatusOr<PlanResult> PlannerService::Search(Planner& planner, Budget budge
   const int64_t simulations = budget.simulations;
   std::atomic<bool> turn_over{false};  // set by the hook, read after the turn
   budget.should_stop = [&] {
-    if (context->IsCancelled()) return true;
+    // A deleted session's search is nobody's: it stops and frees the core.
+    if (context->IsCancelled() || session.deleted.load(std::memory_order_relaxed)) return true;
     if (!core->TurnIsOver()) return false;
     turn_over = true;
     return true;
@@ -271,6 +273,10 @@ absl::StatusOr<PlanResult> PlannerService::Search(Planner& planner, Budget budge
     search.stopped_early = end == budget.deadline && end < time_end;
     if (!core->Requeue() || absl::Now() >= end) break;
     if (simulations > 0 && search.simulations >= simulations) break;
+  }
+  if (session.deleted.load(std::memory_order_relaxed)) {
+    return absl::NotFoundError(
+        absl::StrCat("session ", Quote(session.id), " was deleted while this call searched"));
   }
   if (context->IsCancelled()) search.stopped_early = true;
   search.elapsed = absl::Now() - started;
@@ -380,7 +386,7 @@ grpc::Status PlannerService::Plan(grpc::ServerContext* context, const v1::PlanRe
                                                                        : absl::InfiniteFuture());
     CpuSlots::Hold core(search_slots_.get(), end, /*urgent=*/false,
                         s.planner->options().search_threads);
-    absl::StatusOr<PlanResult> result = Search(*s.planner, *budget, context, &core);
+    absl::StatusOr<PlanResult> result = Search(s, *budget, context, &core);
     if (!result.ok()) return ToGrpc(result.status());
     FillPlan(*s.model, *result, response);
     response->set_final(true);
@@ -427,7 +433,7 @@ grpc::Status PlannerService::PlanStream(grpc::ServerContext* context,
       if (slice.time <= absl::ZeroDuration()) slice.time = absl::Nanoseconds(1);
       if (total->simulations > 0) slice.simulations = total->simulations - simulations;
       slice.deadline = deadline;
-      absl::StatusOr<PlanResult> r = Search(*s.planner, slice, context, &core);
+      absl::StatusOr<PlanResult> r = Search(s, slice, context, &core);
       if (!r.ok()) return ToGrpc(r.status());
       simulations += r->simulations;
       last = *r;

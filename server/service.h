@@ -108,14 +108,16 @@ class PlannerService final : public pomcpe::v1::Planner::Service {
   // limits: for new sessions and for restored ones alike.
   absl::StatusOr<DurableSessions::Built> Build(const pomcpe::v1::CreateSessionRequest& request);
 
-  // Runs `budget`'s search on `planner` (the session's lock held) in turns
+  // Runs `budget`'s search on the session's planner (its lock held) in turns
   // of the cores `core` holds: each turn is one Planner::Plan call, on a
   // search worker when background_searches; when others wait for a core,
   // the turn ends after a slice and this thread queues for the next one.
   // The result is the whole search's: counts added up, the tree's statistics
   // as the last turn left them, elapsed from the first turn.
-  absl::StatusOr<PlanResult> Search(Planner& planner, Budget budget,
-                                    grpc::ServerContext* context, CpuSlots::Hold* core);
+  // NOT_FOUND when the session is deleted meanwhile (its search stops).
+  absl::StatusOr<PlanResult> Search(Session& session, Budget budget,
+                                    grpc::ServerContext* context, CpuSlots::Hold* core)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(session.mu);
 
   const ServiceLimits limits_;
   DurableSessions sessions_;

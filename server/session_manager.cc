@@ -93,7 +93,11 @@ absl::StatusOr<std::shared_ptr<Session>> SessionManager::Find(const std::string&
   return it->second;
 }
 
-absl::Status SessionManager::Remove(const std::string& id) {
+absl::Status SessionManager::Remove(const std::string& id) { return Drop(id, /*deleted=*/true); }
+
+absl::Status SessionManager::Evict(const std::string& id) { return Drop(id, /*deleted=*/false); }
+
+absl::Status SessionManager::Drop(const std::string& id, bool deleted) {
   std::shared_ptr<Session> removed;
   {
     std::lock_guard<std::mutex> lock(mu_);
@@ -101,6 +105,7 @@ absl::Status SessionManager::Remove(const std::string& id) {
     if (it == sessions_.end()) return absl::NotFoundError(absl::StrCat("no session ", Quote(id)));
     removed = std::move(it->second);
     sessions_.erase(it);
+    if (deleted) removed->deleted.store(true, std::memory_order_relaxed);
   }
   // The tree is freed here, outside the lock (unless a call still holds the
   // session; then when that call ends), and the heap trimmed later.
@@ -130,7 +135,7 @@ bool SessionManager::MakeRoom() {
     }
     s->mu.Unlock();
   }
-  if (oldest != nullptr) (void)Remove(oldest->id);
+  if (oldest != nullptr) (void)Evict(oldest->id);
   return size() < static_cast<size_t>(limits_.max_sessions);
 }
 

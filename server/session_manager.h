@@ -42,6 +42,9 @@ struct Session {
   const std::string domain;
   const std::string params;
   const std::shared_ptr<const Model> model;
+  // Set when the session leaves the server (DeleteSession, the idle
+  // timeout): a search running on it stops at its next check.
+  std::atomic<bool> deleted{false};
 
   // Held for the whole of a call on the session.
   Mutex mu;
@@ -99,7 +102,10 @@ class SessionManager {
   // glibc's heap (malloc_trim) took 1-61 ms here (median 6 ms with 32 busy
   // sessions) and stalls every thread allocating meanwhile, so the manager's
   // own thread does it, at most once per `trim_interval`.
+  // A search running on it stops (Session::deleted).
   absl::Status Remove(const std::string& id);
+  // Removes it from memory only (a store keeps it): calls that hold it go on.
+  absl::Status Evict(const std::string& id);
   std::vector<std::shared_ptr<Session>> List() const;
   size_t size() const;
 
@@ -112,6 +118,7 @@ class SessionManager {
   int64_t memory_trims() const { return memory_trims_.load(std::memory_order_relaxed); }
 
  private:
+  absl::Status Drop(const std::string& id, bool deleted);
   // The manager's thread: expires idle sessions every second and trims the
   // heap when Remove asked for it.
   void HousekeepingLoop();

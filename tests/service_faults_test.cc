@@ -141,6 +141,31 @@ TEST_F(ServiceFaultsTest, ACallWhoseDeadlinePassedWhileItWaitedDoesNothing) {
   EXPECT_EQ(listed.sessions(0).steps(), 0);
 }
 
+// A deleted session's search stops at once and frees its core: rounds of
+// create / long Plan / delete once kept every search and tree alive until
+// its budget ran out.
+TEST_F(ServiceFaultsTest, DeletingASessionStopsItsSearch) {
+  const std::string id = Create();
+  grpc::Status planned;
+  Clock::time_point answered;
+  std::thread search([&] {
+    v1::PlanResponse r;
+    planned = stub_->Plan(Context().get(), Long(id), &r);  // 20 s
+    answered = Clock::now();
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  v1::DeleteSessionRequest del;
+  del.set_session_id(id);
+  v1::DeleteSessionResponse deleted;
+  const Clock::time_point asked = Clock::now();
+  ASSERT_TRUE(stub_->DeleteSession(Context().get(), del, &deleted).ok());
+  search.join();
+  EXPECT_EQ(planned.error_code(), grpc::StatusCode::NOT_FOUND) << planned.error_message();
+  EXPECT_NE(planned.error_message().find("deleted"), std::string::npos);
+  EXPECT_LT(answered - asked, std::chrono::seconds(2));
+  EXPECT_EQ(server_.service->sessions().size(), 0u);
+}
+
 // A client's long text must come back as our error, not as gRPC's refusal
 // of an answer too big to send (the message once quoted the whole value).
 TEST_F(ServiceFaultsTest, LongClientTextIsQuotedShortAndEscaped) {
