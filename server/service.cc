@@ -526,8 +526,10 @@ grpc::Status PlannerService::DeleteSession(grpc::ServerContext* context,
 grpc::Status PlannerService::ListSessions(grpc::ServerContext* context, const v1::ListSessionsRequest*,
                                           v1::ListSessionsResponse* response) {
   return Serve(*context, "ListSessions", "", [&]() -> grpc::Status {
+    // Listing may load sessions from the store; their idle time starts then.
+    const std::vector<std::shared_ptr<Session>> listed = sessions_.List(SessionTokens(*context));
     const absl::Time now = absl::Now();
-    for (const std::shared_ptr<Session>& s : sessions_.List(SessionTokens(*context))) {
+    for (const std::shared_ptr<Session>& s : listed) {
       v1::SessionSummary* out = response->add_sessions();
       out->set_session_id(s->id);
       out->set_domain(s->domain);
