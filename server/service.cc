@@ -234,6 +234,11 @@ grpc::Status PlannerService::Serve(const grpc::ServerContext& context, const cha
   return log.Done(handler());
 }
 
+absl::Status PlannerService::Ready(const grpc::ServerContext& context, Session& s) {
+  if (absl::Status late = Late(context); !late.ok()) return late;
+  return sessions_.Sync(s);
+}
+
 absl::StatusOr<PlanResult> PlannerService::Search(Session& session, Budget budget,
                                                   grpc::ServerContext* context,
                                                   CpuSlots::Hold* core) {
@@ -377,8 +382,7 @@ grpc::Status PlannerService::Plan(grpc::ServerContext* context, const v1::PlanRe
     if (!session.ok()) return ToGrpc(session.status());
     Session& s = **session;
     MutexLock lock(&s.mu);
-    if (absl::Status late = Late(*context); !late.ok()) return ToGrpc(late);
-    if (absl::Status synced = sessions_.Sync(s); !synced.ok()) return ToGrpc(synced);
+    if (absl::Status ready = Ready(*context, s); !ready.ok()) return ToGrpc(ready);
     budget->deadline = Deadline(*context, limits_.deadline_margin);
     budget->started = arrived;
     const absl::Time end =
@@ -414,8 +418,7 @@ grpc::Status PlannerService::PlanStream(grpc::ServerContext* context,
     if (!session.ok()) return ToGrpc(session.status());
     Session& s = **session;
     MutexLock lock(&s.mu);
-    if (absl::Status late = Late(*context); !late.ok()) return ToGrpc(late);
-    if (absl::Status synced = sessions_.Sync(s); !synced.ok()) return ToGrpc(synced);
+    if (absl::Status ready = Ready(*context, s); !ready.ok()) return ToGrpc(ready);
     // The search runs in slices of one interval each; the tree persists, so the
     // slices are one search. Statistics accumulate across slices.
     const absl::Time start = absl::Now();
@@ -505,8 +508,7 @@ grpc::Status PlannerService::GetBelief(grpc::ServerContext* context, const v1::G
     if (!session.ok()) return ToGrpc(session.status());
     Session& s = **session;
     MutexLock lock(&s.mu);
-    if (absl::Status late = Late(*context); !late.ok()) return ToGrpc(late);
-    if (absl::Status synced = sessions_.Sync(s); !synced.ok()) return ToGrpc(synced);
+    if (absl::Status ready = Ready(*context, s); !ready.ok()) return ToGrpc(ready);
     FillBelief(*s.planner, request->top_k() == 0 ? 10 : request->top_k(), response);
     return grpc::Status::OK;
   });

@@ -104,6 +104,11 @@ class PlannerService final : public pomcpe::v1::Planner::Service {
   // UNAUTHENTICATED (no token) or PERMISSION_DENIED (wrong token) otherwise.
   absl::StatusOr<std::shared_ptr<Session>> FindForCaller(const grpc::ServerContext& context,
                                                          const std::string& id);
+  // With the session's lock just taken: DEADLINE_EXCEEDED when the caller's
+  // deadline passed while it waited for it, else the session brought up to
+  // the store's version (DurableSessions::Sync).
+  absl::Status Ready(const grpc::ServerContext& context, Session& s)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(s.mu);
   // A CreateSession request's model and planner, under this server's
   // limits: for new sessions and for restored ones alike.
   absl::StatusOr<DurableSessions::Built> Build(const pomcpe::v1::CreateSessionRequest& request);
