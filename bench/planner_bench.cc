@@ -88,8 +88,8 @@ std::unique_ptr<Planner> NewPlanner(const std::shared_ptr<const Model>& model,
 // kSimulations: the state a session's Plans start from once it runs. Three,
 // not one: the tree's two arrays (planner/node_arena.h) have then both been
 // grown and recycled, as they are in a long session, so the timed search
-// measures the search and not the first touch of fresh pages (which made a
-// one-step setup 2.5x slower on RockSample on this VM).
+// measures the search and not the first touch of fresh pages, which costs
+// more than the search itself in a short benchmark (docs/performance.md).
 std::unique_ptr<Planner> AdvancedPlanner(const std::shared_ptr<const Model>& model,
                                          const PlannerOptions& options) {
   std::unique_ptr<Planner> planner = NewPlanner(model, options);

@@ -6,7 +6,7 @@
 // kernel's next preemption point. Why: with every core searching, the
 // request of a Plan and the answer of another waited milliseconds for a
 // core, and that wait was most of the deadline overshoot at 32 sessions
-// (docs/performance.md, "Searches at background priority"). A search loses
+// (docs/decisions/0004-deadline-experiments.md, background priority). A search loses
 // little by it where the cores are the server's own (a dedicated host, a
 // container's cgroup): the other work is short. Beside other busy processes
 // it gets no CPU at all and misses its deadline (a lone session's 50 ms

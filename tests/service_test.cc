@@ -254,7 +254,7 @@ TEST_F(ServiceTest, SessionLimitIsResourceExhaustedAndSparesTheOthers) {
 TEST_F(ServiceTest, TimeBudgetAndShorterDeadlineAreHonoured) {
   // A margin far above the default: a loaded CI machine can hold a thread
   // off the core for tens of milliseconds, and the test is about the rule,
-  // not about this machine's scheduler.
+  // not about the scheduler.
   ServiceLimits limits;
   limits.deadline_margin = absl::Milliseconds(150);
   Start(limits);

@@ -4,7 +4,7 @@
 // once. NULL_BUSY=k runs k threads spinning at SCHED_IDLE (the searches'
 // class) for the whole run, so the cores are as busy as under searches.
 // pomcpe-load against it measures what gRPC, the scheduler and the load
-// generator alone add to a 50 ms Plan on this machine.
+// generator alone add to a 50 ms Plan, on the machine it runs on.
 #include <pthread.h>
 #include <sched.h>
 
