@@ -102,7 +102,8 @@ absl::StatusOr<std::unique_ptr<Model>> MakeRockSample(const DomainInfo& info,
 // The model from a parsed (or failed) file, with the sampler and rollout
 // parameters.
 absl::StatusOr<std::unique_ptr<Model>> MakeFileModel(const DomainInfo& info, const Params& p,
-                                                     absl::StatusOr<Pomdp> pomdp) {
+                                                     absl::StatusOr<Pomdp> pomdp,
+                                                     const PomdpLimits& limits) {
   if (!pomdp.ok()) return pomdp.status();
   absl::StatusOr<RowSampling> sampling = ParseRowSampling(p.at("sampler"));
   if (!sampling.ok()) return sampling.status();
@@ -114,6 +115,7 @@ absl::StatusOr<std::unique_ptr<Model>> MakeFileModel(const DomainInfo& info, con
         info.name, ": parameter rollout must be random or mdp, got ", Quote(rollout)));
   }
   options.mdp_rollout = rollout == "mdp";
+  options.limits = limits;
   absl::StatusOr<std::unique_ptr<FileModel>> model =
       FileModel::Create(*std::move(pomdp), options);
   if (!model.ok()) return model.status();
@@ -127,7 +129,7 @@ absl::StatusOr<std::unique_ptr<Model>> MakePomdpFile(const DomainInfo& info, con
     return absl::InvalidArgumentError(absl::StrCat(
         info.name, ": parameter path is required (path=FILE.pomdp), or send the file's text"));
   }
-  return MakeFileModel(info, p, ReadPomdpFile(path, limits));
+  return MakeFileModel(info, p, ReadPomdpFile(path, limits), limits);
 }
 
 }  // namespace
@@ -222,7 +224,7 @@ absl::StatusOr<std::unique_ptr<Model>> MakePomdpModelFromText(absl::string_view 
   }
   absl::StatusOr<Params> params = Complete(*info, *std::move(given));
   if (!params.ok()) return params.status();
-  return MakeFileModel(*info, *params, ParsePomdp(text, name, limits));
+  return MakeFileModel(*info, *params, ParsePomdp(text, name, limits), limits);
 }
 
 }  // namespace pomcpe

@@ -59,13 +59,13 @@ std::string DurableSessions::SealedState(int steps, const History& history,
 }
 
 absl::StatusOr<DurableSessions::Created> DurableSessions::Create(
-    const v1::CreateSessionRequest& request) {
+    const v1::CreateSessionRequest& request, const Interrupted& interrupted) {
   // Refuse before building a planner (its particles cost time); Add checks
   // again. With a store, memory holds the sessions in use and the store the
   // rest: the least recently used leaves memory to make room.
   if (store_ != nullptr) memory_.MakeRoom();
   if (absl::Status full = memory_.CheckCapacity(); !full.ok()) return full;
-  absl::StatusOr<Built> built = build_(request);
+  absl::StatusOr<Built> built = build_(request, interrupted);
   if (!built.ok()) return built.status();
   Created created;
   created.token = NewSecret();
@@ -100,13 +100,14 @@ absl::StatusOr<DurableSessions::Created> DurableSessions::Create(
 }
 
 absl::StatusOr<std::shared_ptr<Session>> DurableSessions::Find(
-    const std::string& id, const std::vector<std::string>& tokens) {
+    const std::string& id, const std::vector<std::string>& tokens,
+    const Interrupted& interrupted) {
   absl::StatusOr<std::shared_ptr<Session>> session = memory_.Find(id);
   if (!session.ok()) {
     if (store_ == nullptr || session.status().code() != absl::StatusCode::kNotFound) {
       return session.status();
     }
-    return Restore(id, tokens);
+    return Restore(id, tokens, interrupted);
   }
   if (absl::Status owner = CheckSessionToken(tokens, (*session)->token_sha256); !owner.ok()) {
     return owner;
@@ -115,7 +116,8 @@ absl::StatusOr<std::shared_ptr<Session>> DurableSessions::Find(
 }
 
 absl::StatusOr<std::shared_ptr<Session>> DurableSessions::Restore(
-    const std::string& id, const std::vector<std::string>& tokens) {
+    const std::string& id, const std::vector<std::string>& tokens,
+    const Interrupted& interrupted) {
   absl::StatusOr<StoredSession> record = store_->Load(id);
   if (!record.ok()) return record.status();
   v1::SessionSpec spec;
@@ -137,8 +139,15 @@ absl::StatusOr<std::shared_ptr<Session>> DurableSessions::Restore(
   }
   absl::StatusOr<RootCheckpoint> checkpoint = CheckpointOf(state, What(*store_, id, "state"));
   if (!checkpoint.ok()) return CannotRestore(id, checkpoint.status());
-  absl::StatusOr<Built> built = build_(spec.request());
-  if (!built.ok()) return CannotRestore(id, built.status());
+  absl::StatusOr<Built> built = build_(spec.request(), interrupted);
+  if (!built.ok()) {
+    // A load the caller stopped says so; the record is not at fault.
+    const absl::StatusCode code = built.status().code();
+    if (code == absl::StatusCode::kCancelled || code == absl::StatusCode::kDeadlineExceeded) {
+      return built.status();
+    }
+    return CannotRestore(id, built.status());
+  }
   if (built->model_file_sha256 != spec.model_file_sha256()) {
     return CannotRestore(id, absl::FailedPreconditionError(
                                  "its model file under --models_dir has changed since the "

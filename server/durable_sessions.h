@@ -51,7 +51,11 @@ class DurableSessions {
     // empty: a restore refuses a file that changed under the session.
     std::string model_file_sha256;
   };
-  using Builder = std::function<absl::StatusOr<Built>(const pomcpe::v1::CreateSessionRequest&)>;
+  // Asked while a model loads; a non-OK status ends the load with it (the
+  // caller left, its deadline passed). May be empty.
+  using Interrupted = std::function<absl::Status()>;
+  using Builder = std::function<absl::StatusOr<Built>(const pomcpe::v1::CreateSessionRequest&,
+                                                      const Interrupted&)>;
 
   // `store` may be null (memory only).
   DurableSessions(SessionLimits limits, std::shared_ptr<SessionStore> store, Builder build);
@@ -66,14 +70,16 @@ class DurableSessions {
   // Builds, stores and holds a new session. RESOURCE_EXHAUSTED at
   // --max_sessions (before anything is built), the builder's errors, the
   // store's.
-  absl::StatusOr<Created> Create(const pomcpe::v1::CreateSessionRequest& request);
+  absl::StatusOr<Created> Create(const pomcpe::v1::CreateSessionRequest& request,
+                                 const Interrupted& interrupted = nullptr);
 
   // The session `id` if `tokens` hold its token, from memory or restored
   // from the store: NOT_FOUND, UNAUTHENTICATED, PERMISSION_DENIED, or
   // DATA_LOSS / FAILED_PRECONDITION when a stored session cannot be restored
   // (a corrupt record, a model file that changed).
   absl::StatusOr<std::shared_ptr<Session>> Find(const std::string& id,
-                                                const std::vector<std::string>& tokens);
+                                                const std::vector<std::string>& tokens,
+                                                const Interrupted& interrupted = nullptr);
 
   // Brings the copy up to the store's version (another replica may have
   // advanced it) and notes the use. NOT_FOUND when the session was deleted
@@ -106,7 +112,8 @@ class DurableSessions {
   // when the session is gone from the store.
   absl::Status Refresh(Session& session) ABSL_EXCLUSIVE_LOCKS_REQUIRED(session.mu);
   absl::StatusOr<std::shared_ptr<Session>> Restore(const std::string& id,
-                                                   const std::vector<std::string>& tokens);
+                                                   const std::vector<std::string>& tokens,
+                                                   const Interrupted& interrupted);
   static std::string SealedState(int steps, const History& history,
                                  const RootCheckpoint& checkpoint, bool terminal);
   // The store's idle sweep, at most once a minute (the manager's thread).

@@ -2,6 +2,8 @@
 
 #include "server/model_source.h"
 
+#include <malloc.h>
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -57,14 +59,45 @@ absl::StatusOr<std::string> ResolveUnder(const std::string& dir, const std::stri
   return target.string();
 }
 
+// The file's bytes, refused over `max_bytes` before they are read.
+absl::StatusOr<std::string> ReadModelFile(const std::string& path, const std::string& shown,
+                                          int64_t max_bytes) {
+  std::error_code error;
+  if (!fs::is_regular_file(path, error)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("pomdp_file: ", Quote(shown), " is not a regular file"));
+  }
+  const uintmax_t size = fs::file_size(path, error);
+  if (error) {
+    return absl::UnavailableError(absl::StrCat("pomdp_file: cannot read ", Quote(shown)));
+  }
+  if (size > static_cast<uintmax_t>(max_bytes)) {
+    return absl::ResourceExhaustedError(
+        absl::StrCat("pomdp_file: ", Quote(shown), " is ", size,
+                     " bytes; this server takes at most ", max_bytes, " (--max_model_bytes)"));
+  }
+  std::ifstream in(path, std::ios::binary);
+  std::string text(static_cast<size_t>(size), '\0');
+  in.read(text.data(), static_cast<std::streamsize>(size));
+  if (!in && !in.eof()) {
+    return absl::UnavailableError(absl::StrCat("pomdp_file: cannot read ", Quote(shown)));
+  }
+  text.resize(static_cast<size_t>(in.gcount()));
+  return text;
+}
+
 }  // namespace
 
-absl::StatusOr<std::unique_ptr<Model>> LoadModel(absl::string_view domain,
-                                                 absl::string_view params,
-                                                 absl::string_view model_text,
-                                                 const ModelSourceOptions& options) {
-  PomdpLimits limits;
-  limits.max_file_bytes = options.max_model_bytes;
+namespace {
+
+absl::StatusOr<std::unique_ptr<Model>> Load(absl::string_view domain, absl::string_view params,
+                                            absl::string_view model_text,
+                                            const ModelSourceOptions& options,
+                                            const std::function<absl::Status()>& interrupted,
+                                            std::string* file_sha256) {
+  if (file_sha256 != nullptr) file_sha256->clear();
+  PomdpLimits limits = PomdpLimits::ForModelBytes(options.max_model_bytes);
+  limits.interrupted = interrupted;
   if (!model_text.empty()) {
     if (domain != "pomdp_file") {
       return absl::InvalidArgumentError(absl::StrCat(
@@ -85,29 +118,38 @@ absl::StatusOr<std::unique_ptr<Model>> LoadModel(absl::string_view domain,
         "this server opens no model files (it was started without --models_dir); send the "
         "file's text in model_text instead");
   }
-  absl::StatusOr<std::string> path = ResolveUnder(options.models_dir, (*given)["path"]);
+  const std::string relative = (*given)["path"];
+  absl::StatusOr<std::string> path = ResolveUnder(options.models_dir, relative);
   if (!path.ok()) return path.status();
-  (*given)["path"] = *path;
+  absl::StatusOr<std::string> text = ReadModelFile(*path, relative, options.max_model_bytes);
+  if (!text.ok()) return text.status();
+  given->erase("path");
   std::vector<std::string> items;
   for (const auto& [key, value] : *given) items.push_back(absl::StrCat(key, "=", value));
-  return MakeModel(domain, absl::StrJoin(items, ","), limits);
+  // Parse errors start with the name: the client's path, quoted when it is
+  // long or unusual, never the server's directory.
+  const std::string quoted = Quote(relative);
+  const bool plain = quoted == absl::StrCat("'", relative, "'");
+  absl::StatusOr<std::unique_ptr<Model>> model = MakePomdpModelFromText(
+      absl::StrJoin(items, ","), *text, plain ? relative : quoted, limits);
+  if (model.ok() && file_sha256 != nullptr) *file_sha256 = Sha256(*text);
+  return model;
 }
 
-absl::StatusOr<std::string> ModelFileSha256(absl::string_view domain, absl::string_view params,
-                                            absl::string_view model_text,
-                                            const ModelSourceOptions& options) {
-  if (domain != "pomdp_file" || !model_text.empty() || options.models_dir.empty()) return "";
-  absl::StatusOr<std::map<std::string, std::string>> given = ParseDomainParams(params);
-  if (!given.ok()) return given.status();
-  absl::StatusOr<std::string> path = ResolveUnder(options.models_dir, (*given)["path"]);
-  if (!path.ok()) return path.status();
-  std::ifstream in(*path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (!in.good() && !in.eof()) {
-    return absl::UnavailableError(absl::StrCat("pomdp_file: cannot read ", Quote((*given)["path"])));
-  }
-  return Sha256(text.str());
+}  // namespace
+
+absl::StatusOr<std::unique_ptr<Model>> LoadModel(absl::string_view domain,
+                                                 absl::string_view params,
+                                                 absl::string_view model_text,
+                                                 const ModelSourceOptions& options,
+                                                 const std::function<absl::Status()>& interrupted,
+                                                 std::string* file_sha256) {
+  absl::StatusOr<std::unique_ptr<Model>> model =
+      Load(domain, params, model_text, options, interrupted, file_sha256);
+  // Parsing a file builds its matrices in scratch structures and frees them:
+  // from a big file, hundreds of MB that glibc would keep from the system.
+  if (domain == "pomdp_file") malloc_trim(0);
+  return model;
 }
 
 }  // namespace pomcpe

@@ -10,6 +10,7 @@
 #define POMCPE_SERVER_MODEL_SOURCE_H_
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -21,25 +22,25 @@ namespace pomcpe {
 
 struct ModelSourceOptions {
   std::string models_dir;  // empty: .pomdp files only inline
-  // Largest .pomdp text accepted, inline or from a file.
+  // Largest .pomdp text accepted, inline or from a file. What a model may
+  // hold and cost to load scales with it: PomdpLimits::ForModelBytes.
   int64_t max_model_bytes = int64_t{8} << 20;
 };
 
 // INVALID_ARGUMENT / NOT_FOUND as MakeModel; for files also FAILED_PRECONDITION
 // (no --models_dir), PERMISSION_DENIED (outside it) and RESOURCE_EXHAUSTED
-// (over max_model_bytes, refused before the text is parsed).
-absl::StatusOr<std::unique_ptr<Model>> LoadModel(absl::string_view domain,
-                                                 absl::string_view params,
-                                                 absl::string_view model_text,
-                                                 const ModelSourceOptions& options);
-
-// The SHA-256 of the .pomdp file a session names under --models_dir (empty
-// when the model is built in or inline): what a restored session checks,
-// so that it never continues on a file that changed under it. Errors as
-// LoadModel's for the path.
-absl::StatusOr<std::string> ModelFileSha256(absl::string_view domain, absl::string_view params,
-                                            absl::string_view model_text,
-                                            const ModelSourceOptions& options);
+// (over max_model_bytes, refused before the text is parsed). Errors name a
+// file by the path the client gave, never by where it is on the server.
+// `interrupted` (may be empty) is asked as the load goes; its non-OK status
+// ends the load. `file_sha256` (may be null) receives the SHA-256 of the
+// .pomdp file's contents under --models_dir, or "" when the model is built
+// in or inline: what a restored session checks, so that it never continues
+// on a file that changed under it.
+absl::StatusOr<std::unique_ptr<Model>> LoadModel(
+    absl::string_view domain, absl::string_view params, absl::string_view model_text,
+    const ModelSourceOptions& options,
+    const std::function<absl::Status()>& interrupted = nullptr,
+    std::string* file_sha256 = nullptr);
 
 }  // namespace pomcpe
 

@@ -35,7 +35,10 @@ ABSL_FLAG(std::string, models_dir, "",
           "directory of .pomdp files that sessions may name (domain pomdp_file, "
           "params path=RELATIVE); empty: model files only inline");
 ABSL_FLAG(int64_t, max_model_bytes, int64_t{8} << 20,
-          "largest .pomdp model accepted, inline or from --models_dir");
+          "largest .pomdp model accepted, inline or from --models_dir; what a model may "
+          "expand to (rows, non-zero entries, rewards, load work) scales with it");
+ABSL_FLAG(absl::Duration, max_model_load_time, absl::Seconds(10),
+          "longest a model may take to parse and compile for one call");
 ABSL_FLAG(std::string, auth_token_file, "",
           "file with a token every Planner call must send as 'authorization: Bearer "
           "TOKEN' (health checks stay open); empty: no server-wide token");
@@ -132,6 +135,11 @@ int main(int argc, char** argv) {
   limits.search_slice = absl::GetFlag(FLAGS_search_slice);
   limits.background_searches = absl::GetFlag(FLAGS_background_searches);
   limits.max_search_threads = absl::GetFlag(FLAGS_max_search_threads);
+  limits.max_model_load_time = absl::GetFlag(FLAGS_max_model_load_time);
+  if (limits.max_model_load_time <= absl::ZeroDuration()) {
+    std::cerr << "pomcpe-server: --max_model_load_time must be positive\n";
+    return 2;
+  }
   limits.deadline_margin = absl::GetFlag(FLAGS_deadline_margin);
   if (limits.deadline_margin < absl::ZeroDuration()) {
     std::cerr << "pomcpe-server: --deadline_margin must not be negative\n";

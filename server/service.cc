@@ -195,6 +195,55 @@ absl::StatusOr<int> Resolve(const Model& model, bool action, bool by_name,
   return index;
 }
 
+// What a model load asks as it goes (PomdpLimits::interrupted): a model
+// that takes long to load is CPU work like a search, so it takes a core
+// (from the first poll on: small models never wait for one) and yields it
+// in turns; it stops when the caller leaves (SIGTERM's grace ends by
+// cancelling every call), when the call's deadline passes, or after the
+// server's --max_model_load_time.
+class LoadGuard {
+ public:
+  LoadGuard(const grpc::ServerContext& context, CpuSlots* slots, absl::Duration max_time)
+      : context_(context), slots_(slots), started_(absl::Now()), max_time_(max_time) {}
+
+  absl::Status operator()() {
+    const absl::Time end = started_ + max_time_;
+    if (!core_.has_value()) {
+      const auto deadline = context_.deadline();
+      const absl::Time call_end = deadline == std::chrono::system_clock::time_point::max()
+                                      ? absl::InfiniteFuture()
+                                      : absl::FromChrono(deadline);
+      core_.emplace(slots_, std::min(end, call_end));
+    } else {
+      core_->Yield();
+    }
+    if (context_.IsCancelled()) {
+      return absl::CancelledError("the call was cancelled while its model loaded");
+    }
+    if (context_.deadline() <= std::chrono::system_clock::now()) {
+      return absl::DeadlineExceededError(
+          "the call's deadline passed while its model loaded; nothing was created");
+    }
+    if (absl::Now() >= end) {
+      return absl::ResourceExhaustedError(absl::StrCat(
+          "the model took longer to load than this server's limit of ",
+          absl::FormatDuration(max_time_), " (--max_model_load_time)"));
+    }
+    return absl::OkStatus();
+  }
+
+  DurableSessions::Interrupted Function() {
+    return [this] { return (*this)(); };
+  }
+
+ private:
+  const grpc::ServerContext& context_;
+  CpuSlots* const slots_;
+  const absl::Time started_;
+  const absl::Duration max_time_;
+  std::optional<CpuSlots::Hold> core_;
+};
+
 int Cores() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
 
 // Adds one turn of a search to the search so far: the turn's tree
@@ -217,7 +266,10 @@ void AddTurn(const PlanResult& turn, PlanResult* search) {
 PlannerService::PlannerService(ServiceLimits limits)
     : limits_(limits),
       sessions_(limits.sessions, limits.store,
-                [this](const v1::CreateSessionRequest& request) { return Build(request); }) {
+                [this](const v1::CreateSessionRequest& request,
+                       const DurableSessions::Interrupted& interrupted) {
+                  return Build(request, interrupted);
+                }) {
   int slots = limits_.search_slots;
   if (slots == 0) slots = Cores();
   if (slots > 0) search_slots_ = std::make_unique<CpuSlots>(slots, limits_.search_slice);
@@ -310,8 +362,10 @@ grpc::Status PlannerService::DescribeDomain(grpc::ServerContext* context,
                                             const v1::DescribeDomainRequest* request,
                                             v1::DomainDescription* response) {
   return Serve(*context, "DescribeDomain", "", [&]() -> grpc::Status {
+    LoadGuard guard(*context, search_slots_.get(), limits_.max_model_load_time);
     absl::StatusOr<std::unique_ptr<Model>> model =
-        LoadModel(request->domain(), request->params(), request->model_text(), limits_.models);
+        LoadModel(request->domain(), request->params(), request->model_text(), limits_.models,
+                  guard.Function());
     if (!model.ok()) return ToGrpc(model.status());
     Describe(**model, request->domain(), request->params(), response);
     return grpc::Status::OK;
@@ -319,16 +373,13 @@ grpc::Status PlannerService::DescribeDomain(grpc::ServerContext* context,
 }
 
 absl::StatusOr<DurableSessions::Built> PlannerService::Build(
-    const v1::CreateSessionRequest& request) {
-  absl::StatusOr<std::unique_ptr<Model>> made =
-      LoadModel(request.domain(), request.params(), request.model_text(), limits_.models);
-  if (!made.ok()) return made.status();
+    const v1::CreateSessionRequest& request, const DurableSessions::Interrupted& interrupted) {
   DurableSessions::Built built;
+  absl::StatusOr<std::unique_ptr<Model>> made =
+      LoadModel(request.domain(), request.params(), request.model_text(), limits_.models,
+                interrupted, &built.model_file_sha256);
+  if (!made.ok()) return made.status();
   built.model = *std::move(made);
-  absl::StatusOr<std::string> digest =
-      ModelFileSha256(request.domain(), request.params(), request.model_text(), limits_.models);
-  if (!digest.ok()) return digest.status();
-  built.model_file_sha256 = *std::move(digest);
   absl::StatusOr<PlannerOptions> options =
       OptionsFromConfig(request.planner(), limits_.max_particles);
   if (!options.ok()) return options.status();
@@ -349,7 +400,9 @@ grpc::Status PlannerService::CreateSession(grpc::ServerContext* context,
                                            const v1::CreateSessionRequest* request,
                                            v1::Session* response) {
   return Serve(*context, "CreateSession", "", [&]() -> grpc::Status {
-    absl::StatusOr<DurableSessions::Created> created = sessions_.Create(*request);
+    LoadGuard guard(*context, search_slots_.get(), limits_.max_model_load_time);
+    absl::StatusOr<DurableSessions::Created> created =
+        sessions_.Create(*request, guard.Function());
     if (!created.ok()) return ToGrpc(created.status());
     Session& s = *created->session;
     MutexLock lock(&s.mu);
@@ -367,7 +420,8 @@ grpc::Status PlannerService::CreateSession(grpc::ServerContext* context,
 
 absl::StatusOr<std::shared_ptr<Session>> PlannerService::FindForCaller(
     const grpc::ServerContext& context, const std::string& id) {
-  return sessions_.Find(id, SessionTokens(context));
+  LoadGuard guard(context, search_slots_.get(), limits_.max_model_load_time);
+  return sessions_.Find(id, SessionTokens(context), guard.Function());
 }
 
 grpc::Status PlannerService::Plan(grpc::ServerContext* context, const v1::PlanRequest* request,

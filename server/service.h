@@ -59,6 +59,9 @@ struct ServiceLimits {
   // absorbs the write and the scheduling delays of a loaded machine; a call
   // with a time budget shorter than its deadline never pays it.
   absl::Duration deadline_margin = absl::Milliseconds(20);
+  // Longest a model may take to load (parse and compile) for one call,
+  // whatever its deadline: past it the call is RESOURCE_EXHAUSTED.
+  absl::Duration max_model_load_time = absl::Seconds(10);
 };
 
 class PlannerService final : public pomcpe::v1::Planner::Service {
@@ -102,6 +105,8 @@ class PlannerService final : public pomcpe::v1::Planner::Service {
 
   // The session `id` when the call carries its token: NOT_FOUND,
   // UNAUTHENTICATED (no token) or PERMISSION_DENIED (wrong token) otherwise.
+  // A session restored from the store loads its model as CreateSession does
+  // (see LoadGuard in service.cc).
   absl::StatusOr<std::shared_ptr<Session>> FindForCaller(const grpc::ServerContext& context,
                                                          const std::string& id);
   // With the session's lock just taken: DEADLINE_EXCEEDED when the caller's
@@ -111,7 +116,9 @@ class PlannerService final : public pomcpe::v1::Planner::Service {
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(s.mu);
   // A CreateSession request's model and planner, under this server's
   // limits: for new sessions and for restored ones alike.
-  absl::StatusOr<DurableSessions::Built> Build(const pomcpe::v1::CreateSessionRequest& request);
+  // The load is asked `interrupted` as it goes.
+  absl::StatusOr<DurableSessions::Built> Build(const pomcpe::v1::CreateSessionRequest& request,
+                                               const DurableSessions::Interrupted& interrupted);
 
   // Runs `budget`'s search on the session's planner (its lock held) in turns
   // of the cores `core` holds: each turn is one Planner::Plan call, on a

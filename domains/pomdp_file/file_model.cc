@@ -40,40 +40,56 @@ absl::StatusOr<std::unique_ptr<FileModel>> FileModel::Create(
   model->start_sampler_ = RowSampler(&model->start_, sampling);
   model->transition_sampler_ = RowSampler(&model->pomdp_.transition, sampling);
   model->observation_sampler_ = RowSampler(&model->pomdp_.observation, sampling);
-  absl::Status compiled = model->CompileRewards(options.max_reward_writes);
+  absl::Status compiled = model->CompileRewards(options.limits);
   if (!compiled.ok()) return compiled;
-  if (options.mdp_rollout) model->SolveUnderlyingMdp(options.max_value_iteration_work);
+  if (options.mdp_rollout) {
+    absl::Status solved = model->SolveUnderlyingMdp(options.limits);
+    if (!solved.ok()) return solved;
+  }
   return model;
 }
 
 // Applies the rules in file order to the transitions they cover, so that the
 // last matching rule wins, as in pomdp-solve's getImmediateReward().
-absl::Status FileModel::CompileRewards(int64_t max_writes) {
+absl::Status FileModel::CompileRewards(const PomdpLimits& limits) {
   const Pomdp& p = pomdp_;
   const SparseRows& t = p.transition;
   const int m = p.num_observations;
+  const int64_t max_writes = limits.max_compile_writes;
+  LoadProgress progress(limits);
   reward_.assign(t.nonzeros(), 0.0);
   reward_slot_.assign(t.nonzeros(), -1);
   reward_by_observation_.clear();
   int64_t writes = 0;
+  // |O| rewards for transition k, allocated only within the limit: nullptr
+  // past it (a 147-byte file can ask for 30 000 x 16 384 of them).
   auto by_observation = [&](int64_t k) -> double* {
     if (reward_slot_[k] < 0) {
-      reward_slot_[k] = static_cast<int64_t>(reward_by_observation_.size());
-      reward_by_observation_.resize(reward_by_observation_.size() + m, reward_[k]);
+      const int64_t size = static_cast<int64_t>(reward_by_observation_.size());
+      if (size + m > limits.max_compiled_rewards) return nullptr;
+      reward_slot_[k] = size;
+      reward_by_observation_.resize(size + m, reward_[k]);
       writes += m;
     }
     return &reward_by_observation_[reward_slot_[k]];
   };
+  const absl::Status too_many = absl::InvalidArgumentError(absl::StrCat(
+      "the R entries make rewards depend on the observation for more transitions than the "
+      "limit of ", limits.max_compiled_rewards, " compiled rewards allows (", m,
+      " per transition)"));
   auto set_row = [&](int64_t k, const double* values) {
     bool constant = true;
     for (int o = 1; o < m && constant; ++o) constant = values[o] == values[0];
     if (constant) {
       reward_[k] = values[0];
       reward_slot_[k] = -1;
-      return;
+      return true;
     }
-    std::copy(values, values + m, by_observation(k));
+    double* out = by_observation(k);
+    if (out == nullptr) return false;
+    std::copy(values, values + m, out);
     writes += m;
+    return true;
   };
   for (const RewardRule& rule : p.rewards) {
     const Span as = SpanOf(rule.action, p.num_actions);
@@ -92,9 +108,10 @@ absl::Status FileModel::CompileRewards(int64_t max_writes) {
         writes += 1 + (end - begin);
         if (writes > max_writes) {
           return absl::InvalidArgumentError(absl::StrCat(
-              "the R entries need more than ", max_writes,
+              "the R entries need more than the limit of ", max_writes,
               " writes to compile (wildcard rules over many transitions)"));
         }
+        if (absl::Status go_on = progress.Add(1 + (end - begin)); !go_on.ok()) return go_on;
         for (int64_t k = begin; k < end; ++k) {
           switch (rule.shape) {
             case RewardRule::Shape::kSingle:
@@ -102,14 +119,16 @@ absl::Status FileModel::CompileRewards(int64_t max_writes) {
                 reward_[k] = rule.values[0];
                 reward_slot_[k] = -1;
               } else {
-                by_observation(k)[rule.observation] = rule.values[0];
+                double* out = by_observation(k);
+                if (out == nullptr) return too_many;
+                out[rule.observation] = rule.values[0];
               }
               break;
             case RewardRule::Shape::kRow:
-              set_row(k, rule.values.data());
+              if (!set_row(k, rule.values.data())) return too_many;
               break;
             case RewardRule::Shape::kMatrix:
-              set_row(k, rule.values.data() + int64_t{t.col[k]} * m);
+              if (!set_row(k, rule.values.data() + int64_t{t.col[k]} * m)) return too_many;
               break;
           }
         }
@@ -143,7 +162,9 @@ absl::Status FileModel::CompileRewards(int64_t max_writes) {
 // Gauss-Seidel value iteration on Q(s, a) = sum_s' T(a, s, s') (E_o[R] + g V(s')).
 // An undiscounted file (concert.pomdp) is solved at g = 0.99 so that the
 // values stay finite; only the greedy action is kept.
-void FileModel::SolveUnderlyingMdp(int64_t max_work) {
+absl::Status FileModel::SolveUnderlyingMdp(const PomdpLimits& limits) {
+  const int64_t max_work = limits.max_value_iteration_work;
+  LoadProgress progress(limits);
   const Pomdp& p = pomdp_;
   const SparseRows& t = p.transition;
   const int n = p.num_states;
@@ -181,6 +202,8 @@ void FileModel::SolveUnderlyingMdp(int64_t max_work) {
           q += t.value[k] * (expected[k] + gamma * value[t.col[k]]);
         }
         work += t.row_start[r + 1] - t.row_start[r];
+        absl::Status go_on = progress.Add(t.row_start[r + 1] - t.row_start[r] + 1);
+        if (!go_on.ok()) return go_on;
         if (q > best) {
           best = q;
           mdp_action_[s] = a;
@@ -191,6 +214,7 @@ void FileModel::SolveUnderlyingMdp(int64_t max_work) {
     }
     if (change <= tolerance) break;
   }
+  return absl::OkStatus();
 }
 
 std::vector<State> FileModel::States() const {

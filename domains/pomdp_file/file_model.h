@@ -32,17 +32,18 @@ struct FileModelOptions {
   // (value iteration at load time; the rollout sees the sampled state, as
   // POMDPs.jl's FORollout does) instead of uniformly random actions.
   bool mdp_rollout = false;
-  // Compiling the reward rules may take at most this many element writes
-  // (the rules' wildcards times the transitions they cover).
-  int64_t max_reward_writes = int64_t{400} << 20;
-  // Value iteration stops after this many transition-entry updates in all,
-  // or when a sweep changes no value by more than 1e-9 of the reward range.
-  int64_t max_value_iteration_work = int64_t{200} << 20;
+  // What compiling may cost: max_compiled_rewards, max_compile_writes and
+  // max_value_iteration_work (value iteration also stops when a sweep
+  // changes no value by more than 1e-9 of the reward range), polling
+  // `interrupted` as it goes.
+  PomdpLimits limits;
 };
 
 class FileModel final : public Model {
  public:
-  // INVALID_ARGUMENT when the reward rules are too costly to compile.
+  // INVALID_ARGUMENT, naming the limit, when the reward rules are too costly
+  // to compile; the status of options.limits.interrupted when it stops the
+  // load.
   static absl::StatusOr<std::unique_ptr<FileModel>> Create(
       Pomdp pomdp, const FileModelOptions& options = FileModelOptions());
 
@@ -99,8 +100,8 @@ class FileModel final : public Model {
 
  private:
   explicit FileModel(Pomdp pomdp) : pomdp_(std::move(pomdp)) {}
-  absl::Status CompileRewards(int64_t max_writes);
-  void SolveUnderlyingMdp(int64_t max_work);
+  absl::Status CompileRewards(const PomdpLimits& limits);
+  absl::Status SolveUnderlyingMdp(const PomdpLimits& limits);
 
   Pomdp pomdp_;
   SparseRows start_;  // one row: the start distribution's support

@@ -70,6 +70,7 @@ class Lexer {
 
   // "NAME:LINE:COLUMN: message" as INVALID_ARGUMENT.
   absl::Status ErrorAt(int line, int column, absl::string_view message) const;
+  const std::string& name() const { return name_; }
 
  private:
   absl::string_view text_;

@@ -68,7 +68,7 @@ Range RangeOf(int index, int count) {
 class Parser {
  public:
   Parser(absl::string_view text, absl::string_view name, const PomdpLimits& limits)
-      : lexer_(text, name), limits_(limits) {}
+      : lexer_(text, name), limits_(limits), progress_(limits_) {}
 
   absl::StatusOr<Pomdp> Parse();
 
@@ -78,6 +78,8 @@ class Parser {
     return lexer_.ErrorAt(at.line, at.column, message);
   }
   absl::Status ExpectColon(absl::string_view after);
+  // `units` more work done at `at`; the interruption's status, located.
+  absl::Status Work(const Token& at, int64_t units);
 
   absl::Status ParsePreamble();
   absl::Status ParseDeclaration(Space space);
@@ -115,6 +117,7 @@ class Parser {
 
   Lexer lexer_;
   PomdpLimits limits_;
+  LoadProgress progress_;
   Token tok_;
   Pomdp pomdp_;
 
@@ -126,6 +129,13 @@ class Parser {
   std::unique_ptr<RowStore> observations_;
   int64_t reward_values_ = 0;
 };
+
+absl::Status Parser::Work(const Token& at, int64_t units) {
+  absl::Status status = progress_.Add(units);
+  if (status.ok()) return status;
+  return absl::Status(status.code(), absl::StrCat(status.message(), " (the model was loading, at ",
+                                                  lexer_.name(), ":", at.line, ")"));
+}
 
 absl::Status Parser::ExpectColon(absl::string_view after) {
   if (tok_.kind != TokenKind::kColon) {
@@ -140,6 +150,7 @@ absl::StatusOr<Pomdp> Parser::Parse() {
   POMCPE_RETURN_IF_ERROR(CheckPreamble());
   POMCPE_RETURN_IF_ERROR(ParseStart());
   while (tok_.kind != TokenKind::kEnd) {
+    POMCPE_RETURN_IF_ERROR(Work(tok_, 1));
     switch (tok_.kind) {
       case TokenKind::kT:
         POMCPE_RETURN_IF_ERROR(ParseTransition());
@@ -496,6 +507,7 @@ absl::Status Parser::SetEntry(RowStore& store, const char* matrix, const Token& 
       const bool ok = col == kAny ? store.Fill(row, value, head.line, head.column)
                                   : store.Set(row, col, value, head.line, head.column);
       if (!ok) return LimitError(head, store, matrix);
+      POMCPE_RETURN_IF_ERROR(Work(head, col == kAny ? store.num_cols() : 1));
     }
   }
   return absl::OkStatus();
@@ -509,6 +521,7 @@ absl::Status Parser::SetRows(RowStore& store, const char* matrix, const Token& h
       if (!store.Replace(a * n + st, row, head.line, head.column)) {
         return LimitError(head, store, matrix);
       }
+      POMCPE_RETURN_IF_ERROR(Work(head, static_cast<int64_t>(row.size())));
     }
   }
   return absl::OkStatus();
@@ -696,6 +709,7 @@ absl::Status Parser::Finish() {
     const char* state_role = which == 0 ? "state" : "next state";
     std::vector<double> scale(rows, 1.0);  // each row's sum
     for (int64_t r = 0; r < rows; ++r) {
+      POMCPE_RETURN_IF_ERROR(Work(end, 1));
       const int a = static_cast<int>(r / n);
       const int s = static_cast<int>(r % n);
       const RowStore::Row* row = store.Find(r);

@@ -49,6 +49,24 @@ double Pomdp::R(int a, int s, int next, int o) const {
   return r;
 }
 
+PomdpLimits PomdpLimits::ForModelBytes(int64_t max_model_bytes) {
+  constexpr int64_t kFloor = int64_t{1} << 16;
+  const int64_t bytes = std::max<int64_t>(max_model_bytes, 0);
+  const int64_t elements = std::max(kFloor, bytes / 2);
+  PomdpLimits limits;
+  limits.max_file_bytes = bytes;
+  limits.max_rows = std::max(kFloor, bytes / 8);
+  limits.max_nonzeros = elements;
+  limits.max_reward_values = elements;
+  limits.max_compiled_rewards = elements;
+  limits.max_entry_writes = 64 * elements;
+  limits.max_compile_writes = 64 * elements;
+  limits.max_value_iteration_work = 64 * elements;
+  // A state, action or observation costs a row or a column at least.
+  limits.max_states = static_cast<int>(std::min<int64_t>(limits.max_states, limits.max_rows));
+  return limits;
+}
+
 absl::StatusOr<Pomdp> ReadPomdpFile(const std::string& path, const PomdpLimits& limits) {
   std::error_code error;
   const std::filesystem::file_status status = std::filesystem::status(path, error);

@@ -16,15 +16,18 @@
 //
 // Every error is INVALID_ARGUMENT "NAME:LINE:COLUMN: what was expected", and
 // the parser never allocates more than the limits below allow: a file that
-// declares 10^9 states is refused at that number.
+// declares 10^9 states is refused at that number. A load that
+// PomdpLimits::interrupted stops ends with the status it gave.
 
 #ifndef POMCPE_DOMAINS_POMDP_FILE_POMDP_H_
 #define POMCPE_DOMAINS_POMDP_FILE_POMDP_H_
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
+#include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 
@@ -94,8 +97,11 @@ struct Pomdp {
   double R(int a, int s, int next, int o) const;
 };
 
-// What a parse may cost. The defaults take every classic file (the largest,
-// mit.pomdp, is 583 KB) with room to spare; a server lowers them.
+// What loading a model may cost. Every limit is checked before the memory or
+// the work it bounds is taken, and a load over one fails with
+// INVALID_ARGUMENT naming the limit and its value. The defaults take every
+// classic file (the largest, mit.pomdp, is 583 KB) with room to spare; a
+// server derives its limits from the largest text it accepts (ForModelBytes).
 struct PomdpLimits {
   int64_t max_file_bytes = int64_t{64} << 20;
   int max_states = 1 << 20;
@@ -103,16 +109,59 @@ struct PomdpLimits {
   int max_observations = 1 << 14;
   // |A| x |S| rows of T and of O.
   int64_t max_rows = int64_t{1} << 24;
-  // Non-zero T and O entries held at any time while parsing.
+  // Non-zero entries of T, and of O, held at any time while parsing.
   int64_t max_nonzeros = int64_t{20} << 20;
   // Matrix-element writes a file may ask for (a wildcard entry writes many):
   // bounds parse time.
   int64_t max_entry_writes = int64_t{400} << 20;
   // Numbers held by R rules.
   int64_t max_reward_values = int64_t{20} << 20;
+  // Rewards that depend on the observation, once compiled: |O| numbers for
+  // each transition whose reward does (FileModel).
+  int64_t max_compiled_rewards = int64_t{20} << 20;
+  // Element writes compiling the reward rules may take (the rules'
+  // wildcards times the transitions they cover).
+  int64_t max_compile_writes = int64_t{400} << 20;
+  // Value iteration for the MDP rollout stops after this many
+  // transition-entry updates in all (the policy so far is kept).
+  int64_t max_value_iteration_work = int64_t{200} << 20;
   // pomdp-solve's EPSILON: a row whose sum is within this of 1 is accepted
   // (and renormalised); 1d.noisy.pomdp's rows sum to 0.999999.
   double sum_tolerance = 1e-5;
+  // Asked every kPollWork units of work while loading (may be empty); a
+  // non-OK answer ends the load with that status: the caller left, its
+  // deadline passed, the server is stopping.
+  std::function<absl::Status()> interrupted;
+  static constexpr int64_t kPollWork = int64_t{1} << 16;
+
+  // The limits for a server that accepts model texts of up to
+  // `max_model_bytes`: a model may hold no more than such a text could
+  // write out entry by entry. A non-zero T or O entry, a compiled reward or
+  // a number of R takes at least 2 bytes to write ("1 "), a row of T or O
+  // at least 8 ("T:0:5 1\n" names its row), so each limit is the text
+  // size over that; the work limits allow 32 writes per byte (wildcards
+  // cover many entries: tagavoid.pomdp's first T line writes 3.8 million
+  // zeros), value iteration as many updates. Linear in max_model_bytes,
+  // with a floor of 2^16 elements so that small settings still load small
+  // wildcard models.
+  static PomdpLimits ForModelBytes(int64_t max_model_bytes);
+};
+
+// Counts work against PomdpLimits::interrupted: Add(units) asks it after
+// every kPollWork units and returns its answer.
+class LoadProgress {
+ public:
+  explicit LoadProgress(const PomdpLimits& limits) : interrupted_(limits.interrupted) {}
+  absl::Status Add(int64_t units) {
+    pending_ += units;
+    if (pending_ < PomdpLimits::kPollWork || !interrupted_) return absl::OkStatus();
+    pending_ = 0;
+    return interrupted_();
+  }
+
+ private:
+  const std::function<absl::Status()>& interrupted_;
+  int64_t pending_ = 0;
 };
 
 // Parses `text`; `name` (a path, or "<inline>") prefixes error messages.

@@ -15,7 +15,12 @@ bool RowStore::Charge(int64_t writes) {
 }
 
 RowStore::Row& RowStore::At(int64_t row, int line, int column) {
-  Row& r = rows_[row];
+  int32_t& slot = slot_[static_cast<size_t>(row)];
+  if (slot == kNoRow) {
+    slot = static_cast<int32_t>(rows_.size());
+    rows_.emplace_back();
+  }
+  Row& r = rows_[static_cast<size_t>(slot)];
   r.line = line;
   r.column = column;
   return r;
@@ -82,8 +87,8 @@ bool RowStore::Replace(int64_t row, absl::Span<const double> dense, int line,
 }
 
 const RowStore::Row* RowStore::Find(int64_t row) const {
-  auto it = rows_.find(row);
-  return it == rows_.end() ? nullptr : &it->second;
+  const int32_t slot = slot_[static_cast<size_t>(row)];
+  return slot == kNoRow ? nullptr : &rows_[static_cast<size_t>(slot)];
 }
 
 SparseRows RowStore::ToSparseRows(const std::vector<double>& total) const {

@@ -10,10 +10,10 @@
 #define POMCPE_DOMAINS_POMDP_FILE_ROW_STORE_H_
 
 #include <cstdint>
+#include <deque>
 #include <vector>
 
 #include "absl/container/flat_hash_map.h"
-#include "absl/container/node_hash_map.h"
 #include "absl/types/span.h"
 #include "domains/pomdp_file/pomdp.h"
 
@@ -28,12 +28,15 @@ class RowStore {
     int column = 0;
   };
 
+  // `num_rows` is within the parser's max_rows: a slot index per row is
+  // allocated up front (4 bytes each), the rows themselves when written.
   RowStore(int64_t num_rows, int32_t num_cols, int64_t max_nonzeros,
            int64_t max_writes)
       : num_rows_(num_rows),
         num_cols_(num_cols),
         max_nonzeros_(max_nonzeros),
-        max_writes_(max_writes) {}
+        max_writes_(max_writes),
+        slot_(static_cast<size_t>(num_rows), kNoRow) {}
 
   // Each returns false, changing nothing, when the write would pass a limit;
   // exhausted() then says which.
@@ -45,6 +48,7 @@ class RowStore {
 
   const Row* Find(int64_t row) const;
   int64_t nonzeros() const { return nonzeros_; }
+  int32_t num_cols() const { return num_cols_; }
   bool nonzeros_exhausted() const { return nonzeros_ > max_nonzeros_; }
 
   // Compressed rows, columns sorted, each row divided by `total[row]` (its
@@ -61,7 +65,12 @@ class RowStore {
   int64_t max_writes_;
   int64_t nonzeros_ = 0;
   int64_t writes_ = 0;
-  absl::node_hash_map<int64_t, Row> rows_;
+  static constexpr int32_t kNoRow = -1;
+  // Row r is rows_[slot_[r]] once written. By index rather than hashed:
+  // a file may write a million rows, and a hash map of them cost seconds
+  // in cache misses and ~100 bytes a row.
+  std::vector<int32_t> slot_;
+  std::deque<Row> rows_;
 };
 
 }  // namespace pomdp_file

@@ -59,9 +59,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   CheckRows(pomdp->transition);
   CheckRows(pomdp->observation);
   pomcpe::FileModelOptions options;
-  options.max_reward_writes = 1 << 20;
+  options.limits.max_compile_writes = 1 << 20;
   options.mdp_rollout = true;
-  options.max_value_iteration_work = 1 << 16;
+  options.limits.max_value_iteration_work = 1 << 16;
+  options.limits.max_compiled_rewards = 1 << 16;
   absl::StatusOr<std::unique_ptr<pomcpe::FileModel>> model =
       pomcpe::FileModel::Create(*pomdp, options);
   if (!model.ok()) return 0;
