@@ -1,17 +1,25 @@
 // Copyright 2026 The pomcpe Authors.
 //
-// A mutex for fields marked ABSL_GUARDED_BY, as LevelDB's port::Mutex: a
-// thin wrapper around std::mutex carrying Clang's thread-safety attributes,
-// so that `-Wthread-safety` checks who touches what, and ThreadSanitizer,
-// which sees std::mutex through libstdc++ but not the uninstrumented
-// Abseil that Debian ships, still sees every lock.
+// A mutex for fields marked ABSL_GUARDED_BY, as LevelDB's port::Mutex,
+// carrying Clang's thread-safety attributes so that `-Wthread-safety` checks
+// who touches what. Built on std::mutex and std::condition_variable, which
+// ThreadSanitizer sees through libstdc++ (it does not see the uninstrumented
+// Abseil that Debian ships), and which give LockUntil: a caller that must
+// answer by a deadline waits for the lock only until then, which
+// std::timed_mutex would give through pthread_mutex_clocklock, a call
+// Debian 12's ThreadSanitizer does not intercept.
 
 #ifndef POMCPE_PORT_MUTEX_H_
 #define POMCPE_PORT_MUTEX_H_
 
+#include <algorithm>
+#include <condition_variable>
 #include <mutex>
 
 #include "absl/base/thread_annotations.h"
+#include "absl/functional/function_ref.h"
+#include "absl/time/clock.h"
+#include "absl/time/time.h"
 
 namespace pomcpe {
 
@@ -21,18 +29,51 @@ class ABSL_LOCKABLE Mutex {
   Mutex(const Mutex&) = delete;
   Mutex& operator=(const Mutex&) = delete;
 
-  void Lock() ABSL_EXCLUSIVE_LOCK_FUNCTION() { mu_.lock(); }
-  void Unlock() ABSL_UNLOCK_FUNCTION() { mu_.unlock(); }
-  bool TryLock() ABSL_EXCLUSIVE_TRYLOCK_FUNCTION(true) { return mu_.try_lock(); }
+  void Lock() ABSL_EXCLUSIVE_LOCK_FUNCTION() {
+    std::unique_lock<std::mutex> lock(mu_);
+    free_.wait(lock, [this] { return !held_; });
+    held_ = true;
+  }
+  void Unlock() ABSL_UNLOCK_FUNCTION() {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      held_ = false;
+    }
+    free_.notify_one();
+  }
+  bool TryLock() ABSL_EXCLUSIVE_TRYLOCK_FUNCTION(true) {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (held_) return false;
+    held_ = true;
+    return true;
+  }
+  // Waits for the lock until `deadline`, or until `give_up()` returns true
+  // (asked every `poll` while waiting); true when the lock was taken.
+  bool LockUntil(absl::Time deadline, absl::FunctionRef<bool()> give_up,
+                 absl::Duration poll = absl::Milliseconds(20))
+      ABSL_EXCLUSIVE_TRYLOCK_FUNCTION(true) {
+    std::unique_lock<std::mutex> lock(mu_);
+    while (held_) {
+      const absl::Time now = absl::Now();
+      if (now >= deadline || give_up()) return false;
+      free_.wait_until(lock, absl::ToChronoTime(std::min(deadline, now + poll)));
+    }
+    held_ = true;
+    return true;
+  }
   void AssertHeld() const ABSL_ASSERT_EXCLUSIVE_LOCK() {}
 
  private:
-  std::mutex mu_;
+  std::mutex mu_;                   // guards held_
+  std::condition_variable free_;    // held_ became false
+  bool held_ = false;
 };
 
 class ABSL_SCOPED_LOCKABLE MutexLock {
  public:
   explicit MutexLock(Mutex* mu) ABSL_EXCLUSIVE_LOCK_FUNCTION(mu) : mu_(mu) { mu_->Lock(); }
+  // Takes over a lock the caller holds (from TryLock or LockUntil).
+  MutexLock(Mutex* mu, std::adopt_lock_t) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu) : mu_(mu) {}
   ~MutexLock() ABSL_UNLOCK_FUNCTION() { mu_->Unlock(); }
   MutexLock(const MutexLock&) = delete;
   MutexLock& operator=(const MutexLock&) = delete;

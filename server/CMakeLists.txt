@@ -3,7 +3,7 @@ target_link_libraries(pomcpe_planner_config PUBLIC pomcpe_proto pomcpe_planner)
 
 find_package(OpenSSL REQUIRED)
 add_library(pomcpe_service service.cc session_manager.cc durable_sessions.cc session_record.cc
-  digest.cc server.cc model_source.cc access.cc cpu_slots.cc search_workers.cc)
+  digest.cc server.cc model_source.cc access.cc cpu_slots.cc search_workers.cc call_alarms.cc)
 target_link_libraries(pomcpe_service PUBLIC pomcpe_planner_config pomcpe_domains pomcpe_store
   OpenSSL::Crypto
   gRPC::grpc++ gRPC::grpc++_reflection absl::flat_hash_map absl::status absl::statusor

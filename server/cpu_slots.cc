@@ -74,6 +74,11 @@ bool CpuSlots::Hold::Requeue() {
   return held_;
 }
 
+void CpuSlots::Hold::Release() {
+  if (held_) slots_->Release(count_);
+  held_ = false;
+}
+
 void CpuSlots::Hold::Yield() {
   if (slots_ == nullptr) return;
   if (held_ && !TurnIsOver()) return;

@@ -83,6 +83,9 @@ class CpuSlots {
     // Gives the slots back (if held) and waits in line for them again until
     // the deadline; true when they were taken.
     bool Requeue();
+    // Gives the slots back (if held) without queueing again; Requeue takes
+    // them again.
+    void Release();
     bool held() const { return held_; }
 
    private:

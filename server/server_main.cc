@@ -39,6 +39,8 @@ ABSL_FLAG(int64_t, max_model_bytes, int64_t{8} << 20,
           "expand to (rows, non-zero entries, rewards, load work) scales with it");
 ABSL_FLAG(absl::Duration, max_model_load_time, absl::Seconds(10),
           "longest a model may take to parse and compile for one call");
+ABSL_FLAG(absl::Duration, stalled_stream_timeout, absl::Seconds(2),
+          "a PlanStream whose client takes no message for this long is cancelled");
 ABSL_FLAG(std::string, auth_token_file, "",
           "file with a token every Planner call must send as 'authorization: Bearer "
           "TOKEN' (health checks stay open); empty: no server-wide token");
@@ -138,6 +140,11 @@ int main(int argc, char** argv) {
   limits.max_model_load_time = absl::GetFlag(FLAGS_max_model_load_time);
   if (limits.max_model_load_time <= absl::ZeroDuration()) {
     std::cerr << "pomcpe-server: --max_model_load_time must be positive\n";
+    return 2;
+  }
+  limits.stalled_stream_timeout = absl::GetFlag(FLAGS_stalled_stream_timeout);
+  if (limits.stalled_stream_timeout <= absl::ZeroDuration()) {
+    std::cerr << "pomcpe-server: --stalled_stream_timeout must be positive\n";
     return 2;
   }
   limits.deadline_margin = absl::GetFlag(FLAGS_deadline_margin);

@@ -177,6 +177,32 @@ absl::Status Late(const grpc::ServerContext& context) {
   return absl::OkStatus();
 }
 
+// Takes the session's lock for a call. While another call holds it, waits
+// at most until the call's deadline or its cancellation: a call that would
+// get the session too late to answer neither waits on (keeping its thread)
+// nor does anything once it gets it.
+bool WaitForSession(const grpc::ServerContext& context, Session& s)
+    ABSL_EXCLUSIVE_TRYLOCK_FUNCTION(true, s.mu) {
+  const auto deadline = context.deadline();
+  const absl::Time end = deadline == std::chrono::system_clock::time_point::max()
+                             ? absl::InfiniteFuture()
+                             : absl::FromChrono(deadline);
+  return s.mu.LockUntil(end, [&] { return context.IsCancelled(); });
+}
+
+// Why WaitForSession gave up.
+grpc::Status GaveUpWaiting(const grpc::ServerContext& context) {
+  absl::Status late = Late(context);
+  if (late.ok()) late = absl::DeadlineExceededError("the call's deadline passed");
+  return ToGrpc(late);
+}
+
+// A search with a time budget that had a core for less than half of it was
+// starved (more searches than cores): it says so, as one the deadline cut.
+bool Starved(absl::Duration budget_time, absl::Duration on_core) {
+  return budget_time > absl::ZeroDuration() && on_core < budget_time / 2;
+}
+
 absl::StatusOr<int> Resolve(const Model& model, bool action, bool by_name,
                             const std::string& name, int index) {
   const int n = action ? model.num_actions() : model.num_observations();
@@ -293,7 +319,8 @@ absl::Status PlannerService::Ready(const grpc::ServerContext& context, Session& 
 
 absl::StatusOr<PlanResult> PlannerService::Search(Session& session, Budget budget,
                                                   grpc::ServerContext* context,
-                                                  CpuSlots::Hold* core) {
+                                                  CpuSlots::Hold* core,
+                                                  absl::Duration* on_core) {
   Planner& planner = *session.planner;
   const absl::Time started = absl::Now();
   // Every turn counts the time from the same start.
@@ -322,6 +349,7 @@ absl::StatusOr<PlanResult> PlannerService::Search(Session& session, Budget budge
       turn = planner.Plan(budget);
     }
     if (!turn.ok()) return turn.status();
+    *on_core += turn->elapsed;
     AddTurn(*turn, &search);
     // Ended by the planner itself (budget, deadline) or by the client.
     if (!turn_over) break;
@@ -435,7 +463,8 @@ grpc::Status PlannerService::Plan(grpc::ServerContext* context, const v1::PlanRe
     absl::StatusOr<std::shared_ptr<Session>> session = FindForCaller(*context, request->session_id());
     if (!session.ok()) return ToGrpc(session.status());
     Session& s = **session;
-    MutexLock lock(&s.mu);
+    if (!WaitForSession(*context, s)) return GaveUpWaiting(*context);
+    MutexLock lock(&s.mu, std::adopt_lock);
     if (absl::Status ready = Ready(*context, s); !ready.ok()) return ToGrpc(ready);
     budget->deadline = Deadline(*context, limits_.deadline_margin);
     budget->started = arrived;
@@ -444,9 +473,13 @@ grpc::Status PlannerService::Plan(grpc::ServerContext* context, const v1::PlanRe
                                                                        : absl::InfiniteFuture());
     CpuSlots::Hold core(search_slots_.get(), end, /*urgent=*/false,
                         s.planner->options().search_threads);
-    absl::StatusOr<PlanResult> result = Search(s, *budget, context, &core);
+    absl::Duration on_core;
+    absl::StatusOr<PlanResult> result = Search(s, *budget, context, &core, &on_core);
     if (!result.ok()) return ToGrpc(result.status());
+    result->stopped_early |= Starved(budget->time, on_core);
     FillPlan(*s.model, *result, response);
+    *response->mutable_search_time() =
+        TimeUtil::NanosecondsToDuration(absl::ToInt64Nanoseconds(on_core));
     response->set_final(true);
     s.last_used = absl::Now();
     return grpc::Status::OK;
@@ -471,7 +504,8 @@ grpc::Status PlannerService::PlanStream(grpc::ServerContext* context,
         FindForCaller(*context, request->plan().session_id());
     if (!session.ok()) return ToGrpc(session.status());
     Session& s = **session;
-    MutexLock lock(&s.mu);
+    if (!WaitForSession(*context, s)) return GaveUpWaiting(*context);
+    MutexLock lock(&s.mu, std::adopt_lock);
     if (absl::Status ready = Ready(*context, s); !ready.ok()) return ToGrpc(ready);
     // The search runs in slices of one interval each; the tree persists, so the
     // slices are one search. Statistics accumulate across slices.
@@ -482,27 +516,47 @@ grpc::Status PlannerService::PlanStream(grpc::ServerContext* context,
     CpuSlots::Hold core(search_slots_.get(), std::min(end, deadline), /*urgent=*/false,
                         s.planner->options().search_threads);
     int64_t simulations = 0;
+    absl::Duration on_core;
     PlanResult last;
     bool done = false;
     while (!done) {
+      // Between messages the stream holds no core (below).
+      if (!core.held()) core.Requeue();
       Budget slice;
       slice.time = std::min(interval, end - absl::Now());
       if (slice.time <= absl::ZeroDuration()) slice.time = absl::Nanoseconds(1);
       if (total->simulations > 0) slice.simulations = total->simulations - simulations;
       slice.deadline = deadline;
-      absl::StatusOr<PlanResult> r = Search(s, slice, context, &core);
+      absl::StatusOr<PlanResult> r = Search(s, slice, context, &core, &on_core);
       if (!r.ok()) return ToGrpc(r.status());
       simulations += r->simulations;
       last = *r;
       done = r->stopped_early || absl::Now() >= end ||
              (total->simulations > 0 && simulations >= total->simulations);
+      if (done) last.stopped_early |= Starved(total->time, on_core);
       v1::PlanResponse message;
       FillPlan(*s.model, last, &message);
       message.set_simulations(simulations);
       *message.mutable_elapsed() =
           TimeUtil::NanosecondsToDuration(absl::ToInt64Nanoseconds(absl::Now() - start));
+      *message.mutable_search_time() =
+          TimeUtil::NanosecondsToDuration(absl::ToInt64Nanoseconds(on_core));
       message.set_final(done);
-      if (!writer->Write(message)) break;  // the client went away
+      // A Write blocks while the client does not read (its window is full):
+      // without a core, and only for so long.
+      core.Release();
+      CallAlarms::Armed stalled(&call_alarms_, absl::Now() + limits_.stalled_stream_timeout,
+                                context);
+      if (!writer->Write(message)) {
+        if (stalled.fired()) {
+          std::fprintf(stderr,
+                       "PlanStream: session %s: the client read nothing for %s; the stream "
+                       "was cancelled (--stalled_stream_timeout)\n",
+                       Quote(s.id).c_str(),
+                       absl::FormatDuration(limits_.stalled_stream_timeout).c_str());
+        }
+        break;  // the client went away, or was sent away
+      }
     }
     s.last_used = absl::Now();
     if (context->IsCancelled()) return grpc::Status::CANCELLED;
@@ -530,7 +584,8 @@ grpc::Status PlannerService::Advance(grpc::ServerContext* context, const v1::Adv
         *s.model, false, request->observation_case() == v1::AdvanceRequest::kObservationName,
         request->observation_name(), request->observation_index());
     if (!observation.ok()) return ToGrpc(observation.status());
-    MutexLock lock(&s.mu);
+    if (!WaitForSession(*context, s)) return GaveUpWaiting(*context);
+    MutexLock lock(&s.mu, std::adopt_lock);
     if (absl::Status late = Late(*context); !late.ok()) return ToGrpc(late);
     // Advance moves the kept subtree and tops the root up, milliseconds on a
     // big tree: under admission control it is CPU work like a search, and
@@ -561,7 +616,8 @@ grpc::Status PlannerService::GetBelief(grpc::ServerContext* context, const v1::G
     absl::StatusOr<std::shared_ptr<Session>> session = FindForCaller(*context, request->session_id());
     if (!session.ok()) return ToGrpc(session.status());
     Session& s = **session;
-    MutexLock lock(&s.mu);
+    if (!WaitForSession(*context, s)) return GaveUpWaiting(*context);
+    MutexLock lock(&s.mu, std::adopt_lock);
     if (absl::Status ready = Ready(*context, s); !ready.ok()) return ToGrpc(ready);
     FillBelief(*s.planner, request->top_k() == 0 ? 10 : request->top_k(), response);
     return grpc::Status::OK;

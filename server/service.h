@@ -14,6 +14,7 @@
 #include "absl/time/time.h"
 #include "pomcpe/v1/planner_service.grpc.pb.h"
 #include "server/model_source.h"
+#include "server/call_alarms.h"
 #include "server/cpu_slots.h"
 #include "server/search_workers.h"
 #include "server/durable_sessions.h"
@@ -62,6 +63,10 @@ struct ServiceLimits {
   // Longest a model may take to load (parse and compile) for one call,
   // whatever its deadline: past it the call is RESOURCE_EXHAUSTED.
   absl::Duration max_model_load_time = absl::Seconds(10);
+  // A PlanStream message the client has not taken after this long (its
+  // HTTP/2 window stayed full) cancels the stream: it holds no core while
+  // it waits, but its thread and its session.
+  absl::Duration stalled_stream_timeout = absl::Seconds(2);
 };
 
 class PlannerService final : public pomcpe::v1::Planner::Service {
@@ -127,14 +132,17 @@ class PlannerService final : public pomcpe::v1::Planner::Service {
   // The result is the whole search's: counts added up, the tree's statistics
   // as the last turn left them, elapsed from the first turn.
   // NOT_FOUND when the session is deleted meanwhile (its search stops).
+  // Adds the time the turns searched (on a core) to *on_core.
   absl::StatusOr<PlanResult> Search(Session& session, Budget budget,
-                                    grpc::ServerContext* context, CpuSlots::Hold* core)
+                                    grpc::ServerContext* context, CpuSlots::Hold* core,
+                                    absl::Duration* on_core)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(session.mu);
 
   const ServiceLimits limits_;
   DurableSessions sessions_;
   std::unique_ptr<CpuSlots> search_slots_;  // null: no admission control
   std::unique_ptr<SearchWorkers> search_workers_;  // null: searches on RPC threads
+  CallAlarms call_alarms_;  // ends PlanStreams whose clients stopped reading
 };
 
 }  // namespace pomcpe

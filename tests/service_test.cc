@@ -82,7 +82,9 @@ class ServiceTest : public ServerFixture {
     ASSERT_TRUE(Plan(id, 500, &a).ok());
     ASSERT_TRUE(Plan(twin, 500, &b).ok());
     a.clear_elapsed();
+    a.clear_search_time();
     b.clear_elapsed();
+    b.clear_search_time();
     EXPECT_TRUE(MessageDifferencer::Equals(a, b)) << a.DebugString() << b.DebugString();
   }
 };
