@@ -93,3 +93,4 @@ target_compile_definitions(failover_test PRIVATE POMCPE_BIN_DIR="${CMAKE_BINARY_
   POMCPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(failover_test pomcpe-server pomcpe)
 gtest_discover_tests(failover_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+add_subdirectory(hostile)

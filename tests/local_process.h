@@ -180,11 +180,16 @@ class LocalRedis {
 // A pomcpe-server process on a free loopback port, its output in `log`.
 class ServerProcess {
  public:
-  // Starts `binary` with --address=127.0.0.1:0 and `flags`; false (and the
-  // log's text in *error) when it prints no address within 20 s.
+  // Starts `binary` with --address=127.0.0.1:0 and `flags`, through
+  // `wrapper` when given (a command that execs its arguments, such as
+  // prlimit); false (and the log's text in *error) when it prints no
+  // address within 20 s.
   bool Start(const std::string& binary, const std::vector<std::string>& flags,
-             const std::string& log, std::string* error) {
-    std::vector<std::string> argv = {binary, "--address=127.0.0.1:0"};
+             const std::string& log, std::string* error,
+             const std::vector<std::string>& wrapper = {}) {
+    std::vector<std::string> argv = wrapper;
+    argv.push_back(binary);
+    argv.push_back("--address=127.0.0.1:0");
     argv.insert(argv.end(), flags.begin(), flags.end());
     std::filesystem::remove(log);
     if (!process_.Start(argv, log)) {
@@ -211,6 +216,13 @@ class ServerProcess {
     return false;
   }
   void Kill(int signal) { process_.Kill(signal); }
+  // Sends `signal` without waiting; Wait() then collects the exit.
+  void Signal(int signal) {
+    if (process_.running()) ::kill(process_.pid(), signal);
+  }
+  int Wait() { return process_.Wait(); }
+  bool running() const { return process_.running(); }
+  pid_t pid() const { return process_.pid(); }
   int port() const { return port_; }
   std::string address() const { return absl::StrCat("127.0.0.1:", port_); }
 
