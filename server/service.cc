@@ -169,11 +169,12 @@ absl::Time Deadline(const grpc::ServerContext& context, absl::Duration margin) {
 // answer: a call that waited that long for its session does nothing, so a
 // client that gave up can retry without its first try landing late.
 absl::Status Late(const grpc::ServerContext& context) {
-  if (context.IsCancelled()) return absl::CancelledError("the caller cancelled the call");
+  // A passed deadline cancels the call too: it is named first.
   if (context.deadline() <= std::chrono::system_clock::now()) {
     return absl::DeadlineExceededError(
         "the call's deadline passed while it waited for the session; nothing was done");
   }
+  if (context.IsCancelled()) return absl::CancelledError("the caller cancelled the call");
   return absl::OkStatus();
 }
 
@@ -243,12 +244,12 @@ class LoadGuard {
     } else {
       core_->Yield();
     }
-    if (context_.IsCancelled()) {
-      return absl::CancelledError("the call was cancelled while its model loaded");
-    }
     if (context_.deadline() <= std::chrono::system_clock::now()) {
       return absl::DeadlineExceededError(
           "the call's deadline passed while its model loaded; nothing was created");
+    }
+    if (context_.IsCancelled()) {
+      return absl::CancelledError("the call was cancelled while its model loaded");
     }
     if (absl::Now() >= end) {
       return absl::ResourceExhaustedError(absl::StrCat(

@@ -12,3 +12,4 @@ endfunction()
 
 pomcpe_hostile_test(hostile_memory_test memory_test.cc)
 pomcpe_hostile_test(hostile_starvation_test starvation_test.cc)
+pomcpe_hostile_test(hostile_deadline_test deadline_test.cc)

@@ -1,0 +1,212 @@
+// Copyright 2026 The pomcpe Authors.
+//
+// Hostile clients, deadlines: no work outlives its caller. A call that
+// cannot get its session before its deadline gives up then and changes
+// nothing; a model load stops when its caller goes, its deadline passes,
+// or SIGTERM's grace ends; deleting a session stops its search.
+
+#include <signal.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <regex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "gmock/gmock.h"
+#include "google/protobuf/util/time_util.h"
+#include "gtest/gtest.h"
+#include "tests/hostile/hostile_server.h"
+
+namespace pomcpe {
+namespace hostile {
+namespace {
+
+using ::google::protobuf::util::TimeUtil;
+using ::testing::HasSubstr;
+
+// 145 bytes that take seconds to load: a million rows of T and O, and value
+// iteration at a discount of 0.9999 for the default MDP rollout.
+std::string SlowModel() {
+  return Preamble(100000, 10, 2, 0.9999) +
+         "T: * : * : 0 0.5\nT: * : * : 1 0.5\nO: * : * : 0 1.0\nR: * : 0 : * : * 1\n";
+}
+
+v1::PlanRequest TimedPlan(const std::string& session, int ms) {
+  v1::PlanRequest plan;
+  plan.set_session_id(session);
+  *plan.mutable_time_budget() = TimeUtil::MillisecondsToDuration(ms);
+  return plan;
+}
+
+// The server's own duration for the last logged call of `method` with
+// `code` (its --v=1 line), in ms; -1 when there is none.
+double LoggedDuration(const std::string& log, const std::string& method, int code) {
+  const std::regex line("rpc method=" + method + " session=\\S+ code=" + std::to_string(code) +
+                        " duration_ms=([0-9.]+)");
+  double ms = -1;
+  for (std::sregex_iterator it(log.begin(), log.end(), line), end; it != end; ++it) {
+    ms = std::stod((*it)[1].str());
+  }
+  return ms;
+}
+
+// Runs a Plan of `ms` on `session` in the background.
+std::thread PlanInBackground(HostileServer& server, const std::string& session, int ms,
+                             grpc::Status* status) {
+  return std::thread([&server, session, ms, status] {
+    v1::PlanResponse response;
+    *status = server.stub().Plan(server.Context().get(), TimedPlan(session, ms), &response);
+  });
+}
+
+TEST(HostileDeadlines, CallsThatCannotGetTheirSessionInTimeGiveUpAtTheDeadlineAndChangeNothing) {
+  HostileServer server;
+  server.Start({"--v=1"});
+  v1::CreateSessionRequest tiger;
+  tiger.set_domain("tiger");
+  const v1::Session session = server.Create(tiger);
+  grpc::Status long_plan;
+  std::thread busy = PlanInBackground(server, session.session_id(), 1500, &long_plan);
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+
+  v1::AdvanceRequest advance;
+  advance.set_session_id(session.session_id());
+  advance.set_action_name("listen");
+  advance.set_observation_name("tiger_left");
+  advance.set_step(0);
+  v1::AdvanceResponse advanced;
+  EXPECT_EQ(server.stub()
+                .Advance(server.Context(std::chrono::milliseconds(300)).get(), advance, &advanced)
+                .error_code(),
+            grpc::StatusCode::DEADLINE_EXCEEDED);
+  v1::PlanResponse queued;
+  EXPECT_EQ(server.stub()
+                .Plan(server.Context(std::chrono::milliseconds(300)).get(),
+                      TimedPlan(session.session_id(), 100), &queued)
+                .error_code(),
+            grpc::StatusCode::DEADLINE_EXCEEDED);
+  // Both gave up on the server at their deadline, not when the session
+  // came free 1.1 s later.
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  const std::string log = server.Log();
+  const double advance_ms = LoggedDuration(log, "Advance", 4);
+  const double plan_ms = LoggedDuration(log, "Plan", 4);
+  EXPECT_GT(advance_ms, 250) << log;
+  EXPECT_LT(advance_ms, 700);
+  EXPECT_GT(plan_ms, 250);
+  EXPECT_LT(plan_ms, 700);
+  busy.join();
+  EXPECT_TRUE(long_plan.ok()) << long_plan.error_message();
+  // The Advance that timed out was not applied: the same step applies now,
+  // once.
+  ASSERT_TRUE(server.stub().Advance(server.Context().get(), advance, &advanced).ok());
+  EXPECT_EQ(advanced.steps(), 1);
+}
+
+TEST(HostileDeadlines, AModelLoadStopsAtItsCallersDeadlineAndUsesNoCpuAfter) {
+  HostileServer server;
+  server.Start({"--v=1"});
+  const double cpu_before = server.cpu_seconds();
+  v1::Session session;
+  const grpc::Status status = server.stub().CreateSession(
+      server.Context(std::chrono::milliseconds(300)).get(), InlineModel(SlowModel()), &session);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  // Loaded to the end it takes 4 s of CPU (longer under a sanitizer).
+  EXPECT_LT(server.cpu_seconds() - cpu_before, 1.2);
+  const double ms = LoggedDuration(server.Log(), "CreateSession", 4);
+  EXPECT_GT(ms, 250);
+  EXPECT_LT(ms, 900);
+  EXPECT_TRUE(server.Answers());
+}
+
+TEST(HostileDeadlines, AModelLoadStopsWhenItsCallerCancels) {
+  HostileServer server;
+  server.Start({"--v=1"});
+  grpc::ClientContext context;
+  std::thread cancel([&context] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    context.TryCancel();
+  });
+  v1::Session session;
+  const grpc::Status status =
+      server.stub().CreateSession(&context, InlineModel(SlowModel()), &session);
+  cancel.join();
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::CANCELLED);
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  const double ms = LoggedDuration(server.Log(), "CreateSession", 1);
+  EXPECT_GT(ms, 250);
+  EXPECT_LT(ms, 900);
+}
+
+TEST(HostileDeadlines, AModelLoadWithoutADeadlineStopsAtTheServersLoadTimeLimit) {
+  HostileServer server;
+  server.Start({"--max_model_load_time=400ms"});
+  v1::Session session;
+  auto context = std::make_unique<grpc::ClientContext>();  // no deadline
+  const auto began = std::chrono::steady_clock::now();
+  const grpc::Status status =
+      server.stub().CreateSession(context.get(), InlineModel(SlowModel()), &session);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_THAT(status.error_message(),
+              HasSubstr("longer to load than this server's limit of 400ms (--max_model_load_time)"));
+  EXPECT_LT(std::chrono::steady_clock::now() - began, std::chrono::seconds(2));
+}
+
+TEST(HostileDeadlines, SigtermWhileAModelLoadsExitsWithinTheGrace) {
+  HostileServer server;
+  server.Start({});
+  grpc::Status status;
+  std::thread create([&server, &status] {
+    auto context = std::make_unique<grpc::ClientContext>();  // no deadline
+    v1::Session session;
+    status = server.stub().CreateSession(context.get(), InlineModel(SlowModel()), &session);
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const auto signalled = std::chrono::steady_clock::now();
+  server.process().Signal(SIGTERM);
+  const int code = server.process().Wait();
+  const auto exited = std::chrono::steady_clock::now();
+  create.join();
+  EXPECT_EQ(code, 0);
+  // Two seconds of grace, then every call is cancelled.
+  EXPECT_LT(exited - signalled, std::chrono::milliseconds(3000));
+  EXPECT_FALSE(status.ok());
+}
+
+TEST(HostileDeadlines, DeletingASessionStopsItsSearchAndFreesItsMemory) {
+  HostileServer server;
+  server.Start({"--max_sessions=2", "--v=1"});
+  v1::CreateSessionRequest rocksample;
+  rocksample.set_domain("rocksample");
+  rocksample.set_params("n=11,k=11");
+  // A first round warms the allocator; memory is compared after it.
+  long rss_after_first = 0;
+  for (int round = 0; round < 6; ++round) {
+    SCOPED_TRACE(round);
+    const v1::Session session = server.Create(rocksample);
+    grpc::Status planned;
+    std::thread plan = PlanInBackground(server, session.session_id(), 1500, &planned);
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    v1::DeleteSessionRequest request;
+    request.set_session_id(session.session_id());
+    v1::DeleteSessionResponse deleted;
+    const auto began = std::chrono::steady_clock::now();
+    ASSERT_TRUE(server.stub().DeleteSession(server.Context().get(), request, &deleted).ok());
+    plan.join();
+    EXPECT_LT(std::chrono::steady_clock::now() - began, std::chrono::milliseconds(700));
+    EXPECT_EQ(planned.error_code(), grpc::StatusCode::NOT_FOUND) << planned.error_message();
+    if (round == 0) rss_after_first = server.memory().rss_kib;
+  }
+  v1::ListSessionsResponse listed;
+  ASSERT_TRUE(server.stub().ListSessions(server.Context().get(), {}, &listed).ok());
+  EXPECT_EQ(listed.sessions_size(), 0);
+  // Five more searches' trees did not stay.
+  EXPECT_LT(server.memory().rss_kib - rss_after_first, 40 * 1024);
+}
+
+}  // namespace
+}  // namespace hostile
+}  // namespace pomcpe
