@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "port/quote.h"
 
 namespace pomcpe {
 
@@ -36,7 +37,7 @@ absl::Status ApplyVariant(absl::string_view variant, PlannerOptions* o) {
   }
   if (variant == "custom") return absl::OkStatus();
   return absl::InvalidArgumentError(absl::StrCat(
-      "unknown variant '", variant, "'; allowed: default, thesis, custom"));
+      "unknown variant ", Quote(variant), "; allowed: default, thesis, custom"));
 }
 
 namespace {
@@ -70,7 +71,7 @@ absl::StatusOr<Enum> Parse(const std::pair<Enum, const char*> (&table)[N],
     absl::StrAppend(&allowed, allowed.empty() ? "" : ", ", n);
   }
   return absl::InvalidArgumentError(
-      absl::StrCat("unknown ", what, " '", name, "'; allowed: ", allowed));
+      absl::StrCat("unknown ", what, " ", Quote(name), "; allowed: ", allowed));
 }
 
 }  // namespace

@@ -24,15 +24,22 @@ absl::Status Invalid(absl::string_view field, absl::string_view rule, double got
       absl::StrCat("planner option ", field, " must be ", rule, ", got ", got));
 }
 
+// Weights past this would overflow the sums the search forms with them
+// (c times a square root above 1 is inf at 1e308). Models' rewards are
+// within +-1e100, so a default c (the reward range) is within it.
+constexpr double kMaxWeight = 1e102;
+
+bool Weight(double w) { return w >= 0 && w <= kMaxWeight; }
+
 absl::Status Validate(const Model& model, const PlannerOptions& o) {
-  if (!(o.c >= 0)) return Invalid("c", ">= 0", o.c);
-  if (!(o.e >= 0)) return Invalid("e", ">= 0", o.e);
+  if (!Weight(o.c)) return Invalid("c", "in [0, 1e102]", o.c);
+  if (!Weight(o.e)) return Invalid("e", "in [0, 1e102]", o.e);
   if (o.k_threshold < 0) return Invalid("k_threshold", ">= 0", o.k_threshold);
   if (!(o.entropy_discount > 0 && o.entropy_discount <= 1)) {
     return Invalid("entropy_discount", "in (0, 1]", o.entropy_discount);
   }
-  if (!(o.entropy_gate >= 0)) return Invalid("entropy_gate", ">= 0", o.entropy_gate);
-  if (!(o.shaping >= 0)) return Invalid("shaping", ">= 0", o.shaping);
+  if (!Weight(o.entropy_gate)) return Invalid("entropy_gate", "in [0, 1e102]", o.entropy_gate);
+  if (!Weight(o.shaping)) return Invalid("shaping", "in [0, 1e102]", o.shaping);
   if (o.particles < 1 || o.particles > 10'000'000) {
     return Invalid("particles", "in [1, 10^7]", o.particles);
   }
@@ -52,7 +59,7 @@ absl::Status Validate(const Model& model, const PlannerOptions& o) {
     return Invalid("search_threads", absl::StrCat("in [1, ", kMaxSearchThreads, "]"),
                    o.search_threads);
   }
-  if (!(o.virtual_loss >= 0)) return Invalid("virtual_loss", ">= 0", o.virtual_loss);
+  if (!Weight(o.virtual_loss)) return Invalid("virtual_loss", "in [0, 1e102]", o.virtual_loss);
   if (model.num_actions() < 1 || model.num_observations() < 1) {
     return absl::InvalidArgumentError("model has no actions or no observations");
   }

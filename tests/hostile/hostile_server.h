@@ -76,13 +76,19 @@ inline double CpuSecondsOf(pid_t pid) {
 class HostileServer {
  public:
   // Starts pomcpe-server with `flags` (after --state_dir in a directory of
-  // its own) under an address-space cap of `address_space_bytes`.
+  // its own) under an address-space cap of `address_space_bytes` and, when
+  // `stack_bytes` > 0, that stack size for every thread that does not set
+  // its own (glibc takes the default from RLIMIT_STACK).
   void Start(const std::vector<std::string>& flags,
-             int64_t address_space_bytes = int64_t{3} << 30) {
+             int64_t address_space_bytes = int64_t{3} << 30, int64_t stack_bytes = 0) {
     std::vector<std::string> all = {absl::StrCat("--state_dir=", dir_ / "state")};
     all.insert(all.end(), flags.begin(), flags.end());
     std::vector<std::string> wrapper;
-    if (!kSanitized) wrapper = {"prlimit", absl::StrCat("--as=", address_space_bytes), "--"};
+    if (!kSanitized) {
+      wrapper = {"prlimit", absl::StrCat("--as=", address_space_bytes)};
+      if (stack_bytes > 0) wrapper.push_back(absl::StrCat("--stack=", stack_bytes));
+      wrapper.push_back("--");
+    }
     std::string error;
     ASSERT_TRUE(process_.Start(std::string(POMCPE_BIN_DIR) + "/pomcpe-server", all, log_path(),
                                &error, wrapper))
