@@ -14,7 +14,7 @@ add_compile_options(-Wall -Wextra)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 # Fuzzing build (scripts/fuzz): clang, every library instrumented for coverage
-# and ASan/UBSan, and only what the fuzz targets need (no gRPC, no tests).
+# and ASan/UBSan, and only what the fuzz targets need (no tests).
 option(POMCPE_FUZZ "build the libFuzzer targets only (needs clang)" OFF)
 # The planner's root-parallel search uses std::thread.
 find_package(Threads REQUIRED)
@@ -31,6 +31,16 @@ if(POMCPE_FUZZ)
   target_link_libraries(pomcpe_model INTERFACE absl::status absl::statusor absl::strings)
   add_subdirectory(domains)
   add_subdirectory(planner)
+  # The service target fuzzes the server as built: its generated code, its
+  # stores and handlers are instrumented too.
+  find_package(Protobuf REQUIRED)
+  find_package(gRPC CONFIG REQUIRED)
+  include(cmake/proto_library.cmake)
+  proto_library(pomcpe_proto GRPC IMPORT_DIR ${CMAKE_CURRENT_SOURCE_DIR}/proto
+    PROTOS pomcpe/v1/summary.proto pomcpe/v1/planner_service.proto
+    pomcpe/v1/session_record.proto)
+  add_subdirectory(store)
+  add_subdirectory(server)
   enable_testing()
   add_subdirectory(tests/fuzz)
   return()

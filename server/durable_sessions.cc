@@ -15,7 +15,6 @@
 namespace pomcpe {
 namespace {
 
-namespace v1 = ::pomcpe::v1;
 
 // The store hears of a session's use (a Touch) at most this often, so
 // that Plans, which write nothing else, keep it from expiring.

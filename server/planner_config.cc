@@ -8,8 +8,6 @@
 
 namespace pomcpe {
 
-namespace v1 = ::pomcpe::v1;
-
 absl::StatusOr<PlannerOptions> OptionsFromConfig(const v1::PlannerConfig& config,
                                                  int max_particles) {
   PlannerOptions o;

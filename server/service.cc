@@ -26,7 +26,6 @@
 namespace pomcpe {
 namespace {
 
-namespace v1 = ::pomcpe::v1;
 using google::protobuf::util::TimeUtil;
 
 grpc::Status ToGrpc(const absl::Status& s) {

@@ -7,7 +7,6 @@
 
 namespace pomcpe {
 
-namespace v1 = ::pomcpe::v1;
 
 std::string Seal(const google::protobuf::MessageLite& message) {
   v1::SealedRecord sealed;

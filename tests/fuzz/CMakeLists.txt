@@ -22,3 +22,4 @@ pomcpe_fuzzer(domain_params Fuzz.DomainParamsSurviveBoundedRuns
   ${CMAKE_CURRENT_SOURCE_DIR}/domain_params.dict pomcpe_domains)
 pomcpe_fuzzer(session Fuzz.SessionKeepsItsInvariantsOverBoundedRuns - pomcpe_planner)
 target_link_libraries(session_fuzzer PRIVATE pomcpe_domains)
+pomcpe_fuzzer(service Fuzz.ServiceSurvivesBoundedRuns - pomcpe_service)
