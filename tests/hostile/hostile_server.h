@@ -75,6 +75,22 @@ inline double CpuSecondsOf(pid_t pid) {
 
 class HostileServer {
  public:
+  HostileServer() = default;
+  HostileServer(const HostileServer&) = delete;
+  HostileServer& operator=(const HostileServer&) = delete;
+  // A sanitizer's report in the server's log fails the test that ran it
+  // (the server is killed at the end, so its exit code cannot).
+  ~HostileServer() {
+    const std::string log = Log();
+    for (const char* report : {"ERROR: AddressSanitizer", "ERROR: LeakSanitizer",
+                               "WARNING: ThreadSanitizer", "runtime error:"}) {
+      if (log.find(report) != std::string::npos) {
+        ADD_FAILURE() << "the server's log has a sanitizer report:\n" << log;
+        break;
+      }
+    }
+  }
+
   // Starts pomcpe-server with `flags` (after --state_dir in a directory of
   // its own) under an address-space cap of `address_space_bytes` and, when
   // `stack_bytes` > 0, that stack size for every thread that does not set
