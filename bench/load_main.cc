@@ -10,6 +10,9 @@
 //  - throughput (Plans and simulations per second), errors by status code,
 //    and the server's RSS before, at its peak and 1.5 s after the sessions
 //    are deleted (from /proc, with --server_pid).
+//  - with --deadline_ms=D: each Plan also carries a gRPC deadline D ms after
+//    it is sent (give a --budget_ms longer than D): how many answers missed
+//    it, and p50 / p99 of (a Plan's wall time - D), negative when early.
 // As a table, or one JSON object with --json. Loopback only (the server
 // must be on 127.0.0.1, ::1 or localhost), bounded by --rounds and by
 // --max_seconds.
@@ -49,6 +52,9 @@ ABSL_FLAG(std::string, server, "127.0.0.1:50051", "host:port of the server (loop
 ABSL_FLAG(int, sessions, 8, "concurrent sessions, one client thread each");
 ABSL_FLAG(int, rounds, 20, "Plan / Advance rounds per session");
 ABSL_FLAG(int, budget_ms, 50, "time budget of each Plan");
+ABSL_FLAG(int, deadline_ms, 0,
+          "> 0: each Plan's gRPC deadline, this long after it is sent (measures "
+          "--deadline_margin; give a longer --budget_ms)");
 ABSL_FLAG(std::string, domain, "long_hallway", "domain of every session");
 ABSL_FLAG(std::string, params, "", "domain parameters");
 ABSL_FLAG(std::string, algorithm, "pomcpe", "pomcp or pomcpe");
@@ -133,6 +139,9 @@ struct Totals {
   std::vector<double> later_overshoot_ms ABSL_GUARDED_BY(mu);
   std::vector<double> search_overshoot_ms ABSL_GUARDED_BY(mu);  // the server's own elapsed
   std::vector<double> advance_ms ABSL_GUARDED_BY(mu);  // an Advance's wall time
+  // With --deadline_ms: wall time - deadline of every Plan, answered or not.
+  std::vector<double> lateness_ms ABSL_GUARDED_BY(mu);
+  int64_t deadline_missed ABSL_GUARDED_BY(mu) = 0;
   int64_t plans ABSL_GUARDED_BY(mu) = 0;
   int64_t simulations ABSL_GUARDED_BY(mu) = 0;
   std::map<std::string, int64_t> errors ABSL_GUARDED_BY(mu);
@@ -182,10 +191,24 @@ void RunSession(pomcpe::Connection* client, const pomcpe::Model& world, int inde
     plan.mutable_time_budget()->set_nanos(
         static_cast<int32_t>(absl::ToInt64Nanoseconds(budget) % 1'000'000'000));
     v1::PlanResponse response;
+    const int deadline_ms = absl::GetFlag(FLAGS_deadline_ms);
+    std::unique_ptr<grpc::ClientContext> context = client->Context({token});
     const Clock::time_point sent = Clock::now();
-    grpc::Status s = client->api().Plan(client->Context({token}).get(), plan, &response);
+    if (deadline_ms > 0) {
+      context->set_deadline(std::chrono::system_clock::now() +
+                            std::chrono::milliseconds(deadline_ms));
+    }
+    grpc::Status s = client->api().Plan(context.get(), plan, &response);
     const double wall_ms =
         std::chrono::duration<double, std::milli>(Clock::now() - sent).count();
+    if (deadline_ms > 0) {
+      absl::MutexLock lock(&totals->mu);
+      totals->lateness_ms.push_back(wall_ms - deadline_ms);
+      if (s.error_code() == grpc::StatusCode::DEADLINE_EXCEEDED) {
+        ++totals->deadline_missed;
+        continue;
+      }
+    }
     if (!s.ok()) {
       totals->Error("Plan", s);
       continue;
@@ -496,6 +519,8 @@ int main(int argc, char** argv) {
   const double advance_p50 = Percentile(totals.advance_ms, 0.5);
   const double advance_p99 = Percentile(totals.advance_ms, 0.99);
   const double overhead_us = overhead.rpc_us - overhead.in_process_us;
+  const double lateness_p50 = Percentile(totals.lateness_ms, 0.5);
+  const double lateness_p99 = Percentile(totals.lateness_ms, 0.99);
   if (absl::GetFlag(FLAGS_json)) {
     std::cout << absl::StrFormat(
         "{\"sessions\": %d, \"rounds\": %d, \"budget_ms\": %d, \"domain\": \"%s\", "
@@ -506,13 +531,16 @@ int main(int argc, char** argv) {
         "\"advance_p99_ms\": %.3f, \"plans_per_sec\": %.1f, \"sims_per_sec\": %.0f, "
         "\"rpc_plan1_p50_us\": %.1f, \"in_process_plan1_p50_us\": %.1f, "
         "\"rpc_overhead_p50_us\": %.1f, \"server_rss_before_mib\": %.1f, "
-        "\"server_rss_peak_mib\": %.1f, \"server_rss_after_mib\": %.1f, \"seconds\": %.2f}\n",
+        "\"server_rss_peak_mib\": %.1f, \"server_rss_after_mib\": %.1f, \"seconds\": %.2f, "
+        "\"deadline_ms\": %d, \"deadline_missed\": %d, \"lateness_p50_ms\": %.3f, "
+        "\"lateness_p99_ms\": %.3f}\n",
         sessions, absl::GetFlag(FLAGS_rounds), absl::GetFlag(FLAGS_budget_ms),
         absl::GetFlag(FLAGS_domain), totals.plans, errors, p50, p99, max, later_p99, search_p50,
         search_p99,
         advance_p50, advance_p99, static_cast<double>(totals.plans) / seconds,
         static_cast<double>(totals.simulations) / seconds, overhead.rpc_us,
-        overhead.in_process_us, overhead_us, rss_before, rss_peak_during, rss_after, seconds);
+        overhead.in_process_us, overhead_us, rss_before, rss_peak_during, rss_after, seconds,
+        absl::GetFlag(FLAGS_deadline_ms), totals.deadline_missed, lateness_p50, lateness_p99);
   } else {
     std::cout << absl::StrFormat(
         "%8s %6s %6s %6s %6s  %9s %9s %9s %10s %11s  %8s %10s  %9s  %s\n", "sessions",
@@ -528,6 +556,12 @@ int main(int argc, char** argv) {
         rss_peak_during, rss_after);
     std::cout << absl::StrFormat("overshoot p99 without each session's first Plan: %.3fms\n",
                                  later_p99);
+    if (absl::GetFlag(FLAGS_deadline_ms) > 0) {
+      std::cout << absl::StrFormat(
+          "deadline %dms: %d of %d Plans missed it; wall time - deadline p50 %.3fms, p99 %.3fms\n",
+          absl::GetFlag(FLAGS_deadline_ms), totals.deadline_missed, totals.lateness_ms.size(),
+          lateness_p50, lateness_p99);
+    }
     if (overhead.rpc_us > 0) {
       std::cout << absl::StrFormat(
           "1-simulation Plan p50: %.1f us over gRPC, %.1f us in process\n", overhead.rpc_us,

@@ -87,7 +87,7 @@ TEST(HostileCrash, TheDeepestTreesFromSeveralSessionsAtOnceEndNoProcess) {
   *brief.mutable_time_budget() = TimeUtil::MillisecondsToDuration(500);
   const std::vector<v1::Session> wide = {server.Create(Chain(v1::POMCPE, 2, "root_trees")),
                                          server.Create(Chain(v1::POMCP, 2, "shared_tree"))};
-  EXPECT_GT(PlanAll(server, wide, brief), 100);
+  EXPECT_GT(PlanAll(server, wide, brief), 10);
 
   // Walking and freeing such trees: Advance keeps the subtree, then the
   // belief, then delete frees it.

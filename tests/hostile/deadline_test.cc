@@ -203,8 +203,9 @@ TEST(HostileDeadlines, DeletingASessionStopsItsSearchAndFreesItsMemory) {
   v1::ListSessionsResponse listed;
   ASSERT_TRUE(server.stub().ListSessions(server.Context().get(), {}, &listed).ok());
   EXPECT_EQ(listed.sessions_size(), 0);
-  // Five more searches' trees did not stay.
-  EXPECT_LT(server.memory().rss_kib - rss_after_first, 40 * 1024);
+  // Five more searches' trees did not stay. (A sanitizer's allocator keeps
+  // freed memory in quarantine.)
+  if (!kSanitized) EXPECT_LT(server.memory().rss_kib - rss_after_first, 40 * 1024);
 }
 
 }  // namespace
