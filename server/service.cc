@@ -19,6 +19,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
+#include "absl/strings/str_replace.h"
 #include "domains/registry.h"
 #include "server/planner_config.h"
 #include "google/protobuf/util/time_util.h"
@@ -309,7 +310,21 @@ grpc::Status PlannerService::Serve(const grpc::ServerContext& context, const cha
   if (absl::Status auth = CheckServerToken(context, limits_.auth_token); !auth.ok()) {
     return log.Done(ToGrpc(auth));
   }
-  return log.Done(handler());
+  return log.Done(ForClient(handler()));
+}
+
+grpc::Status PlannerService::ForClient(grpc::Status status) const {
+  const SessionStore* store = sessions_.store();
+  if (status.ok() || store == nullptr) return status;
+  const std::string& name = store->name();
+  if (status.error_message().find(name) == std::string::npos) return status;
+  // The operator reads the whole message here; the client learns that the
+  // store failed, not where the server keeps it (a file's path, a host).
+  std::fprintf(stderr, "session store error: %s\n",
+               absl::CHexEscape(status.error_message()).c_str());
+  return grpc::Status(status.error_code(),
+                      absl::StrReplaceAll(status.error_message(),
+                                          {{name, "the server's session store"}}));
 }
 
 absl::Status PlannerService::Ready(const grpc::ServerContext& context, Session& s) {

@@ -107,6 +107,9 @@ class PlannerService final : public pomcpe::v1::Planner::Service {
   // method, session, code and duration (at --v=1).
   grpc::Status Serve(const grpc::ServerContext& context, const char* method,
                      const std::string& session, absl::FunctionRef<grpc::Status()> handler);
+  // `status` as a client may see it: the session store named by its role,
+  // not by its path or address (logged on stderr in full instead).
+  grpc::Status ForClient(grpc::Status status) const;
 
   // The session `id` when the call carries its token: NOT_FOUND,
   // UNAUTHENTICATED (no token) or PERMISSION_DENIED (wrong token) otherwise.

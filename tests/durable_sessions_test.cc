@@ -14,6 +14,7 @@
 #include <fstream>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -335,7 +336,14 @@ TEST(SqliteStore, CorruptOrTruncatedRecordsAreRefusedForTheirSessionAlone) {
     EXPECT_EQ(status.error_code(), grpc::StatusCode::DATA_LOSS) << status.error_message();
     EXPECT_NE(status.error_message().find(s->session_id()), std::string::npos)
         << status.error_message();
+    // Not where the server keeps its files: the log has that.
+    EXPECT_EQ(status.error_message().find(dir.path()), std::string::npos)
+        << status.error_message();
   }
+  std::ifstream log(dir / "log2");
+  std::stringstream logged;
+  logged << log.rdbuf();
+  EXPECT_NE(logged.str().find("session store error: "), std::string::npos);
   // The others work, and go on.
   Play(again, good, world, 1, 1);
 }
@@ -441,7 +449,10 @@ TEST_F(RedisReplicas, WhileRedisIsDownCallsFailUnavailableAndNothingDiverges) {
   v1::AdvanceResponse advanced;
   grpc::Status down = Advance(a, s, 0, 0, 1, &advanced);
   EXPECT_EQ(down.error_code(), grpc::StatusCode::UNAVAILABLE) << down.error_message();
-  EXPECT_NE(down.error_message().find(redis_.url()), std::string::npos) << down.error_message();
+  // Named by its role: the client is not told where the store is.
+  EXPECT_NE(down.error_message().find("the server's session store"), std::string::npos)
+      << down.error_message();
+  EXPECT_EQ(down.error_message().find(redis_.url()), std::string::npos) << down.error_message();
   v1::Session refused;
   EXPECT_EQ(a->CreateSession(a.Context("").get(), Request(), &refused).error_code(),
             grpc::StatusCode::UNAVAILABLE);

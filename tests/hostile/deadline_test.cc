@@ -205,7 +205,9 @@ TEST(HostileDeadlines, DeletingASessionStopsItsSearchAndFreesItsMemory) {
   EXPECT_EQ(listed.sessions_size(), 0);
   // Five more searches' trees did not stay. (A sanitizer's allocator keeps
   // freed memory in quarantine.)
-  if (!kSanitized) EXPECT_LT(server.memory().rss_kib - rss_after_first, 40 * 1024);
+  if (!kSanitized) {
+    EXPECT_LT(server.memory().rss_kib - rss_after_first, 40 * 1024);
+  }
 }
 
 }  // namespace

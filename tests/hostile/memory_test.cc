@@ -95,7 +95,9 @@ TEST(HostileMemory, AModelAtTheLimitsLoadsAndGivesItsScratchBack) {
   EXPECT_LT(after.peak_kib - before.peak_kib, 200 * 1024);
   // What stays is the model (about 40 bytes a row) and its planner. (A
   // sanitizer's allocator keeps freed memory in quarantine.)
-  if (!kSanitized) EXPECT_LT(after.rss_kib - before.rss_kib, 64 * 1024);
+  if (!kSanitized) {
+    EXPECT_LT(after.rss_kib - before.rss_kib, 64 * 1024);
+  }
   // One row more is refused.
   v1::Session refused;
   const grpc::Status status = server.stub().CreateSession(
