@@ -63,7 +63,7 @@ ABSL_FLAG(bool, background_searches, false,
           "dedicated host, a container's cgroup): a background search gets no CPU while "
           "other processes are busy (default false: searches run on the RPC's thread)");
 ABSL_FLAG(absl::Duration, deadline_margin, absl::Milliseconds(20),
-          "a search stops this long before the caller's deadline (or a tenth of the "
+          "a search stops this long before the caller's deadline (or a fifth of the "
           "time left, if less) so the answer arrives in time");
 ABSL_FLAG(int, v, 0, "verbosity: 1 logs one line per RPC on stderr");
 ABSL_FLAG(std::string, session_store, "",

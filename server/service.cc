@@ -156,12 +156,15 @@ absl::StatusOr<Budget> ToBudget(const v1::PlanRequest& request, const ServiceLim
 }
 
 // When the search must end for the answer to reach the caller before its
-// deadline: `margin` before it, or a tenth of the time left if that is less.
+// deadline: `margin` before it, or a fifth of the time left if that is less.
+// A fifth, not less: beside two CPU hogs, 8 sessions with 100 ms deadlines
+// missed 3.9 % of them at a tenth and none at a fifth
+// (docs/results/bench/deadline/README.md).
 absl::Time Deadline(const grpc::ServerContext& context, absl::Duration margin) {
   const auto deadline = context.deadline();
   if (deadline == std::chrono::system_clock::time_point::max()) return absl::InfiniteFuture();
   const absl::Time end = absl::FromChrono(deadline);
-  margin = std::min(margin, (end - absl::Now()) / 10);
+  margin = std::min(margin, (end - absl::Now()) / 5);
   return end - std::max(margin, absl::ZeroDuration());
 }
 

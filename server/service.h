@@ -55,8 +55,8 @@ struct ServiceLimits {
   // 0: one per core.
   int max_search_threads = 0;
   // How long before the caller's gRPC deadline a search stops, so that the
-  // answer is written and on its way in time: this much, or a tenth of the
-  // time left if that is less (a 20 ms deadline keeps 18 ms of search). It
+  // answer is written and on its way in time: this much, or a fifth of the
+  // time left if that is less (a 20 ms deadline keeps 16 ms of search). It
   // absorbs the write and the scheduling delays of a loaded machine; a call
   // with a time budget shorter than its deadline never pays it.
   absl::Duration deadline_margin = absl::Milliseconds(20);
