@@ -38,14 +38,24 @@ grpc::Status Invalid(const std::string& message) {
   return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, message);
 }
 
-// One structured line per RPC on stderr when verbosity > 0.
+// A refusal at one of the server's limits: RESOURCE_EXHAUSTED, or a message
+// naming a limit (every such message says "limit" or names its --max_ flag).
+bool AtALimit(const grpc::Status& status) {
+  if (status.error_code() == grpc::StatusCode::RESOURCE_EXHAUSTED) return true;
+  if (status.error_code() != grpc::StatusCode::INVALID_ARGUMENT) return false;
+  const std::string& m = status.error_message();
+  return m.find("limit") != std::string::npos || m.find("--max_") != std::string::npos;
+}
+
+// One structured line per RPC on stderr when verbosity > 0, and for every
+// refusal at a limit: an operator sees what clients ask beyond them.
 class RpcLog {
  public:
   RpcLog(int verbosity, const char* method, const std::string& session)
       : verbosity_(verbosity), method_(method), session_(session),
         start_(std::chrono::steady_clock::now()) {}
   grpc::Status Done(grpc::Status status) {
-    if (verbosity_ > 0) {
+    if (verbosity_ > 0 || AtALimit(status)) {
       const double ms = std::chrono::duration<double, std::milli>(
                             std::chrono::steady_clock::now() - start_)
                             .count();

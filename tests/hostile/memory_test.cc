@@ -19,6 +19,7 @@ namespace hostile {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 struct Bomb {
   const char* name;
@@ -105,6 +106,9 @@ TEST(HostileMemory, AModelAtTheLimitsLoadsAndGivesItsScratchBack) {
       InlineModel(Preamble(65537, 2, 2) + "T: * : * : 0 1.0\nO: * : * : 0 1.0\n"), &refused);
   EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_THAT(status.error_message(), HasSubstr("131074 rows of T, more than the limit of 131072"));
+  // Logged without --v: refusals at a limit always are.
+  EXPECT_THAT(server.Log(), HasSubstr("method=CreateSession session=- code=3"));
+  EXPECT_THAT(server.Log(), Not(HasSubstr("code=0")));
 }
 
 TEST(HostileMemory, PlannerRequestsBeyondTheServersLimitsAreRefusedByName) {
