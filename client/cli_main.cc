@@ -158,10 +158,16 @@ void DeleteQuietly(Connection& client, const std::string& session) {
 }
 
 void PrintPlan(const v1::PlanResponse& r) {
-  std::cout << absl::StrFormat("best action: %s (%d)   %d simulations in %s, %d nodes, depth %d%s\n",
-                               r.best_action_name(), r.best_action(), r.simulations(),
-                               TimeUtil::ToString(r.elapsed()), r.nodes(), r.max_depth(),
-                               r.stopped_early() ? " (stopped early)" : "");
+  // A search that waited for a core says how long it had one.
+  const std::string searched =
+      TimeUtil::DurationToMicroseconds(r.search_time()) <
+              TimeUtil::DurationToMicroseconds(r.elapsed()) * 9 / 10
+          ? absl::StrCat(" (", TimeUtil::ToString(r.search_time()), " on a core)")
+          : "";
+  std::cout << absl::StrFormat(
+      "best action: %s (%d)   %d simulations in %s%s, %d nodes, depth %d%s\n",
+      r.best_action_name(), r.best_action(), r.simulations(), TimeUtil::ToString(r.elapsed()),
+      searched, r.nodes(), r.max_depth(), r.stopped_early() ? " (stopped early)" : "");
   std::cout << absl::StrFormat("  %-16s %10s %12s %10s %10s\n", "action", "visits", "Q", "DH",
                                "maxDH");
   for (const v1::ActionStatistics& a : r.actions()) {
