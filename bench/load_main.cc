@@ -44,6 +44,7 @@
 #include "domains/registry.h"
 #include "grpcpp/grpcpp.h"
 #include "planner/planner.h"
+#include "port/usage.h"
 #include "pomcpe/v1/planner_service.grpc.pb.h"
 #include "server/planner_config.h"
 #include "store/session_store.h"
@@ -431,7 +432,7 @@ int RunRestores(pomcpe::Connection* origin, pomcpe::Connection* other, const pom
 }  // namespace
 
 int main(int argc, char** argv) {
-  absl::SetProgramUsageMessage(
+  pomcpe::SetUsage(
       "pomcpe-load --server=127.0.0.1:PORT [--sessions=N --rounds=R --budget_ms=B --json]");
   absl::ParseCommandLine(argc, argv);
   const std::string address = absl::GetFlag(FLAGS_server);

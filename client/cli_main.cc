@@ -49,6 +49,7 @@
 #include "domains/registry.h"
 #include "experiment/run_flags.h"
 #include "experiment/runner.h"
+#include "port/usage.h"
 #include "google/protobuf/util/json_util.h"
 #include "google/protobuf/util/time_util.h"
 #include "grpc/health/v1/health.grpc.pb.h"
@@ -668,7 +669,7 @@ int Load(Connection& client) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  absl::SetProgramUsageMessage(
+  pomcpe::SetUsage(
       "command-line client of pomcpe-server.\n"
       "  pomcpe domains | describe DOMAIN | create DOMAIN | plan SESSION |\n"
       "  advance SESSION ACTION OBSERVATION | belief SESSION | sessions [SESSION...] |\n"

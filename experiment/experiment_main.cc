@@ -23,6 +23,7 @@
 #include "domains/registry.h"
 #include "experiment/run_flags.h"
 #include "experiment/runner.h"
+#include "port/usage.h"
 
 ABSL_FLAG(int, threads, 2, "episodes played in parallel");
 ABSL_FLAG(bool, json, false, "print JSON (one object per line) instead of a table");
@@ -72,7 +73,7 @@ int Export(const pomcpe::ExperimentConfig& config, const std::string& path) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  absl::SetProgramUsageMessage(
+  pomcpe::SetUsage(
       "plays POMCP / POMCPe episodes in-process.\n"
       "  pomcpe-experiment --domain=long_hallway --params=k1=1,k2=1 --episodes=100\n"
       "  pomcpe-experiment --grid='c=20,50,100;e=100,500' --json");

@@ -17,6 +17,7 @@
 #include "absl/flags/usage.h"
 #include "absl/strings/str_cat.h"
 #include "absl/time/time.h"
+#include "port/usage.h"
 #include "server/server.h"
 #include "store/session_store.h"
 
@@ -123,7 +124,7 @@ absl::StatusOr<std::shared_ptr<pomcpe::SessionStore>> OpenStore(
 }  // namespace
 
 int main(int argc, char** argv) {
-  absl::SetProgramUsageMessage("serves the pomcpe planning API over gRPC");
+  pomcpe::SetUsage("serves the pomcpe planning API over gRPC");
   std::vector<char*> rest = absl::ParseCommandLine(argc, argv);
   if (rest.size() > 1) {
     std::cerr << "pomcpe-server: unexpected argument '" << rest[1] << "'\n";

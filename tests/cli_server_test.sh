@@ -8,6 +8,22 @@ bin=$1
 models=$(cd "$(dirname "$0")/../models" && pwd)
 source "$(dirname "$0")/server_lib.sh"
 
+# --help lists each binary's own flags with their defaults.
+help_names() {  # help_names BINARY FLAG...
+  local text
+  text=$(timeout 10 "$bin/$1" --help 2>&1 || true)
+  shift
+  for flag in "$@"; do
+    grep -q -- "--$flag (" <<<"$text" || fail "--help does not list --$flag"
+  done
+  grep -q "default: " <<<"$text" || fail "--help lists no defaults"
+}
+help_names pomcpe-server address max_sessions max_model_bytes session_store deadline_margin \
+  stalled_stream_timeout
+help_names pomcpe server json budget retry_for episodes
+help_names pomcpe-experiment domain episodes grid seed
+help_names pomcpe-load sessions budget_ms deadline_ms
+
 start_server --v=1 --models_dir="$models"
 cli() { timeout 60 "$bin/pomcpe" --server="$address" "$@"; }
 
