@@ -20,6 +20,7 @@ FROM debian:12
 RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       libgrpc++1.51 libgrpc29 libprotobuf32 libabsl20220623 libsqlite3-0 libhiredis0.14 \
+      libprometheus-cpp-core1.0 libprometheus-cpp-pull1.0 \
  && rm -rf /var/lib/apt/lists/* \
  && useradd --system --uid 10001 --no-create-home --shell /usr/sbin/nologin pomcpe \
  && install -d -o pomcpe -g pomcpe -m 0700 /var/lib/pomcpe
@@ -29,9 +30,10 @@ COPY --from=build /build/bin/pomcpe-server /build/bin/pomcpe /usr/local/bin/
 COPY models/ /models/
 USER pomcpe
 VOLUME /var/lib/pomcpe
-EXPOSE 50051
+# gRPC, and Prometheus's /metrics.
+EXPOSE 50051 9464
 # Asks the gRPC health service (grpc.health.v1) on the port the server binds.
 HEALTHCHECK --interval=10s --timeout=5s --start-period=5s --retries=3 \
   CMD ["pomcpe", "health", "--server=127.0.0.1:50051", "--timeout=3s"]
 ENTRYPOINT ["pomcpe-server", "--address=0.0.0.0:50051", "--models_dir=/models", \
-            "--state_dir=/var/lib/pomcpe"]
+            "--state_dir=/var/lib/pomcpe", "--metrics_address=0.0.0.0:9464"]

@@ -14,6 +14,7 @@ services:
     init: true
     ports:
       - "127.0.0.1:50051:50051"
+      - "127.0.0.1:9464:9464"   # Prometheus scrapes http://HOST:9464/metrics
     volumes:
       - pomcpe-state:/var/lib/pomcpe
     command: ["--max_sessions=1000", "--v=1"]

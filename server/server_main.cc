@@ -18,6 +18,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/time/time.h"
 #include "port/usage.h"
+#include "server/metrics.h"
 #include "server/server.h"
 #include "store/session_store.h"
 
@@ -67,6 +68,9 @@ ABSL_FLAG(absl::Duration, deadline_margin, absl::Milliseconds(20),
           "a search stops this long before the caller's deadline (or a fifth of the "
           "time left, if less) so the answer arrives in time");
 ABSL_FLAG(int, v, 0, "verbosity: 1 logs one line per RPC on stderr");
+ABSL_FLAG(std::string, metrics_address, "",
+          "HOST:PORT to serve Prometheus metrics on, at /metrics (port 0 picks one); "
+          "empty: no metrics");
 ABSL_FLAG(std::string, session_store, "",
           "where sessions outlive the process: memory (not at all), sqlite:PATH, or "
           "redis://HOST:PORT[/DB] (shared by replicas); empty: sqlite:STATE_DIR/sessions.db");
@@ -194,6 +198,8 @@ int main(int argc, char** argv) {
   tls.cert = absl::GetFlag(FLAGS_tls_cert);
   tls.key = absl::GetFlag(FLAGS_tls_key);
   tls.client_ca = absl::GetFlag(FLAGS_tls_client_ca);
+  const std::string metrics_address = absl::GetFlag(FLAGS_metrics_address);
+  if (!metrics_address.empty()) limits.metrics = std::make_shared<pomcpe::ServerMetrics>();
   auto running = pomcpe::StartServer(address, limits, absl::GetFlag(FLAGS_threads), tls);
   if (!running.ok()) {
     std::cerr << "pomcpe-server: " << running.status() << "\n";
@@ -201,6 +207,16 @@ int main(int argc, char** argv) {
   }
   const std::string host = address.substr(0, address.rfind(':'));
   std::cout << "listening on " << host << ":" << running->port << std::endl;
+  absl::StatusOr<pomcpe::MetricsEndpoint> metrics;
+  if (limits.metrics != nullptr) {
+    metrics = pomcpe::ServeMetrics(metrics_address, limits.metrics);
+    if (!metrics.ok()) {
+      std::cerr << "pomcpe-server: " << metrics.status().message() << "\n";
+      return 1;
+    }
+    std::cout << "metrics on http://" << metrics_address.substr(0, metrics_address.rfind(':'))
+              << ":" << metrics->port << "/metrics" << std::endl;
+  }
   if (!tls.cert.empty()) {
     std::cerr << "pomcpe-server: TLS only" << (tls.client_ca.empty() ? "" : ", client certificates required")
               << "\n";

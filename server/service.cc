@@ -314,16 +314,34 @@ PlannerService::PlannerService(ServiceLimits limits)
   if (slots == 0) slots = Cores();
   if (slots > 0) search_slots_ = std::make_unique<CpuSlots>(slots, limits_.search_slice);
   if (limits_.background_searches) search_workers_ = std::make_unique<SearchWorkers>();
+  if (limits_.metrics != nullptr) {
+    limits_.metrics->SetHeld([this] {
+      ServerMetrics::Held held;
+      for (const std::shared_ptr<Session>& s : sessions_.memory().List()) {
+        ++held.sessions;
+        held.tree_nodes += s->nodes.load(std::memory_order_relaxed);
+      }
+      return held;
+    });
+  }
 }
 
 grpc::Status PlannerService::Serve(const grpc::ServerContext& context, const char* method,
                                    const std::string& session,
                                    absl::FunctionRef<grpc::Status()> handler) {
+  const absl::Time began = absl::Now();
   RpcLog log(limits_.verbosity, method, session);
+  grpc::Status status;
   if (absl::Status auth = CheckServerToken(context, limits_.auth_token); !auth.ok()) {
-    return log.Done(ToGrpc(auth));
+    status = ToGrpc(auth);
+  } else {
+    status = ForClient(handler());
   }
-  return log.Done(ForClient(handler()));
+  if (limits_.metrics != nullptr) {
+    limits_.metrics->Rpc(method, status.error_code(),
+                         absl::ToDoubleSeconds(absl::Now() - began));
+  }
+  return log.Done(status);
 }
 
 grpc::Status PlannerService::ForClient(grpc::Status status) const {
@@ -470,6 +488,7 @@ grpc::Status PlannerService::CreateSession(grpc::ServerContext* context,
     response->set_steps(0);
     response->set_terminal(s.planner->terminal());
     response->set_nodes(s.planner->node_count());
+    s.nodes.store(s.planner->node_count(), std::memory_order_relaxed);
     return grpc::Status::OK;
   });
 }
@@ -499,12 +518,24 @@ grpc::Status PlannerService::Plan(grpc::ServerContext* context, const v1::PlanRe
     const absl::Time end =
         std::min(budget->deadline, budget->time > absl::ZeroDuration() ? arrived + budget->time
                                                                        : absl::InfiniteFuture());
+    const absl::Time asked = absl::Now();
     CpuSlots::Hold core(search_slots_.get(), end, /*urgent=*/false,
                         s.planner->options().search_threads);
+    if (limits_.metrics != nullptr) {
+      limits_.metrics->SearchSlotWait(absl::ToDoubleSeconds(absl::Now() - asked));
+    }
     absl::Duration on_core;
     absl::StatusOr<PlanResult> result = Search(s, *budget, context, &core, &on_core);
+    s.nodes.store(s.planner->node_count(), std::memory_order_relaxed);
     if (!result.ok()) return ToGrpc(result.status());
     result->stopped_early |= Starved(budget->time, on_core);
+    if (limits_.metrics != nullptr) {
+      limits_.metrics->Simulations(result->simulations);
+      if (budget->time > absl::ZeroDuration()) {
+        limits_.metrics->PlanOvershoot(
+            absl::ToDoubleSeconds(absl::Now() - (arrived + budget->time)));
+      }
+    }
     FillPlan(*s.model, *result, response);
     *response->mutable_search_time() =
         TimeUtil::NanosecondsToDuration(absl::ToInt64Nanoseconds(on_core));
@@ -556,8 +587,10 @@ grpc::Status PlannerService::PlanStream(grpc::ServerContext* context,
       if (total->simulations > 0) slice.simulations = total->simulations - simulations;
       slice.deadline = deadline;
       absl::StatusOr<PlanResult> r = Search(s, slice, context, &core, &on_core);
+      s.nodes.store(s.planner->node_count(), std::memory_order_relaxed);
       if (!r.ok()) return ToGrpc(r.status());
       simulations += r->simulations;
+      if (limits_.metrics != nullptr) limits_.metrics->Simulations(r->simulations);
       last = *r;
       done = r->stopped_early || absl::Now() >= end ||
              (total->simulations > 0 && simulations >= total->simulations);
@@ -625,6 +658,7 @@ grpc::Status PlannerService::Advance(grpc::ServerContext* context, const v1::Adv
     absl::StatusOr<DurableSessions::Applied> applied = sessions_.Advance(
         s, *action, *observation,
         request->has_step() ? std::optional<int>(request->step()) : std::nullopt);
+    s.nodes.store(s.planner->node_count(), std::memory_order_relaxed);
     if (!applied.ok()) return ToGrpc(applied.status());
     // A retry of the step last applied answers from the same root, which no
     // Plan changes: the same answer as the first time.

@@ -18,6 +18,7 @@
 #include "server/cpu_slots.h"
 #include "server/search_workers.h"
 #include "server/durable_sessions.h"
+#include "server/metrics.h"
 #include "server/session_manager.h"
 #include "store/session_store.h"
 
@@ -67,6 +68,8 @@ struct ServiceLimits {
   // HTTP/2 window stayed full) cancels the stream: it holds no core while
   // it waits, but its thread and its session.
   absl::Duration stalled_stream_timeout = absl::Seconds(2);
+  // Non-null: every call and search is counted there (server/metrics.h).
+  std::shared_ptr<ServerMetrics> metrics;
 };
 
 class PlannerService final : public pomcpe::v1::Planner::Service {

@@ -45,6 +45,9 @@ struct Session {
   // Set when the session leaves the server (DeleteSession, the idle
   // timeout): a search running on it stops at its next check.
   std::atomic<bool> deleted{false};
+  // The tree's size after the last call that changed it, for the metrics
+  // (read without the lock, which a search holds).
+  std::atomic<int64_t> nodes{0};
 
   // Held for the whole of a call on the session.
   Mutex mu;

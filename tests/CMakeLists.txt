@@ -52,6 +52,11 @@ add_test(NAME PythonClient.AgainstARealServer
           ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
 set_tests_properties(PythonClient.AgainstARealServer PROPERTIES TIMEOUT 300)
 
+add_test(NAME Metrics.CountersMoveByExactlyWhatWasDone
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/metrics_test.py
+          ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(Metrics.CountersMoveByExactlyWhatWasDone PROPERTIES TIMEOUT 120)
+
 add_executable(pomdp_file_test pomdp_models_test.cc pomdp_grammar_test.cc pomdp_errors_test.cc
   pomdp_model_test.cc pomdp_export_test.cc pomdp_limits_test.cc)
 target_link_libraries(pomdp_file_test PRIVATE pomcpe_domains GTest::gtest_main GTest::gmock)

@@ -1,0 +1,102 @@
+#!/usr/bin/python3
+"""pomcpe-server's Prometheus metrics against a live server on loopback: the
+page at /metrics parses with prometheus_client's own parser, and after a
+known set of calls every counter has moved by exactly what was done.
+Bounded: every call has a timeout and the server is stopped."""
+
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+import urllib.request
+
+BIN, SOURCE = sys.argv[1], sys.argv[2]
+sys.argv = sys.argv[:1]
+sys.path.insert(0, os.path.join(BIN, "..", "python"))
+sys.path.insert(0, os.path.join(SOURCE, "client", "python"))
+
+import grpc  # noqa: E402
+from prometheus_client.parser import text_string_to_metric_families  # noqa: E402
+from pomcpe_client import PomcpeClient  # noqa: E402
+
+
+def scrape(url):
+    """{(sample name, sorted labels): value} and {family name: type}."""
+    with urllib.request.urlopen(url, timeout=10) as page:
+        text = page.read().decode()
+    samples, types = {}, {}
+    for family in text_string_to_metric_families(text):
+        types[family.name] = family.type
+        for s in family.samples:
+            samples[(s.name, tuple(sorted(s.labels.items())))] = s.value
+    return samples, types
+
+
+def value(samples, name, **labels):
+    return samples.get((name, tuple(sorted(labels.items()))), 0.0)
+
+
+class MetricsTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.dir = tempfile.TemporaryDirectory()
+        cls.server = subprocess.Popen(
+            [os.path.join(BIN, "pomcpe-server"), "--address=127.0.0.1:0",
+             "--metrics_address=127.0.0.1:0", "--session_store=memory"],
+            stdout=subprocess.PIPE, text=True, cwd=cls.dir.name)
+        listening = cls.server.stdout.readline()
+        assert listening.startswith("listening on "), listening
+        metrics = cls.server.stdout.readline()
+        assert metrics.startswith("metrics on http://127.0.0.1:"), metrics
+        cls.url = metrics.split()[-1]
+        cls.client = PomcpeClient(listening.split()[-1], timeout_s=30)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.client.close()
+        cls.server.terminate()
+        assert cls.server.wait(timeout=20) == 0
+        cls.dir.cleanup()
+
+    def test_counters_move_by_exactly_what_was_done(self):
+        before, _ = scrape(self.url)
+        session = self.client.create_session("tiger", seed=3)
+        simulations = 0
+        for sims in (100, 250, 400):
+            simulations += self.client.plan(session.session_id, max_simulations=sims).simulations
+        self.assertEqual(simulations, 750)
+        timed = self.client.plan(session.session_id, time_budget_ms=30)
+        simulations += timed.simulations
+        with self.assertRaises(grpc.RpcError) as caught:
+            self.client.plan("no-such-session", max_simulations=10)
+        self.assertEqual(caught.exception.code(), grpc.StatusCode.NOT_FOUND)
+        after, types = scrape(self.url)
+
+        def moved(name, **labels):
+            return value(after, name, **labels) - value(before, name, **labels)
+
+        self.assertEqual(moved("pomcpe_rpcs_total", method="CreateSession", code="OK"), 1)
+        self.assertEqual(moved("pomcpe_rpcs_total", method="Plan", code="OK"), 4)
+        self.assertEqual(moved("pomcpe_rpcs_total", method="Plan", code="NOT_FOUND"), 1)
+        self.assertEqual(moved("pomcpe_rpc_duration_seconds_count", method="Plan"), 5)
+        self.assertGreater(moved("pomcpe_rpc_duration_seconds_sum", method="Plan"), 0.03)
+        self.assertEqual(moved("pomcpe_simulations_total"), simulations)
+        self.assertEqual(moved("pomcpe_plan_overshoot_seconds_count"), 1)  # the timed Plan
+        self.assertEqual(moved("pomcpe_search_slot_wait_seconds_count"), 4)
+        self.assertEqual(value(after, "pomcpe_sessions"), 1)
+        self.assertGreater(value(after, "pomcpe_tree_nodes"), 0)
+        self.assertGreater(value(after, "process_resident_memory_bytes"), 1e6)
+        self.assertGreater(value(after, "process_cpu_seconds_total"), 0)
+        self.assertEqual(types["pomcpe_rpcs"], "counter")
+        self.assertEqual(types["pomcpe_rpc_duration_seconds"], "histogram")
+        self.assertEqual(types["pomcpe_sessions"], "gauge")
+
+        self.client.delete_session(session.session_id)
+        gone, _ = scrape(self.url)
+        self.assertEqual(value(gone, "pomcpe_sessions"), 0)
+        self.assertEqual(value(gone, "pomcpe_tree_nodes"), 0)
+
+
+if __name__ == "__main__":
+    unittest.main()
