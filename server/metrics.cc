@@ -131,6 +131,14 @@ ServerMetrics::ServerMetrics()
                       .Help("Simulations run by Plans and PlanStreams.")
                       .Register(*registry_)
                       .Add({});
+  store_operations_ = &prometheus::BuildCounter()
+                           .Name("pomcpe_store_operations_total")
+                           .Help("Session-store operations ended, by operation and status code.")
+                           .Register(*registry_);
+  store_duration_ = &prometheus::BuildHistogram()
+                         .Name("pomcpe_store_operation_duration_seconds")
+                         .Help("Session-store operation latency, by operation.")
+                         .Register(*registry_);
 }
 
 ServerMetrics::~ServerMetrics() = default;
@@ -146,6 +154,14 @@ void ServerMetrics::SearchSlotWait(double seconds) { search_slot_wait_->Observe(
 void ServerMetrics::Simulations(int64_t count) {
   simulations_->Increment(static_cast<double>(count));
 }
+void ServerMetrics::StoreOperation(const char* operation, absl::StatusCode code,
+                                   double seconds) {
+  // absl::StatusCode has gRPC's numbering.
+  store_operations_->Add({{"operation", operation}, {"code", CodeName(static_cast<grpc::StatusCode>(code))}})
+      .Increment();
+  store_duration_->Add({{"operation", operation}}, LatenessBuckets()).Observe(seconds);
+}
+
 void ServerMetrics::SetHeld(std::function<Held()> held) { scrape_time_->Set(std::move(held)); }
 
 std::vector<std::shared_ptr<prometheus::Collectable>> ServerMetrics::Collectables() const {

@@ -9,6 +9,8 @@
 //                                              time budget (0 when on time)
 //   pomcpe_search_slot_wait_seconds            histogram: a search's wait for a core
 //   pomcpe_simulations_total                   counter: simulations run by Plans
+//   pomcpe_store_operations_total{operation, code}  counter: session-store calls
+//   pomcpe_store_operation_duration_seconds{operation}  histogram: their latency
 //   pomcpe_sessions                            gauge: sessions held in memory
 //   pomcpe_tree_nodes                          gauge: their trees' belief nodes
 //   process_resident_memory_bytes              gauge: the server's RSS
@@ -26,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "grpcpp/support/status.h"
 
@@ -53,6 +56,9 @@ class ServerMetrics {
   void PlanOvershoot(double seconds);
   void SearchSlotWait(double seconds);
   void Simulations(int64_t count);
+  // A session-store `operation` ended with `code` after `seconds`
+  // (server/metered_store.h).
+  void StoreOperation(const char* operation, absl::StatusCode code, double seconds);
 
   // What the server holds, asked at each scrape: sessions, tree nodes.
   struct Held {
@@ -74,6 +80,8 @@ class ServerMetrics {
   prometheus::Histogram* plan_overshoot_;
   prometheus::Histogram* search_slot_wait_;
   prometheus::Counter* simulations_;
+  prometheus::Family<prometheus::Counter>* store_operations_;
+  prometheus::Family<prometheus::Histogram>* store_duration_;
 };
 
 // Serves `metrics` over HTTP at `address` (HOST:PORT; port 0 picks one).

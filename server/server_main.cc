@@ -18,6 +18,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/time/time.h"
 #include "port/usage.h"
+#include "server/metered_store.h"
 #include "server/metrics.h"
 #include "server/server.h"
 #include "store/session_store.h"
@@ -199,7 +200,12 @@ int main(int argc, char** argv) {
   tls.key = absl::GetFlag(FLAGS_tls_key);
   tls.client_ca = absl::GetFlag(FLAGS_tls_client_ca);
   const std::string metrics_address = absl::GetFlag(FLAGS_metrics_address);
-  if (!metrics_address.empty()) limits.metrics = std::make_shared<pomcpe::ServerMetrics>();
+  if (!metrics_address.empty()) {
+    limits.metrics = std::make_shared<pomcpe::ServerMetrics>();
+    if (limits.store != nullptr) {
+      limits.store = std::make_shared<pomcpe::MeteredStore>(limits.store, limits.metrics);
+    }
+  }
   auto running = pomcpe::StartServer(address, limits, absl::GetFlag(FLAGS_threads), tls);
   if (!running.ok()) {
     std::cerr << "pomcpe-server: " << running.status() << "\n";

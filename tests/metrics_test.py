@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """pomcpe-server's Prometheus metrics against a live server on loopback: the
 page at /metrics parses with prometheus_client's own parser, and after a
-known set of calls every counter has moved by exactly what was done.
+known set of calls every counter has moved by exactly what was done, the
+session store's (SQLite) included.
 Bounded: every call has a timeout and the server is stopped."""
 
 import os
@@ -43,7 +44,7 @@ class MetricsTest(unittest.TestCase):
         cls.dir = tempfile.TemporaryDirectory()
         cls.server = subprocess.Popen(
             [os.path.join(BIN, "pomcpe-server"), "--address=127.0.0.1:0",
-             "--metrics_address=127.0.0.1:0", "--session_store=memory"],
+             "--metrics_address=127.0.0.1:0", "--state_dir=" + os.path.join(cls.dir.name, "state")],
             stdout=subprocess.PIPE, text=True, cwd=cls.dir.name)
         listening = cls.server.stdout.readline()
         assert listening.startswith("listening on "), listening
@@ -88,6 +89,8 @@ class MetricsTest(unittest.TestCase):
         self.assertGreater(value(after, "pomcpe_tree_nodes"), 0)
         self.assertGreater(value(after, "process_resident_memory_bytes"), 1e6)
         self.assertGreater(value(after, "process_cpu_seconds_total"), 0)
+        self.assertEqual(moved("pomcpe_store_operations_total", operation="insert", code="OK"), 1)
+        self.assertEqual(moved("pomcpe_store_operation_duration_seconds_count", operation="insert"), 1)
         self.assertEqual(types["pomcpe_rpcs"], "counter")
         self.assertEqual(types["pomcpe_rpc_duration_seconds"], "histogram")
         self.assertEqual(types["pomcpe_sessions"], "gauge")
@@ -96,6 +99,9 @@ class MetricsTest(unittest.TestCase):
         gone, _ = scrape(self.url)
         self.assertEqual(value(gone, "pomcpe_sessions"), 0)
         self.assertEqual(value(gone, "pomcpe_tree_nodes"), 0)
+        self.assertEqual(value(gone, "pomcpe_store_operations_total", operation="delete", code="OK")
+                         - value(after, "pomcpe_store_operations_total", operation="delete",
+                                 code="OK"), 1)
 
 
 if __name__ == "__main__":
