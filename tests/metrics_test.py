@@ -104,5 +104,21 @@ class MetricsTest(unittest.TestCase):
                                  code="OK"), 1)
 
 
+    def test_the_dashboard_asks_only_for_metrics_the_server_has(self):
+        import json
+        import re
+        with open(os.path.join(SOURCE, "docker", "grafana", "pomcpe.json")) as f:
+            dashboard = json.load(f)
+        exprs = [t["expr"] for p in dashboard["panels"] for t in p["targets"]]
+        asked = {m for e in exprs for m in re.findall(r"\b((?:pomcpe|process)_[a-z_]+)", e)}
+        session = self.client.create_session("tiger", seed=4)
+        self.client.plan(session.session_id, time_budget_ms=5)
+        samples, _ = scrape(self.url)
+        self.client.delete_session(session.session_id)
+        served = {name for name, _ in samples}
+        self.assertGreaterEqual(len(asked), 10)
+        self.assertEqual(asked - served, set())
+
+
 if __name__ == "__main__":
     unittest.main()
