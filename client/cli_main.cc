@@ -23,7 +23,6 @@
 // the response; for `run`, the same keys as pomcpe-experiment --json).
 // Errors print the status code and message and exit 1; usage errors exit 2.
 
-#include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
@@ -47,6 +46,7 @@
 #include "absl/time/time.h"
 #include "client/connection.h"
 #include "domains/registry.h"
+#include "experiment/progress.h"
 #include "experiment/run_flags.h"
 #include "experiment/runner.h"
 #include "port/usage.h"
@@ -533,7 +533,7 @@ int Run(Connection& client) {
     history = std::make_unique<HistoryFile>(path);
     if (!history->ok()) return Usage(absl::StrCat("--history_out: cannot write ", path));
   }
-  const bool tty = isatty(STDERR_FILENO);
+  pomcpe::ProgressBar progress("episodes", config.episodes);
   const auto start = std::chrono::steady_clock::now();
   auto results = pomcpe::RunEpisodesInParallel(
       config.episodes, absl::GetFlag(FLAGS_parallel),
@@ -559,13 +559,7 @@ int Run(Connection& client) {
         return pomcpe::PlayEpisode(**model, remote, config.max_steps,
                                    pomcpe::WorldSeed(config.seed, i));
       },
-      [&](int done) {
-        if (!tty) return;
-        const int width = 30, filled = done * width / config.episodes;
-        std::fprintf(stderr, "\repisodes [%s%s] %d/%d", std::string(filled, '#').c_str(),
-                     std::string(width - filled, '.').c_str(), done, config.episodes);
-        if (done == config.episodes) std::fprintf(stderr, "\n");
-      });
+      [&](int done, const pomcpe::EpisodeResult& last) { progress.Finished(done, last); });
   if (!results.ok()) return Fail(results.status());
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -1,4 +1,4 @@
-add_library(pomcpe_experiment runner.cc)
+add_library(pomcpe_experiment runner.cc progress.cc)
 target_link_libraries(pomcpe_experiment PUBLIC pomcpe_planner pomcpe_domains pomcpe_proto
   absl::status absl::statusor absl::strings absl::str_format absl::time)
 

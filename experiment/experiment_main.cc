@@ -5,7 +5,6 @@
 // combination of the listed values and prints the rows best first (by mean
 // discounted return).
 
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -21,6 +20,7 @@
 #include "absl/strings/str_format.h"
 #include "domains/pomdp_file/writer.h"
 #include "domains/registry.h"
+#include "experiment/progress.h"
 #include "experiment/run_flags.h"
 #include "experiment/runner.h"
 #include "port/usage.h"
@@ -40,16 +40,6 @@ namespace {
 int Fail(const absl::Status& status) {
   std::cerr << "pomcpe-experiment: " << status << "\n";
   return 2;
-}
-
-void ShowProgress(const std::string& label, int done, int total) {
-  constexpr int kWidth = 30;
-  const int filled = total > 0 ? done * kWidth / total : kWidth;
-  std::string bar(filled, '#');
-  bar.resize(kWidth, '.');
-  std::fprintf(stderr, "\r%s [%s] %d/%d", label.c_str(), bar.c_str(), done, total);
-  if (done == total) std::fprintf(stderr, "\n");
-  std::fflush(stderr);
 }
 
 // Writes the configured domain as a .pomdp file.
@@ -106,15 +96,16 @@ int main(int argc, char** argv) {
     configs = *std::move(expanded);
   }
 
-  const bool tty = isatty(STDERR_FILENO);
   std::vector<pomcpe::v1::ExperimentSummary> rows;
   for (size_t i = 0; i < configs.size(); ++i) {
     const std::string label = configs.size() > 1
                                   ? absl::StrFormat("config %d/%d", i + 1, configs.size())
                                   : std::string("episodes");
-    auto summary = pomcpe::RunExperiment(configs[i], [&](int done) {
-      if (tty) ShowProgress(label, done, configs[i].episodes);
-    });
+    pomcpe::ProgressBar progress(label, configs[i].episodes);
+    auto summary = pomcpe::RunExperiment(
+        configs[i], [&](int done, const pomcpe::EpisodeResult& last) {
+          progress.Finished(done, last);
+        });
     if (!summary.ok()) return Fail(summary.status());
     rows.push_back(*std::move(summary));
   }

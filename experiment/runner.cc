@@ -114,7 +114,7 @@ absl::StatusOr<EpisodeResult> RunEpisode(std::shared_ptr<const Model> model,
 
 absl::StatusOr<std::vector<EpisodeResult>> RunEpisodesInParallel(
     int episodes, int threads, const std::function<absl::StatusOr<EpisodeResult>(int)>& play,
-    const std::function<void(int)>& progress) {
+    const std::function<void(int, const EpisodeResult&)>& progress) {
   std::vector<EpisodeResult> results(episodes);
   std::atomic<int> next{0};
   std::mutex mu;
@@ -131,7 +131,7 @@ absl::StatusOr<std::vector<EpisodeResult>> RunEpisodesInParallel(
       }
       results[i] = *r;
       ++finished;
-      if (progress) progress(finished);
+      if (progress) progress(finished, results[i]);
     }
   };
   const int n = std::clamp(threads, 1, std::max(episodes, 1));
@@ -290,7 +290,8 @@ pomcpe::v1::ExperimentSummary Summarize(const ExperimentConfig& config, const Mo
 }
 
 absl::StatusOr<pomcpe::v1::ExperimentSummary> RunExperiment(
-    const ExperimentConfig& config, const std::function<void(int)>& progress) {
+    const ExperimentConfig& config,
+    const std::function<void(int, const EpisodeResult&)>& progress) {
   if (absl::Status s = ValidateRun(config); !s.ok()) return s;
   absl::StatusOr<std::unique_ptr<Model>> made = MakeModel(config.domain, config.params);
   if (!made.ok()) return made.status();

@@ -88,7 +88,7 @@ absl::StatusOr<EpisodeResult> PlayEpisode(const Model& model, EpisodePlanner& pl
 // episode index. The first error stops the run and is returned.
 absl::StatusOr<std::vector<EpisodeResult>> RunEpisodesInParallel(
     int episodes, int threads, const std::function<absl::StatusOr<EpisodeResult>(int)>& play,
-    const std::function<void(int)>& progress = nullptr);
+    const std::function<void(int done, const EpisodeResult& last)>& progress = nullptr);
 
 // INVALID_ARGUMENT for a non-positive episode count or step limit, or a
 // budget without a positive limit.
@@ -114,9 +114,11 @@ absl::Status SetOption(const std::string& key, const std::string& value,
                        ExperimentConfig* config);
 
 // Runs config.episodes episodes on config.threads threads. `progress`, when
-// given, is called after each episode with the number finished (serialised).
+// given, is called after each episode with the number finished and that
+// episode (serialised).
 absl::StatusOr<pomcpe::v1::ExperimentSummary> RunExperiment(
-    const ExperimentConfig& config, const std::function<void(int)>& progress = nullptr);
+    const ExperimentConfig& config,
+    const std::function<void(int done, const EpisodeResult& last)>& progress = nullptr);
 
 // Summary statistics of finished episodes, with the configuration echoed.
 pomcpe::v1::ExperimentSummary Summarize(const ExperimentConfig& config, const Model& model,

@@ -3,10 +3,12 @@
 #include "experiment/runner.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <sstream>
 
 #include "absl/strings/str_cat.h"
 #include "domains/registry.h"
+#include "experiment/progress.h"
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -110,6 +112,32 @@ TEST(Experiment, SuccessRateCountsEventsAndEpisodesCutShort) {
   lost.hit_step_limit = true;  // Long Hallway: an episode that never ended failed
   EXPECT_DOUBLE_EQ(
       Summarize(config, **MakeModel("long_hallway", ""), {star, lost}, 1).success_rate(), 0.5);
+}
+
+// What the progress line shows on a terminal, and that it shows nothing
+// when the output is not one.
+std::string ProgressText(bool terminal) {
+  std::FILE* out = std::tmpfile();
+  ProgressBar bar("episodes", 4, out, terminal);
+  EpisodeResult a, b;
+  a.discounted = 10;
+  b.discounted = 20;
+  bar.Finished(1, a);
+  bar.Finished(2, b);
+  std::fflush(out);
+  std::rewind(out);
+  std::string text;
+  for (int c; (c = std::fgetc(out)) != EOF;) text.push_back(static_cast<char>(c));
+  std::fclose(out);
+  return text;
+}
+
+TEST(Progress, ATerminalSeesEpisodesTheMeanSoFarAndTheTimeLeftAndAPipeNothing) {
+  const std::string shown = ProgressText(true);
+  EXPECT_THAT(shown, ::testing::HasSubstr("episodes [###############...............] 2/4"));
+  EXPECT_THAT(shown, ::testing::HasSubstr("mean 15.00"));
+  EXPECT_THAT(shown, ::testing::HasSubstr("ETA "));
+  EXPECT_EQ(ProgressText(false), "");
 }
 
 }  // namespace
