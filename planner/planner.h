@@ -154,6 +154,39 @@ class Planner {
   // The current statistics of the root's actions, as Plan reports them.
   PlanResult Statistics() const;
 
+  // The top of the search tree, for a person to look at: breadth first
+  // from the root, belief nodes and their action nodes down to
+  // `max_depth` action levels (1: the root and its actions; 2: also the
+  // beliefs those lead to and their actions), skipping nodes with fewer than `min_visits`
+  // visits, at most `max_nodes` nodes (so that it is cheap on a tree of
+  // millions). With search_threads > 1, the first tree.
+  struct TreeQuery {
+    int max_depth = 2;
+    int64_t min_visits = 0;
+    int max_nodes = 200;
+  };
+  struct TreeNode {
+    int32_t parent = -1;  // index in TreeView::nodes; -1 for the root
+    bool belief = true;   // a belief node, else an action node
+    // The action of an action node, the observation that leads to a belief
+    // node (-1 for the root).
+    int index = -1;
+    int depth = 0;  // action levels above the node
+    int64_t visits = 0;
+    // Action nodes: Q, POMCPe's DH and maxDH, and the entropy term the
+    // selection adds to Q's UCB1 score (0 for POMCP).
+    double q = 0, dh = 0, max_dh = 0, entropy_term = 0;
+    // Belief nodes: particles and the entropy of their distribution.
+    int64_t particles = 0;
+    double belief_entropy = 0;
+  };
+  struct TreeView {
+    std::vector<TreeNode> nodes;
+    bool truncated = false;  // max_nodes stopped it before max_depth did
+    int64_t tree_nodes = 0;  // belief nodes in the whole tree
+  };
+  TreeView Tree(const TreeQuery& query) const;
+
   // True when every root particle is terminal: the episode is over.
   bool terminal() const { return terminal_; }
 

@@ -686,6 +686,56 @@ grpc::Status PlannerService::GetBelief(grpc::ServerContext* context, const v1::G
   });
 }
 
+grpc::Status PlannerService::GetTree(grpc::ServerContext* context,
+                                     const v1::GetTreeRequest* request, v1::Tree* response) {
+  return Serve(*context, "GetTree", request->session_id(), [&]() -> grpc::Status {
+    Planner::TreeQuery query;
+    if (request->has_max_depth()) query.max_depth = request->max_depth();
+    if (request->has_max_nodes()) query.max_nodes = request->max_nodes();
+    query.min_visits = request->min_visits();
+    if (query.max_depth < 1 || query.max_depth > 100) {
+      return Invalid(absl::StrCat("max_depth must be in [1, 100], got ", query.max_depth));
+    }
+    if (query.max_nodes < 1 || query.max_nodes > 10000) {
+      return Invalid(absl::StrCat("max_nodes must be in [1, 10000] (the limit), got ",
+                                  query.max_nodes));
+    }
+    if (query.min_visits < 0) {
+      return Invalid(absl::StrCat("min_visits must be >= 0, got ", query.min_visits));
+    }
+    absl::StatusOr<std::shared_ptr<Session>> session = FindForCaller(*context, request->session_id());
+    if (!session.ok()) return ToGrpc(session.status());
+    Session& s = **session;
+    if (!WaitForSession(*context, s)) return GaveUpWaiting(*context);
+    MutexLock lock(&s.mu, std::adopt_lock);
+    if (absl::Status ready = Ready(*context, s); !ready.ok()) return ToGrpc(ready);
+    const Planner::TreeView view = s.planner->Tree(query);
+    const Model& model = *s.model;
+    for (size_t i = 0; i < view.nodes.size(); ++i) {
+      const Planner::TreeNode& n = view.nodes[i];
+      v1::TreeNode* out = response->add_nodes();
+      out->set_id(static_cast<int32_t>(i));
+      out->set_parent(n.parent);
+      out->set_kind(n.belief ? v1::TreeNode::BELIEF : v1::TreeNode::ACTION);
+      out->set_index(n.index);
+      if (n.index >= 0) {
+        out->set_name(n.belief ? model.ObservationName(n.index) : model.ActionName(n.index));
+      }
+      out->set_depth(n.depth);
+      out->set_visits(n.visits);
+      out->set_q(n.q);
+      out->set_dh(n.dh);
+      out->set_max_dh(n.max_dh);
+      out->set_entropy_term(n.entropy_term);
+      out->set_particles(n.particles);
+      out->set_belief_entropy(n.belief_entropy);
+    }
+    response->set_truncated(view.truncated);
+    response->set_tree_nodes(view.tree_nodes);
+    return grpc::Status::OK;
+  });
+}
+
 grpc::Status PlannerService::DeleteSession(grpc::ServerContext* context,
                                            const v1::DeleteSessionRequest* request,
                                            v1::DeleteSessionResponse*) {

@@ -95,6 +95,8 @@ class PlannerService final : public pomcpe::v1::Planner::Service {
   grpc::Status GetBelief(grpc::ServerContext* context,
                          const pomcpe::v1::GetBeliefRequest* request,
                          pomcpe::v1::Belief* response) override;
+  grpc::Status GetTree(grpc::ServerContext* context, const pomcpe::v1::GetTreeRequest* request,
+                       pomcpe::v1::Tree* response) override;
   grpc::Status DeleteSession(grpc::ServerContext* context,
                              const pomcpe::v1::DeleteSessionRequest* request,
                              pomcpe::v1::DeleteSessionResponse* response) override;

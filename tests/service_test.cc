@@ -544,5 +544,73 @@ TEST(SessionManager, DeletionsTrimTheHeapLaterAndOnceForABurst) {
   EXPECT_LE(manager.memory_trims(), bound) << kSessions << " deletions in " << removing;
 }
 
+TEST_F(ServiceTest, GetTreeShowsTheTopOfTheTreeAsPlanLeftItBoundedAndByName) {
+  const std::string id = Create("", 3);
+  v1::PlanResponse planned;
+  ASSERT_TRUE(Plan(id, 3000, &planned).ok());
+  v1::GetTreeRequest request;
+  request.set_session_id(id);
+  v1::Tree tree;
+  ASSERT_TRUE(stub_->GetTree(Context().get(), request, &tree).ok());
+  ASSERT_GT(tree.nodes_size(), 1);
+  EXPECT_LE(tree.nodes_size(), 200);
+  EXPECT_EQ(tree.tree_nodes(), planned.nodes());
+  const v1::TreeNode& root = tree.nodes(0);
+  EXPECT_EQ(root.kind(), v1::TreeNode::BELIEF);
+  EXPECT_EQ(root.parent(), -1);
+  EXPECT_GE(root.visits(), 3000);
+  EXPECT_GT(root.particles(), 0);
+  // The root's actions are Plan's statistics, name for name.
+  int root_actions = 0;
+  for (const v1::TreeNode& n : tree.nodes()) {
+    ASSERT_LT(n.parent(), n.id());  // breadth first: parents come first
+    if (n.parent() != 0) continue;
+    ASSERT_EQ(n.kind(), v1::TreeNode::ACTION);
+    const v1::ActionStatistics& a = planned.actions(n.index());
+    EXPECT_EQ(n.name(), a.name());
+    EXPECT_EQ(n.visits(), a.visits());
+    EXPECT_DOUBLE_EQ(n.q(), a.q());
+    EXPECT_DOUBLE_EQ(n.dh(), a.dh());
+    EXPECT_DOUBLE_EQ(n.max_dh(), a.max_dh());
+    EXPECT_GE(n.entropy_term(), 0);
+    ++root_actions;
+  }
+  EXPECT_GT(root_actions, 0);
+  // Below them, beliefs named by observation, at depth 1, whose visits add
+  // up to no more than their action's.
+  bool saw_child = false;
+  for (const v1::TreeNode& n : tree.nodes()) {
+    if (n.kind() != v1::TreeNode::BELIEF || n.parent() < 0) continue;
+    const v1::TreeNode& action = tree.nodes(n.parent());
+    EXPECT_EQ(action.kind(), v1::TreeNode::ACTION);
+    EXPECT_EQ(n.depth(), action.depth() + 1);
+    EXPECT_LE(n.visits(), action.visits());
+    EXPECT_FALSE(n.name().empty());
+    saw_child = true;
+  }
+  EXPECT_TRUE(saw_child);
+
+  // Bounded, and says so.
+  request.set_max_nodes(3);
+  ASSERT_TRUE(stub_->GetTree(Context().get(), request, &tree).ok());
+  EXPECT_EQ(tree.nodes_size(), 3);
+  EXPECT_TRUE(tree.truncated());
+  request.clear_max_nodes();
+  request.set_min_visits(1000000);
+  ASSERT_TRUE(stub_->GetTree(Context().get(), request, &tree).ok());
+  EXPECT_EQ(tree.nodes_size(), 1);
+  request.set_min_visits(0);
+  request.set_max_depth(1);
+  ASSERT_TRUE(stub_->GetTree(Context().get(), request, &tree).ok());
+  for (const v1::TreeNode& n : tree.nodes()) EXPECT_LE(n.depth(), 0);
+  request.clear_max_depth();
+  request.set_max_nodes(10001);
+  EXPECT_EQ(stub_->GetTree(Context().get(), request, &tree).error_code(),
+            grpc::StatusCode::INVALID_ARGUMENT);
+  request.clear_max_nodes();
+  EXPECT_EQ(stub_->GetTree(Anonymous().get(), request, &tree).error_code(),
+            grpc::StatusCode::UNAUTHENTICATED);
+}
+
 }  // namespace
 }  // namespace pomcpe
