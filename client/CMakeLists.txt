@@ -4,7 +4,7 @@ target_include_directories(pomcpe_client PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pomcpe_client PUBLIC pomcpe_proto gRPC::grpc++ absl::statusor absl::time
   absl::strings)
 
-add_executable(pomcpe cli_main.cc)
+add_executable(pomcpe cli_main.cc tree_format.cc)
 target_link_libraries(pomcpe PRIVATE pomcpe_client pomcpe_run_flags pomcpe_planner_config grpc_health_proto
   gRPC::grpc++ absl::flags absl::flags_parse absl::flags_usage)
 

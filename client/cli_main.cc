@@ -10,6 +10,7 @@
 //   pomcpe plan SESSION [--budget=200ms] [--sims=N] [--stream --interval=50ms]
 //   pomcpe advance SESSION ACTION OBSERVATION     (names, or numbers as indices)
 //   pomcpe belief SESSION [--top_k=10]
+//   pomcpe tree SESSION [--depth=2 --min_visits=N --max_nodes=200 --format=text|json|dot]
 //   pomcpe sessions [SESSION...]                  (a server lists only the sessions named)
 //   pomcpe delete SESSION
 //   pomcpe health
@@ -45,6 +46,7 @@
 #include "absl/strings/str_join.h"
 #include "absl/time/time.h"
 #include "client/connection.h"
+#include "client/tree_format.h"
 #include "domains/registry.h"
 #include "experiment/progress.h"
 #include "experiment/run_flags.h"
@@ -70,6 +72,10 @@ ABSL_FLAG(int64_t, sims, 0, "plan: simulation budget (0: time only)");
 ABSL_FLAG(bool, stream, false, "plan: stream the anytime best action");
 ABSL_FLAG(absl::Duration, interval, absl::Milliseconds(50), "plan --stream: report interval");
 ABSL_FLAG(int, top_k, 10, "belief: states to list");
+ABSL_FLAG(int, depth, 2, "tree: action levels below the root to show");
+ABSL_FLAG(int64_t, min_visits, 0, "tree: leave out nodes with fewer visits");
+ABSL_FLAG(int, max_nodes, 200, "tree: show at most this many nodes (the server allows 10000)");
+ABSL_FLAG(std::string, format, "text", "tree: text (an outline), json, or dot (Graphviz)");
 ABSL_FLAG(std::string, model_file, "",
           "describe/create/run: a local .pomdp file, sent to the server inline (domain "
           "pomdp_file); run also simulates the world with it");
@@ -373,6 +379,31 @@ int Belief(Connection& client, const std::string& session) {
   return 0;
 }
 
+int Tree(Connection& client, const std::string& session) {
+  const std::string format = absl::GetFlag(FLAGS_format);
+  if (format != "text" && format != "json" && format != "dot") {
+    return Usage(absl::StrCat("--format must be text, json or dot, got '", format, "'"));
+  }
+  v1::GetTreeRequest request;
+  request.set_session_id(IdOf(session));
+  request.set_max_depth(absl::GetFlag(FLAGS_depth));
+  request.set_min_visits(absl::GetFlag(FLAGS_min_visits));
+  request.set_max_nodes(absl::GetFlag(FLAGS_max_nodes));
+  v1::Tree r;
+  grpc::Status s = client.Retry(TokenOf(session), [&](grpc::ClientContext* context) {
+    return client.api().GetTree(context, request, &r);
+  });
+  if (!s.ok()) return Fail(s);
+  if (format == "json" || absl::GetFlag(FLAGS_json)) {
+    std::cout << Json(r) << "\n";
+  } else if (format == "dot") {
+    std::cout << pomcpe::TreeDot(r);
+  } else {
+    std::cout << pomcpe::TreeText(r);
+  }
+  return 0;
+}
+
 // Lists the sessions whose handles are given (a server shows a caller only
 // the sessions whose tokens it sends).
 int Sessions(Connection& client, const std::vector<std::string>& handles) {
@@ -666,7 +697,8 @@ int main(int argc, char** argv) {
   pomcpe::SetUsage(
       "command-line client of pomcpe-server.\n"
       "  pomcpe domains | describe DOMAIN | create DOMAIN | plan SESSION |\n"
-      "  advance SESSION ACTION OBSERVATION | belief SESSION | sessions [SESSION...] |\n"
+      "  advance SESSION ACTION OBSERVATION | belief SESSION | tree SESSION |\n"
+      "  sessions [SESSION...] |\n"
       "  delete SESSION | health | run | load\n"
       "flags go anywhere, e.g. pomcpe plan SESSION --budget=100ms --json");
   std::vector<char*> args = absl::ParseCommandLine(argc, argv);
@@ -688,6 +720,7 @@ int main(int argc, char** argv) {
     return need(3, "SESSION ACTION OBSERVATION") ? Advance(client, rest[0], rest[1], rest[2]) : 2;
   }
   if (command == "belief") return need(1, "SESSION") ? Belief(client, rest[0]) : 2;
+  if (command == "tree") return need(1, "SESSION") ? Tree(client, rest[0]) : 2;
   if (command == "sessions") return Sessions(client, rest);
   if (command == "delete") return need(1, "SESSION") ? Delete(client, rest[0]) : 2;
   if (command == "health") return need(0, "no arguments") ? Health(client) : 2;

@@ -33,6 +33,13 @@ cli describe rocksample --params=n=7,k=8 | grep -q 'check_7' || fail "describe"
 session=$(cli create long_hallway --params=start=E --seed=5)
 [ ${#session} -eq 65 ] || fail "create printed '$session' (want ID:TOKEN)"
 cli plan "$session" --budget=50ms | grep -q '^best action: ' || fail "plan"
+cli tree "$session" | grep -q '^b root  n=' || fail "tree as text"
+cli tree "$session" --depth=1 | grep -q '^  a forward  n=' || fail "tree lists the root's actions"
+cli tree "$session" --format=dot | grep -q '^digraph pomcpe_tree {' || fail "tree as dot"
+cli tree "$session" --format=json | /usr/bin/python3 -c \
+  'import json,sys; t=json.load(sys.stdin); assert t["nodes"][0]["kind"] == "BELIEF"' ||
+  fail "tree as json"
+cli tree "$session" --format=svg >/dev/null 2>&1 && fail "tree --format=svg accepted"
 cli plan "$session" --sims=500 --budget=0s --json | grep -q '"best_action_name"' || fail "plan --json"
 cli belief "$session" | grep -q '0.5' || fail "belief"
 cli sessions "$session" | grep -q "${session%%:*}" || fail "sessions"

@@ -86,12 +86,25 @@ class PythonClientTest(unittest.TestCase):
     def test_agent_plays_long_hallway_episodes(self):
         out = subprocess.run(
             [sys.executable, os.path.join(SOURCE, "client", "python", "examples", "agent.py"),
-             "--server=" + self.address, "--episodes=2", "--sims=3000", "--start=E"],
+             "--server=" + self.address, "--episodes=2", "--sims=3000", "--start=E",
+             "--show_tree"],
             capture_output=True, text=True, timeout=120,
             env=dict(os.environ, POMCPE_PYTHON_GEN=os.path.join(BIN, "..", "python")))
         self.assertEqual(out.returncode, 0, out.stderr)
         self.assertIn("star in 2/2", out.stdout)
         self.assertIn("sessions left: 0", out.stdout)  # the agent cleaned up
+        self.assertIn("step 0: root n=3000", out.stdout)  # --show_tree
+        self.assertIn("entropy term=", out.stdout)
+
+    def test_get_tree_returns_the_top_of_the_search_tree(self):
+        session = self.client.create_session("tiger", seed=6)
+        planned = self.client.plan(session.session_id, max_simulations=500)
+        tree = self.client.get_tree(session.session_id, max_depth=1)
+        self.assertEqual(tree.nodes[0].parent, -1)
+        self.assertEqual(tree.nodes[0].visits, 500)
+        actions = {n.name: n.visits for n in tree.nodes if n.parent == 0}
+        self.assertEqual(actions, {a.name: a.visits for a in planned.actions if a.visits > 0})
+        self.client.delete_session(session.session_id)
 
     def test_a_session_is_only_its_creators(self):
         session = self.client.create_session("tiger", seed=4)

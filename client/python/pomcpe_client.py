@@ -149,6 +149,15 @@ class PomcpeClient:
             pb.GetBeliefRequest(session_id=session_id, top_k=top_k), timeout=self._timeout,
             metadata=self._metadata(session_id))
 
+    def get_tree(self, session_id, max_depth=2, min_visits=0, max_nodes=200):
+        """The top of the session's search tree: a pb.Tree whose nodes (breadth
+        first, nodes[0] the root) name their parent by id."""
+        return self._retry(
+            self._stub.GetTree,
+            pb.GetTreeRequest(session_id=session_id, max_depth=max_depth, min_visits=min_visits,
+                              max_nodes=max_nodes),
+            timeout=self._timeout, metadata=self._metadata(session_id))
+
     def delete_session(self, session_id):
         self._stub.DeleteSession(pb.DeleteSessionRequest(session_id=session_id),
                                  timeout=self._timeout, metadata=self._metadata(session_id))

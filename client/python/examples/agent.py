@@ -71,6 +71,15 @@ class Hallway:
         return pos, heading, -1.0, False, False
 
 
+def print_tree(tree, step):
+    """The root's actions as the search left them: why this action."""
+    print(f"step {step}: root n={tree.nodes[0].visits}, H={tree.nodes[0].belief_entropy:.3f}")
+    for n in tree.nodes:
+        if n.parent == 0:
+            print(f"  {n.name:12s} n={n.visits:6d}  Q={n.q:9.3f}  DH={n.dh:.3f}"
+                  f"  maxDH={n.max_dh:.3f}  entropy term={n.entropy_term:.3f}")
+
+
 def play(client, args, episode, names):
     rng = random.Random(args.seed * 1000 + episode)
     world = Hallway(args.k1, args.k2, left=rng.random() < 0.5)
@@ -84,6 +93,8 @@ def play(client, args, episode, names):
             plan = client.plan(session.session_id, time_budget_ms=args.budget_ms,
                                max_simulations=args.sims)
             action = plan.best_action_name
+            if args.show_tree:
+                print_tree(client.get_tree(session.session_id, max_depth=1), step)
             pos, heading, reward, terminal, success = world.step(pos, heading, action)
             discounted += discount * reward
             cumulative += reward
@@ -112,6 +123,8 @@ def main():
     parser.add_argument("--sims", type=int, default=10000)
     parser.add_argument("--max_steps", type=int, default=100)
     parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--show_tree", action="store_true",
+                        help="print the root's actions (GetTree) before each step")
     args = parser.parse_args()
     if args.budget_ms <= 0 and args.sims <= 0:
         parser.error("give --budget_ms and/or --sims")
