@@ -54,6 +54,7 @@ enum Method : uint8_t {
   kGetBelief,
   kDeleteSession,
   kListSessions,
+  kGetTree,
   kMethods
 };
 
@@ -192,6 +193,21 @@ void Call(Harness& h, uint8_t op, const std::string& bytes, std::vector<Created>
       status = h.stub->DeleteSession(&context, request, &r);
       break;
     }
+    case kGetTree: {
+      auto request = Parse<v1::GetTreeRequest>(bytes, &parses);
+      if (target != nullptr) request.set_session_id(target->id);
+      parses = Parses(request);
+      v1::Tree r;
+      status = h.stub->GetTree(&context, request, &r);
+      if (status.ok()) {
+        Check(r.nodes_size() >= 1 && r.nodes_size() <= 10000, "a tree of 1 to 10000 nodes");
+        for (const v1::TreeNode& n : r.nodes()) {
+          Check(n.parent() < n.id(), "parents come first");
+          Check(std::isfinite(n.q()) && std::isfinite(n.entropy_term()), "finite tree statistics");
+        }
+      }
+      break;
+    }
     case kListSessions:
     case kMethods: {
       v1::ListSessionsResponse r;
@@ -242,6 +258,7 @@ void WriteSeeds(const std::string& dir) {
     advance.set_step(0);
     Append(&input, kAdvance | 0x10, advance);
     Append(&input, kGetBelief | 0x10, v1::GetBeliefRequest());
+    Append(&input, kGetTree | 0x10, v1::GetTreeRequest());
     Append(&input, kListSessions, v1::ListSessionsRequest());
     v1::DescribeDomainRequest describe;
     describe.set_domain(domain);
