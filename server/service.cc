@@ -363,6 +363,20 @@ absl::Status PlannerService::Ready(const grpc::ServerContext& context, Session& 
   return sessions_.Sync(s);
 }
 
+grpc::Status PlannerService::LockForCall(const grpc::ServerContext& context, const std::string& id,
+                                         std::shared_ptr<Session>* session) {
+  absl::StatusOr<std::shared_ptr<Session>> found = FindForCaller(context, id);
+  if (!found.ok()) return ToGrpc(found.status());
+  Session& s = **found;
+  if (!WaitForSession(context, s)) return GaveUpWaiting(context);
+  if (absl::Status ready = Ready(context, s); !ready.ok()) {
+    s.mu.Unlock();
+    return ToGrpc(ready);
+  }
+  *session = *std::move(found);
+  return grpc::Status::OK;
+}
+
 absl::StatusOr<PlanResult> PlannerService::Search(Session& session, Budget budget,
                                                   grpc::ServerContext* context,
                                                   CpuSlots::Hold* core,
@@ -507,12 +521,12 @@ grpc::Status PlannerService::Plan(grpc::ServerContext* context, const v1::PlanRe
   return Serve(*context, "Plan", request->session_id(), [&]() -> grpc::Status {
     absl::StatusOr<Budget> budget = ToBudget(*request, limits_);
     if (!budget.ok()) return ToGrpc(budget.status());
-    absl::StatusOr<std::shared_ptr<Session>> session = FindForCaller(*context, request->session_id());
-    if (!session.ok()) return ToGrpc(session.status());
-    Session& s = **session;
-    if (!WaitForSession(*context, s)) return GaveUpWaiting(*context);
+    std::shared_ptr<Session> session;
+    if (grpc::Status held = LockForCall(*context, request->session_id(), &session); !held.ok()) {
+      return held;
+    }
+    Session& s = *session;
     MutexLock lock(&s.mu, std::adopt_lock);
-    if (absl::Status ready = Ready(*context, s); !ready.ok()) return ToGrpc(ready);
     budget->deadline = Deadline(*context, limits_.deadline_margin);
     budget->started = arrived;
     const absl::Time end =
@@ -559,13 +573,13 @@ grpc::Status PlannerService::PlanStream(grpc::ServerContext* context,
         return Invalid("report_interval must be at least 1ms");
       }
     }
-    absl::StatusOr<std::shared_ptr<Session>> session =
-        FindForCaller(*context, request->plan().session_id());
-    if (!session.ok()) return ToGrpc(session.status());
-    Session& s = **session;
-    if (!WaitForSession(*context, s)) return GaveUpWaiting(*context);
+    std::shared_ptr<Session> session;
+    if (grpc::Status held = LockForCall(*context, request->plan().session_id(), &session);
+        !held.ok()) {
+      return held;
+    }
+    Session& s = *session;
     MutexLock lock(&s.mu, std::adopt_lock);
-    if (absl::Status ready = Ready(*context, s); !ready.ok()) return ToGrpc(ready);
     // The search runs in slices of one interval each; the tree persists, so the
     // slices are one search. Statistics accumulate across slices.
     const absl::Time start = absl::Now();
@@ -675,12 +689,12 @@ grpc::Status PlannerService::GetBelief(grpc::ServerContext* context, const v1::G
     if (request->top_k() < 0 || request->top_k() > 1000) {
       return Invalid(absl::StrCat("top_k must be in [0, 1000], got ", request->top_k()));
     }
-    absl::StatusOr<std::shared_ptr<Session>> session = FindForCaller(*context, request->session_id());
-    if (!session.ok()) return ToGrpc(session.status());
-    Session& s = **session;
-    if (!WaitForSession(*context, s)) return GaveUpWaiting(*context);
+    std::shared_ptr<Session> session;
+    if (grpc::Status held = LockForCall(*context, request->session_id(), &session); !held.ok()) {
+      return held;
+    }
+    Session& s = *session;
     MutexLock lock(&s.mu, std::adopt_lock);
-    if (absl::Status ready = Ready(*context, s); !ready.ok()) return ToGrpc(ready);
     FillBelief(*s.planner, request->top_k() == 0 ? 10 : request->top_k(), response);
     return grpc::Status::OK;
   });
@@ -703,12 +717,12 @@ grpc::Status PlannerService::GetTree(grpc::ServerContext* context,
     if (query.min_visits < 0) {
       return Invalid(absl::StrCat("min_visits must be >= 0, got ", query.min_visits));
     }
-    absl::StatusOr<std::shared_ptr<Session>> session = FindForCaller(*context, request->session_id());
-    if (!session.ok()) return ToGrpc(session.status());
-    Session& s = **session;
-    if (!WaitForSession(*context, s)) return GaveUpWaiting(*context);
+    std::shared_ptr<Session> session;
+    if (grpc::Status held = LockForCall(*context, request->session_id(), &session); !held.ok()) {
+      return held;
+    }
+    Session& s = *session;
     MutexLock lock(&s.mu, std::adopt_lock);
-    if (absl::Status ready = Ready(*context, s); !ready.ok()) return ToGrpc(ready);
     const Planner::TreeView view = s.planner->Tree(query);
     const Model& model = *s.model;
     for (size_t i = 0; i < view.nodes.size(); ++i) {

@@ -127,6 +127,12 @@ class PlannerService final : public pomcpe::v1::Planner::Service {
   // the store's version (DurableSessions::Sync).
   absl::Status Ready(const grpc::ServerContext& context, Session& s)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(s.mu);
+  // What Plan, PlanStream, GetBelief and GetTree begin with: the caller's
+  // session (FindForCaller), waited for until the call's deadline
+  // (WaitForSession) and Ready. On OK its lock is held, for the caller to
+  // adopt (MutexLock(&s.mu, std::adopt_lock)); otherwise it is not.
+  grpc::Status LockForCall(const grpc::ServerContext& context, const std::string& id,
+                           std::shared_ptr<Session>* session);
   // A CreateSession request's model and planner, under this server's
   // limits: for new sessions and for restored ones alike.
   // The load is asked `interrupted` as it goes.
