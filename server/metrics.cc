@@ -146,7 +146,9 @@ ServerMetrics::~ServerMetrics() = default;
 void ServerMetrics::Rpc(const char* method, grpc::StatusCode code, double seconds) {
   // Family::Add returns the existing child for labels it has seen.
   rpcs_->Add({{"method", method}, {"code", CodeName(code)}}).Increment();
-  rpc_duration_->Add({{"method", method}}, DurationBuckets()).Observe(seconds);
+  // The boundaries are copied only when a method is first seen.
+  static const prometheus::Histogram::BucketBoundaries kBuckets = DurationBuckets();
+  rpc_duration_->Add({{"method", method}}, kBuckets).Observe(seconds);
 }
 
 void ServerMetrics::PlanOvershoot(double seconds) { plan_overshoot_->Observe(seconds > 0 ? seconds : 0); }
@@ -159,7 +161,8 @@ void ServerMetrics::StoreOperation(const char* operation, absl::StatusCode code,
   // absl::StatusCode has gRPC's numbering.
   store_operations_->Add({{"operation", operation}, {"code", CodeName(static_cast<grpc::StatusCode>(code))}})
       .Increment();
-  store_duration_->Add({{"operation", operation}}, LatenessBuckets()).Observe(seconds);
+  static const prometheus::Histogram::BucketBoundaries kBuckets = LatenessBuckets();
+  store_duration_->Add({{"operation", operation}}, kBuckets).Observe(seconds);
 }
 
 void ServerMetrics::SetHeld(std::function<Held()> held) { scrape_time_->Set(std::move(held)); }
