@@ -69,7 +69,7 @@ std::string TreeText(const v1::Tree& tree) {
 }
 
 std::string TreeDot(const v1::Tree& tree) {
-  std::string out = "digraph pomcpe_tree {\n  rankdir=TB;\n  node [fontname=\"Helvetica\", fontsize=10];\n";
+  std::string out = "digraph pomcpe_tree {\n  rankdir=LR;\n  node [fontname=\"Helvetica\", fontsize=10];\n";
   for (const v1::TreeNode& n : tree.nodes()) {
     std::string label;
     if (IsAction(n)) {
@@ -81,8 +81,10 @@ std::string TreeDot(const v1::Tree& tree) {
       const int64_t parent_visits =
           n.parent() >= 0 ? std::max<int64_t>(tree.nodes(n.parent()).visits(), 1) : 1;
       const double share = static_cast<double>(n.visits()) / static_cast<double>(parent_visits);
-      absl::StrAppendFormat(&out, "  n%d [shape=box, penwidth=%.1f, label=\"%s\"];\n", n.id(),
-                            1.0 + 4.0 * share, label);
+      // Shaded: its observations are expected to lower the belief's entropy.
+      absl::StrAppendFormat(&out, "  n%d [shape=box, penwidth=%.1f%s, label=\"%s\"];\n", n.id(),
+                            1.0 + 4.0 * share,
+                            n.dh() > 0 ? ", style=filled, fillcolor=\"#dbe9f6\"" : "", label);
     } else {
       label = absl::StrFormat("%s\\nn=%d H=%.2f",
                               n.parent() < 0 ? std::string("root") : DotEscaped(n.name()),

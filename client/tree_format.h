@@ -17,9 +17,10 @@ namespace pomcpe {
 // when the search is POMCPe's, DH, maxDH and the entropy term.
 std::string TreeText(const pomcpe::v1::Tree& tree);
 
-// A `digraph`: belief nodes as ellipses, action nodes as boxes, each edge
-// labelled by the observation or action it stands for; an action's box is
-// drawn bolder the larger its share of its parent's visits.
+// A `digraph`, drawn left to right: belief nodes as ellipses named by the
+// observation that reached them, action nodes as boxes named by the action;
+// an action's box is drawn bolder the larger its share of its parent's
+// visits, and shaded when its DH is positive.
 std::string TreeDot(const pomcpe::v1::Tree& tree);
 
 }  // namespace pomcpe

@@ -6,5 +6,5 @@ add_library(pomcpe_run_flags run_flags.cc)
 target_link_libraries(pomcpe_run_flags PUBLIC pomcpe_experiment absl::flags)
 
 add_executable(pomcpe-experiment experiment_main.cc)
-target_link_libraries(pomcpe-experiment PRIVATE pomcpe_run_flags
+target_link_libraries(pomcpe-experiment PRIVATE pomcpe_run_flags pomcpe_tree_message pomcpe_tree_format
   absl::flags absl::flags_parse absl::flags_usage)

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <optional>
@@ -18,17 +19,25 @@
 #include "absl/flags/usage.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "client/tree_format.h"
 #include "domains/pomdp_file/writer.h"
 #include "domains/registry.h"
 #include "experiment/progress.h"
 #include "experiment/run_flags.h"
 #include "experiment/runner.h"
 #include "port/usage.h"
+#include "server/tree_message.h"
 
 ABSL_FLAG(int, threads, 2, "episodes played in parallel");
 ABSL_FLAG(bool, json, false, "print JSON (one object per line) instead of a table");
 ABSL_FLAG(std::optional<int>, trace, std::nullopt,
           "play only episode N (0-based, same seeds as in a full run) and print every step");
+ABSL_FLAG(std::string, tree_dot, "",
+          "with --trace: write the search tree at every step, as Graphviz, to "
+          "DIR/step-NNN.dot (render: dot -Tsvg DIR/step-001.dot > tree.svg)");
+ABSL_FLAG(int, tree_depth, 2, "with --tree_dot: action levels drawn below the root, in [1, 100]");
+ABSL_FLAG(int, tree_max_nodes, 60, "with --tree_dot: at most this many nodes per picture");
+ABSL_FLAG(int64_t, tree_min_visits, 0, "with --tree_dot: leave out nodes visited fewer times");
 ABSL_FLAG(std::string, export_pomdp, "",
           "write the --domain / --params model as a .pomdp file to this path and exit "
           "(domains that can list their states: tiger, long_hallway, rocksample, pomdp_file)");
@@ -60,13 +69,51 @@ int Export(const pomcpe::ExperimentConfig& config, const std::string& path) {
   return 0;
 }
 
+// The --tree_dot inspector: one Graphviz file per step in `dir`.
+absl::StatusOr<pomcpe::TreeInspector> TreeDotWriter(const std::string& dir) {
+  pomcpe::Planner::TreeQuery query;
+  query.max_depth = absl::GetFlag(FLAGS_tree_depth);
+  query.max_nodes = absl::GetFlag(FLAGS_tree_max_nodes);
+  query.min_visits = absl::GetFlag(FLAGS_tree_min_visits);
+  if (query.max_depth < 1 || query.max_depth > 100) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--tree_depth must be in [1, 100], got ", query.max_depth));
+  }
+  if (query.max_nodes < 1 || query.max_nodes > 10000) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--tree_max_nodes must be in [1, 10000], got ", query.max_nodes));
+  }
+  if (query.min_visits < 0) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--tree_min_visits must be >= 0, got ", query.min_visits));
+  }
+  std::error_code error;
+  std::filesystem::create_directories(dir, error);
+  if (error) {
+    return absl::PermissionDeniedError(
+        absl::StrCat("cannot create --tree_dot directory ", dir, ": ", error.message()));
+  }
+  return [dir, query](int step, const pomcpe::Model& model,
+                      const pomcpe::Planner& planner) -> absl::Status {
+    pomcpe::v1::Tree tree;
+    pomcpe::AppendTreeMessage(planner.Tree(query), model, &tree);
+    const std::string path = absl::StrFormat("%s/step-%03d.dot", dir, step);
+    std::ofstream out(path, std::ios::binary);
+    out << pomcpe::TreeDot(tree);
+    out.close();
+    if (!out) return absl::PermissionDeniedError(absl::StrCat("cannot write ", path));
+    return absl::OkStatus();
+  };
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   pomcpe::SetUsage(
       "plays POMCP / POMCPe episodes in-process.\n"
       "  pomcpe-experiment --domain=long_hallway --params=k1=1,k2=1 --episodes=100\n"
-      "  pomcpe-experiment --grid='c=20,50,100;e=100,500' --json");
+      "  pomcpe-experiment --grid='c=20,50,100;e=100,500' --json\n"
+      "  pomcpe-experiment --trace=0 --tree_dot=trees   # the tree at every step");
   std::vector<char*> rest = absl::ParseCommandLine(argc, argv);
   if (rest.size() > 1) {
     return Fail(absl::InvalidArgumentError(absl::StrCat("unexpected argument '", rest[1], "'")));
@@ -80,8 +127,18 @@ int main(int argc, char** argv) {
     return Export(base, path);
   }
 
+  const std::string tree_dot = absl::GetFlag(FLAGS_tree_dot);
+  if (!tree_dot.empty() && !absl::GetFlag(FLAGS_trace)) {
+    return Fail(absl::InvalidArgumentError("--tree_dot draws a traced episode: add --trace=N"));
+  }
   if (auto episode = absl::GetFlag(FLAGS_trace)) {
-    auto result = pomcpe::TraceEpisode(base, *episode, std::cout);
+    pomcpe::TreeInspector inspect;
+    if (!tree_dot.empty()) {
+      absl::StatusOr<pomcpe::TreeInspector> writer = TreeDotWriter(tree_dot);
+      if (!writer.ok()) return Fail(writer.status());
+      inspect = *std::move(writer);
+    }
+    auto result = pomcpe::TraceEpisode(base, *episode, std::cout, inspect);
     if (!result.ok()) return Fail(result.status());
     std::cout << absl::StrFormat("discounted %.4f  cumulative %.1f  steps %d\n",
                                  result->discounted, result->cumulative, result->steps);

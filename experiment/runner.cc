@@ -318,13 +318,21 @@ absl::StatusOr<pomcpe::v1::ExperimentSummary> RunExperiment(
 }
 
 absl::StatusOr<EpisodeResult> TraceEpisode(const ExperimentConfig& config, int episode,
-                                           std::ostream& out) {
+                                           std::ostream& out, const TreeInspector& inspect) {
   absl::StatusOr<std::unique_ptr<Model>> made = MakeModel(config.domain, config.params);
   if (!made.ok()) return made.status();
   std::shared_ptr<const Model> model = *std::move(made);
   PlannerOptions options = config.planner;
   options.seed = PlannerSeed(config.seed, episode);
+  absl::StatusOr<std::unique_ptr<Planner>> created = Planner::Create(model, options);
+  if (!created.ok()) return created.status();
+  const Planner& planner = **created;
+  Budget budget;
+  budget.simulations = config.sims_per_step;
+  budget.time = config.time_per_step;
+  LocalPlanner local(*std::move(created), budget);
   int t = 0;
+  absl::Status inspected;
   auto print = [&](const PlanResult& plan, const StepResult& step) {
     int64_t total = 0;
     for (const ActionStats& a : plan.actions) total += a.visits;
@@ -337,9 +345,12 @@ absl::StatusOr<EpisodeResult> TraceEpisode(const ExperimentConfig& config, int e
                            model->ActionName(plan.best_action), visits,
                            model->ObservationName(step.observation), step.reward,
                            step.terminal ? " (terminal)" : "");
+    if (inspect && inspected.ok()) inspected = inspect(t, *model, planner);
   };
-  return RunEpisode(model, options, config.sims_per_step, config.time_per_step,
-                    config.max_steps, WorldSeed(config.seed, episode), print);
+  absl::StatusOr<EpisodeResult> result = PlayEpisode(
+      *model, local, config.max_steps, WorldSeed(config.seed, episode), print);
+  if (!inspected.ok()) return inspected;
+  return result;
 }
 
 absl::StatusOr<std::vector<std::pair<std::string, std::vector<std::string>>>> ParseGrid(

@@ -101,11 +101,19 @@ absl::StatusOr<EpisodeResult> RunEpisode(std::shared_ptr<const Model> model,
                                          uint64_t world_seed,
                                          const StepObserver& observer = nullptr);
 
+// Called at every real step of a traced episode, after the plan and before
+// Advance, with the 1-based step and the planner whose tree chose the
+// action. The first error stops the inspection and is what TraceEpisode
+// returns once the episode is over.
+using TreeInspector = std::function<absl::Status(int step, const Model& model,
+                                                 const Planner& planner)>;
+
 // Plays episode `episode` of `config` exactly as RunExperiment would, and
 // writes one line per step: the action, the root's visit share per action
 // (percent) and the observation.
 absl::StatusOr<EpisodeResult> TraceEpisode(const ExperimentConfig& config, int episode,
-                                           std::ostream& out);
+                                           std::ostream& out,
+                                           const TreeInspector& inspect = nullptr);
 
 // Sets one planner option by name from text, for flags and grid axes:
 // algorithm, variant, c, e, k_threshold, entropy_discount, entropy_gate,

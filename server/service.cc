@@ -22,6 +22,7 @@
 #include "absl/strings/str_replace.h"
 #include "domains/registry.h"
 #include "server/planner_config.h"
+#include "server/tree_message.h"
 #include "google/protobuf/util/time_util.h"
 
 namespace pomcpe {
@@ -723,29 +724,7 @@ grpc::Status PlannerService::GetTree(grpc::ServerContext* context,
     }
     Session& s = *session;
     MutexLock lock(&s.mu, std::adopt_lock);
-    const Planner::TreeView view = s.planner->Tree(query);
-    const Model& model = *s.model;
-    for (size_t i = 0; i < view.nodes.size(); ++i) {
-      const Planner::TreeNode& n = view.nodes[i];
-      v1::TreeNode* out = response->add_nodes();
-      out->set_id(static_cast<int32_t>(i));
-      out->set_parent(n.parent);
-      out->set_kind(n.belief ? v1::TreeNode::BELIEF : v1::TreeNode::ACTION);
-      out->set_index(n.index);
-      if (n.index >= 0) {
-        out->set_name(n.belief ? model.ObservationName(n.index) : model.ActionName(n.index));
-      }
-      out->set_depth(n.depth);
-      out->set_visits(n.visits);
-      out->set_q(n.q);
-      out->set_dh(n.dh);
-      out->set_max_dh(n.max_dh);
-      out->set_entropy_term(n.entropy_term);
-      out->set_particles(n.particles);
-      out->set_belief_entropy(n.belief_entropy);
-    }
-    response->set_truncated(view.truncated);
-    response->set_tree_nodes(view.tree_nodes);
+    AppendTreeMessage(s.planner->Tree(query), *s.model, response);
     return grpc::Status::OK;
   });
 }

@@ -14,7 +14,8 @@ pomcpe_test(planner_test planner_test.cc node_arena_test.cc root_parallel_test.c
   shared_tree_test.cc checkpoint_test.cc deep_search_test.cc)
 pomcpe_test(statistical_test statistical_test.cc)
 target_compile_definitions(statistical_test PRIVATE POMCPE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
-pomcpe_test(experiment_test experiment_test.cc)
+pomcpe_test(experiment_test experiment_test.cc tree_format_test.cc)
+target_link_libraries(experiment_test PRIVATE pomcpe_tree_format pomcpe_tree_message)
 
 add_executable(service_test service_test.cc)
 target_link_libraries(service_test PRIVATE pomcpe_service pomcpe_experiment grpc_health_proto

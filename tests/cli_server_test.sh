@@ -36,6 +36,9 @@ cli plan "$session" --budget=50ms | grep -q '^best action: ' || fail "plan"
 cli tree "$session" | grep -q '^b root  n=' || fail "tree as text"
 cli tree "$session" --depth=1 | grep -q '^  a forward  n=' || fail "tree lists the root's actions"
 cli tree "$session" --format=dot | grep -q '^digraph pomcpe_tree {' || fail "tree as dot"
+# Graphviz itself must accept it (scripts/setup installs graphviz).
+svg=$(cli tree "$session" --format=dot --depth=3 | dot -Tsvg) || fail "dot renders the tree"
+[[ $svg == *'<svg'* ]] || fail "dot renders the tree as svg"
 cli tree "$session" --format=json | /usr/bin/python3 -c \
   'import json,sys; t=json.load(sys.stdin); assert t["nodes"][0]["kind"] == "BELIEF"' ||
   fail "tree as json"

@@ -1,0 +1,33 @@
+// Copyright 2026 The pomcpe Authors.
+
+#include "server/tree_message.h"
+
+namespace pomcpe {
+
+void AppendTreeMessage(const Planner::TreeView& view, const Model& model,
+                       pomcpe::v1::Tree* out) {
+  const int first = out->nodes_size();
+  for (size_t i = 0; i < view.nodes.size(); ++i) {
+    const Planner::TreeNode& n = view.nodes[i];
+    pomcpe::v1::TreeNode* node = out->add_nodes();
+    node->set_id(first + static_cast<int32_t>(i));
+    node->set_parent(n.parent < 0 ? -1 : first + n.parent);
+    node->set_kind(n.belief ? pomcpe::v1::TreeNode::BELIEF : pomcpe::v1::TreeNode::ACTION);
+    node->set_index(n.index);
+    if (n.index >= 0) {
+      node->set_name(n.belief ? model.ObservationName(n.index) : model.ActionName(n.index));
+    }
+    node->set_depth(n.depth);
+    node->set_visits(n.visits);
+    node->set_q(n.q);
+    node->set_dh(n.dh);
+    node->set_max_dh(n.max_dh);
+    node->set_entropy_term(n.entropy_term);
+    node->set_particles(n.particles);
+    node->set_belief_entropy(n.belief_entropy);
+  }
+  out->set_truncated(view.truncated);
+  out->set_tree_nodes(view.tree_nodes);
+}
+
+}  // namespace pomcpe
