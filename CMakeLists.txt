@@ -70,6 +70,7 @@ add_library(pomcpe_model INTERFACE)
 target_include_directories(pomcpe_model INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pomcpe_model INTERFACE absl::status absl::statusor absl::strings)
 
+add_subdirectory(port)
 add_subdirectory(domains)
 add_subdirectory(planner)
 add_subdirectory(experiment)

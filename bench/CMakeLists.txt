@@ -2,12 +2,14 @@ add_executable(pomcpe-entropy-numerics entropy_numerics.cc)
 target_link_libraries(pomcpe-entropy-numerics PRIVATE pomcpe_planner)
 
 # Google Benchmark: `build/bin/pomcpe-bench --help`. Not part of the tests.
-add_executable(pomcpe-bench pomdp_file_bench.cc planner_bench.cc)
-target_link_libraries(pomcpe-bench PRIVATE pomcpe_planner pomcpe_domains benchmark::benchmark_main)
+add_executable(pomcpe-bench bench_main.cc pomdp_file_bench.cc planner_bench.cc)
+target_link_libraries(pomcpe-bench PRIVATE pomcpe_planner pomcpe_domains pomcpe_provenance
+  benchmark::benchmark)
 target_compile_definitions(pomcpe-bench PRIVATE POMCPE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 
 # Load generator against a running server: `build/bin/pomcpe-load --help`.
 add_executable(pomcpe-load load_main.cc)
 target_link_libraries(pomcpe-load PRIVATE pomcpe_client pomcpe_planner_config pomcpe_domains pomcpe_store
+  pomcpe_provenance
   gRPC::grpc++
   absl::flags absl::flags_parse absl::flags_usage absl::synchronization)

@@ -38,12 +38,14 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
 #include "absl/synchronization/mutex.h"
 #include "bench/sample_stats.h"
 #include "client/connection.h"
 #include "domains/registry.h"
 #include "grpcpp/grpcpp.h"
 #include "planner/planner.h"
+#include "port/provenance.h"
 #include "port/usage.h"
 #include "pomcpe/v1/planner_service.grpc.pb.h"
 #include "server/planner_config.h"
@@ -65,6 +67,8 @@ ABSL_FLAG(int, overhead_samples, 500,
 ABSL_FLAG(int, server_pid, 0, "the server's process id, to report its RSS (0: not reported)");
 ABSL_FLAG(int, max_seconds, 600, "stop every session after this long");
 ABSL_FLAG(bool, json, false, "print one JSON object instead of a table");
+ABSL_FLAG(bool, overshoot_samples, false,
+          "with --json: also list every Plan's overshoot past its budget (ms), for scripts/plot");
 ABSL_FLAG(std::string, store, "",
           "with --idle_sessions: the server's --session_store (sqlite:PATH, redis://...), to "
           "report the records it holds and their bytes per session");
@@ -523,6 +527,7 @@ int main(int argc, char** argv) {
   const double lateness_p50 = Percentile(totals.lateness_ms, 0.5);
   const double lateness_p99 = Percentile(totals.lateness_ms, 0.99);
   if (absl::GetFlag(FLAGS_json)) {
+    const pomcpe::Provenance here = pomcpe::CurrentProvenance();
     std::cout << absl::StrFormat(
         "{\"sessions\": %d, \"rounds\": %d, \"budget_ms\": %d, \"domain\": \"%s\", "
         "\"plans\": %d, \"errors\": %d, \"overshoot_p50_ms\": %.3f, \"overshoot_p99_ms\": %.3f, "
@@ -534,14 +539,24 @@ int main(int argc, char** argv) {
         "\"rpc_overhead_p50_us\": %.1f, \"server_rss_before_mib\": %.1f, "
         "\"server_rss_peak_mib\": %.1f, \"server_rss_after_mib\": %.1f, \"seconds\": %.2f, "
         "\"deadline_ms\": %d, \"deadline_missed\": %d, \"lateness_p50_ms\": %.3f, "
-        "\"lateness_p99_ms\": %.3f}\n",
+        "\"lateness_p99_ms\": %.3f, \"commit\": \"%s\", \"host\": \"%s\", "
+        "\"date\": \"%s\", \"cpus\": %d%s}\n",
         sessions, absl::GetFlag(FLAGS_rounds), absl::GetFlag(FLAGS_budget_ms),
         absl::GetFlag(FLAGS_domain), totals.plans, errors, p50, p99, max, later_p99, search_p50,
         search_p99,
         advance_p50, advance_p99, static_cast<double>(totals.plans) / seconds,
         static_cast<double>(totals.simulations) / seconds, overhead.rpc_us,
         overhead.in_process_us, overhead_us, rss_before, rss_peak_during, rss_after, seconds,
-        absl::GetFlag(FLAGS_deadline_ms), totals.deadline_missed, lateness_p50, lateness_p99);
+        absl::GetFlag(FLAGS_deadline_ms), totals.deadline_missed, lateness_p50, lateness_p99,
+        here.commit, here.host, here.date, here.cpus,
+        absl::GetFlag(FLAGS_overshoot_samples)
+            ? absl::StrCat(", \"overshoot_ms\": [",
+                           absl::StrJoin(totals.overshoot_ms, ", ",
+                                         [](std::string* out, double ms) {
+                                           absl::StrAppendFormat(out, "%.3f", ms);
+                                         }),
+                           "]")
+            : std::string());
   } else {
     std::cout << absl::StrFormat(
         "%8s %6s %6s %6s %6s  %9s %9s %9s %10s %11s  %8s %10s  %9s  %s\n", "sessions",

@@ -1,5 +1,6 @@
 add_library(pomcpe_experiment runner.cc progress.cc)
 target_link_libraries(pomcpe_experiment PUBLIC pomcpe_planner pomcpe_domains pomcpe_proto
+  pomcpe_provenance
   absl::status absl::statusor absl::strings absl::str_format absl::time)
 
 add_library(pomcpe_run_flags run_flags.cc)

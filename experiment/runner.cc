@@ -16,6 +16,7 @@
 #include "domains/registry.h"
 #include "google/protobuf/util/json_util.h"
 #include "planner/planner.h"
+#include "port/provenance.h"
 
 namespace pomcpe {
 namespace {
@@ -255,6 +256,13 @@ pomcpe::v1::ExperimentSummary Summarize(const ExperimentConfig& config, const Mo
   s.set_time_per_step_ms(absl::ToDoubleMilliseconds(config.time_per_step));
   s.set_max_steps(config.max_steps);
   s.set_seed(config.seed);
+  s.set_search_threads(o.search_threads);
+  s.set_parallel_search(ParallelSearchName(o.parallel_search));
+  const Provenance here = CurrentProvenance();
+  s.set_commit(here.commit);
+  s.set_host(here.host);
+  s.set_date(here.date);
+  s.set_cpus(here.cpus);
   s.set_episodes(static_cast<int32_t>(episodes.size()));
 
   std::vector<double> discounted, cumulative;

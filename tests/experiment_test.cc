@@ -9,6 +9,7 @@
 #include "absl/strings/str_cat.h"
 #include "domains/registry.h"
 #include "experiment/progress.h"
+#include "port/provenance.h"
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -50,6 +51,20 @@ TEST(Experiment, JsonHasTheDocumentedKeys) {
   }
   EXPECT_EQ(s->episodes(), 6);
   EXPECT_EQ(s->mean_sims_per_step(), 300);
+}
+
+TEST(Experiment, EveryResultLineSaysWhichBuildAndMachineMadeIt) {
+  auto s = RunExperiment(Small());
+  ASSERT_TRUE(s.ok());
+  EXPECT_EQ(s->commit(), BuildCommit());
+  EXPECT_FALSE(s->commit().empty());
+  EXPECT_FALSE(s->host().empty());
+  EXPECT_GE(s->cpus(), 1);
+  // RFC 3339, UTC, to the second: 2026-12-17T00:33:16Z.
+  EXPECT_THAT(s->date(), ::testing::MatchesRegex("20[0-9][0-9]-[01][0-9]-[0-3][0-9]T"
+                                                 "[0-2][0-9]:[0-5][0-9]:[0-6][0-9]Z"));
+  EXPECT_EQ(s->search_threads(), 1);
+  EXPECT_EQ(s->parallel_search(), "root_trees");
 }
 
 TEST(Experiment, TraceReplaysTheSameEpisodeAsAFullRun) {

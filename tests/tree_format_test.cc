@@ -67,8 +67,12 @@ TEST(TreeFormat, DotDrawsEveryNodeOnceWithOneEdgeFromItsParentAndEscapesNames) {
   EXPECT_THAT(dot, HasSubstr("open\\\\left"));
   // Only the action expected to reduce entropy is shaded.
   for (const std::string& l : lines) {
-    if (l.rfind("  n1 [", 0) == 0) EXPECT_THAT(l, HasSubstr("fillcolor"));
-    if (l.rfind("  n3 [", 0) == 0) EXPECT_THAT(l, Not(HasSubstr("fillcolor")));
+    if (l.rfind("  n1 [", 0) == 0) {
+      EXPECT_THAT(l, HasSubstr("fillcolor"));
+    }
+    if (l.rfind("  n3 [", 0) == 0) {
+      EXPECT_THAT(l, Not(HasSubstr("fillcolor")));
+    }
   }
   // The busier action is drawn bolder: 8 of 10 visits against 2 of 10.
   EXPECT_THAT(dot, HasSubstr("n1 [shape=box, penwidth=4.2"));
