@@ -212,18 +212,34 @@ absl::Status SetOption(const std::string& key, const std::string& value,
     if (key == "entropy_discount") o.entropy_discount = number;
     if (key == "entropy_gate") o.entropy_gate = number;
     if (key == "shaping") o.shaping = number;
-  } else if (key == "k_threshold" || key == "particles") {
+  } else if (key == "k_threshold" || key == "particles" || key == "search_threads") {
     int integer = 0;
     if (!absl::SimpleAtoi(value, &integer)) return BadValue(key, value, "an integer");
     if (key == "k_threshold") o.k_threshold = integer;
     if (key == "particles") o.particles = integer;
+    if (key == "search_threads") o.search_threads = integer;
+  } else if (key == "parallel_search") {
+    absl::StatusOr<ParallelSearch> parallel = ParseParallelSearch(value);
+    if (!parallel.ok()) return parallel.status();
+    o.parallel_search = *parallel;
+  } else if (key == "sims_per_step") {
+    int64_t sims = 0;
+    if (!absl::SimpleAtoi(value, &sims) || sims < 0) {
+      return BadValue(key, value, "an integer >= 0");
+    }
+    config->sims_per_step = sims;
+  } else if (key == "time_per_step_ms") {
+    if (!numeric || !(number >= 0) || number > 1e9) {
+      return BadValue(key, value, "milliseconds in [0, 1e9]");
+    }
+    config->time_per_step = absl::Milliseconds(number);
   } else {
     return absl::InvalidArgumentError(absl::StrCat(
         "unknown option '", key,
         "'; allowed: algorithm, variant, c, e, k_threshold, entropy_discount, "
         "entropy_gate, entropy_gate_hard, entropy_decay, entropy_gamma_discount, "
-        "recommendation, shaping, "
-        "particles"));
+        "recommendation, shaping, particles, search_threads, parallel_search, "
+        "sims_per_step, time_per_step_ms"));
   }
   return absl::OkStatus();
 }

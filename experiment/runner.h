@@ -117,7 +117,9 @@ absl::StatusOr<EpisodeResult> TraceEpisode(const ExperimentConfig& config, int e
 
 // Sets one planner option by name from text, for flags and grid axes:
 // algorithm, variant, c, e, k_threshold, entropy_discount, entropy_gate,
-// entropy_decay, entropy_gamma_discount, recommendation, shaping, particles.
+// entropy_decay, entropy_gamma_discount, recommendation, shaping, particles,
+// search_threads, parallel_search, and the budget: sims_per_step,
+// time_per_step_ms.
 absl::Status SetOption(const std::string& key, const std::string& value,
                        ExperimentConfig* config);
 

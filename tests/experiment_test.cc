@@ -115,6 +115,22 @@ TEST(Experiment, OptionsRejectBadValues) {
   EXPECT_EQ(RunExperiment(c).status().code(), absl::StatusCode::kNotFound);
 }
 
+TEST(Experiment, AGridCanSweepTheBudgetAndTheSearchThreads) {
+  auto grid = ExpandGrid(Small(), "sims_per_step=100,1000;time_per_step_ms=0,2.5;"
+                                   "search_threads=2;parallel_search=shared_tree");
+  ASSERT_TRUE(grid.ok()) << grid.status();
+  ASSERT_EQ(grid->size(), 4u);
+  EXPECT_EQ((*grid)[0].sims_per_step, 100);
+  EXPECT_EQ((*grid)[1].time_per_step, absl::Microseconds(2500));
+  EXPECT_EQ((*grid)[3].sims_per_step, 1000);
+  EXPECT_EQ((*grid)[3].planner.search_threads, 2);
+  EXPECT_EQ((*grid)[3].planner.parallel_search, ParallelSearch::kSharedTree);
+  ExperimentConfig c = Small();
+  EXPECT_FALSE(SetOption("sims_per_step", "-1", &c).ok());
+  EXPECT_FALSE(SetOption("time_per_step_ms", "nan", &c).ok());
+  EXPECT_FALSE(SetOption("parallel_search", "forest", &c).ok());
+}
+
 TEST(Experiment, SuccessRateCountsEventsAndEpisodesCutShort) {
   EpisodeResult tiger;
   tiger.successes = 3;
