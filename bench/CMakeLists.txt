@@ -13,3 +13,8 @@ target_link_libraries(pomcpe-load PRIVATE pomcpe_client pomcpe_planner_config po
   pomcpe_provenance
   gRPC::grpc++
   absl::flags absl::flags_parse absl::flags_usage absl::synchronization)
+
+# A Planner service that does not plan: what gRPC and the scheduler alone add
+# to a Plan (docs/decisions/0004-deadline-experiments.md).
+add_executable(pomcpe-null-server null_server.cc)
+target_link_libraries(pomcpe-null-server PRIVATE pomcpe_proto gRPC::grpc++)

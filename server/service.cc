@@ -170,7 +170,7 @@ absl::StatusOr<Budget> ToBudget(const v1::PlanRequest& request, const ServiceLim
 // deadline: `margin` before it, or a fifth of the time left if that is less.
 // A fifth, not less: beside two CPU hogs, 8 sessions with 100 ms deadlines
 // missed 3.9 % of them at a tenth and none at a fifth
-// (docs/results/bench/deadline/README.md).
+// (docs/decisions/0007-deadline-margin.md).
 absl::Time Deadline(const grpc::ServerContext& context, absl::Duration margin) {
   const auto deadline = context.deadline();
   if (deadline == std::chrono::system_clock::time_point::max()) return absl::InfiniteFuture();

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Misses and p99 lateness by hogs, sessions and margin, from scripts/bench deadline's JSON lines.
 
-  /usr/bin/python3 docs/results/bench/deadline/summarize.py docs/results/bench/deadline/deadline.jsonl
+  /usr/bin/python3 bench/deadline_summary.py docs/results/decisions/0007-deadline-margin/deadline.jsonl
 """
 import collections
 import json

@@ -1,4 +1,7 @@
-// A control for the deadline measurements, not part of pomcpe: a Planner
+// Copyright 2026 The pomcpe Authors.
+//
+// A control for the deadline measurements (docs/decisions/0004), not part of
+// pomcpe's service: pomcpe-null-server, a Planner
 // service that does no planning. Plan sleeps until its budget has passed
 // since the request arrived and answers action 0; the other calls answer at
 // once. NULL_BUSY=k runs k threads spinning at SCHED_IDLE (the searches'
