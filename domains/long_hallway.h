@@ -1,7 +1,7 @@
 // Copyright 2026 The pomcpe Authors.
 //
-// Long Hallway(k1, k2): the benchmark of Pokharel's thesis, fixed exactly in
-// SPEC.md section 2. Two identical hallways, L and R, each on a grid (x east,
+// Long Hallway(k1, k2): the benchmark of Pokharel's thesis, with every
+// detail the thesis leaves open fixed as below. Two identical hallways, L and R, each on a grid (x east,
 // y north):
 //
 //   (-2,yK) (-1,yK) K(0,yK) (1,yK) (2,yK)      yK = k2 + k1 + 2

@@ -12,7 +12,7 @@ ABSL_FLAG(std::string, domain, "long_hallway", "long_hallway, tiger, rocksample 
 ABSL_FLAG(std::string, params, "", "domain parameters, e.g. k1=1,k2=1,start=E or n=7,k=8");
 ABSL_FLAG(std::string, algorithm, "pomcpe", "pomcp or pomcpe");
 ABSL_FLAG(std::string, variant, "default",
-          "POMCPe parameter set: default (measured best), thesis (SPEC section 1 "
+          "POMCPe parameter set: default (measured best), thesis (the thesis's form "
           "exactly) or custom; the flags below override it");
 ABSL_FLAG(std::optional<double>, c, std::nullopt,
           "UCB1 constant; default: the model's reward range");

@@ -168,7 +168,7 @@ absl::Status SetOption(const std::string& key, const std::string& value,
   const bool numeric = absl::SimpleAtod(value, &number);
   if (key == "algorithm") {
     if (value == "pomcp") {
-      // Plain POMCP: no entropy term, and SPEC section 1's argmax-Q
+      // Plain POMCP: no entropy term, and the thesis's argmax-Q
       // recommendation whatever variant was set before.
       o.algorithm = Algorithm::kPomcp;
       o.recommendation = Recommendation::kAuto;

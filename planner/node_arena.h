@@ -4,14 +4,12 @@
 // kept in blocks that double in size (64, 128, 256, ... elements) up to a
 // cap (1024 by default), then stay at the cap. Unlike
 // std::vector it never moves its elements, so growing the tree never pauses
-// the search: doubling a vector of tens of thousands of belief nodes copies
-// them into fresh pages, tens of milliseconds in a VM
-// (docs/decisions/0003-search-loop-experiments.md), which a Plan with a
-// 50 ms budget cannot hide. Doubling blocks keep a small tree small (an idle
-// session holds 64 nodes' worth, not thousands); the cap keeps every block
-// under glibc's mmap threshold (128 KiB), so a freed tree's blocks are
-// recycled by malloc instead of being unmapped and faulted in again (which
-// doubled the page faults of a benchmark with uncapped doubling). Blocks
+// the search: doubling a vector of a large tree copies it into fresh pages
+// while a Plan's budget runs (docs/pomcpe.md §5 has the pauses). Doubling
+// blocks keep a small tree small (an idle session holds 64 nodes' worth, not
+// thousands); the cap keeps every block under glibc's mmap threshold
+// (128 KiB), so a freed tree's blocks are recycled by malloc instead of
+// being unmapped and faulted in again. Blocks
 // are kept when the arena is cleared, so a tree rebuilt after Advance reuses
 // the same memory.
 

@@ -36,7 +36,7 @@ enum class EntropyDecay {
 enum class Recommendation {
   // kVisits for POMCPe, kQ for POMCP; resolved by Planner::Create.
   kAuto,
-  kQ,       // argmax Q (ties: more visits): the thesis and SPEC section 1.
+  kQ,       // argmax Q (ties: more visits): the thesis's rule.
   kVisits,  // argmax N(b,a) (ties: higher Q).
   // argmax Q among the actions with at least half the visits of the most
   // visited one: Q decides, but only between well-estimated actions.
@@ -61,8 +61,8 @@ enum class ParallelSearch {
 };
 
 // Field defaults are the "default" variant: the POMCPe form chosen from the
-// measurements in docs/pomcpe.md. ApplyVariant("thesis") gives SPEC section 1
-// exactly (lambda = 1, no gate, log decay, argmax Q).
+// measurements in docs/pomcpe.md. ApplyVariant("thesis") gives the thesis's
+// form exactly (planner/planner.h) (lambda = 1, no gate, log decay, argmax Q).
 struct PlannerOptions {
   Algorithm algorithm = Algorithm::kPomcpe;
 
@@ -138,8 +138,8 @@ struct PlannerOptions {
 
 inline constexpr int kMaxSearchThreads = 64;
 
-// The named parameter sets behind PlannerOptions::variant.
-//   "thesis": SPEC section 1 exactly (K_threshold 10, log decay, no gate,
+// The named parameter sets (ExperimentConfig::variant, PlannerConfig.variant).
+//   "thesis": the thesis's form exactly (K_threshold 10, log decay, no gate,
 //             lambda = 1, argmax Q, no shaping).
 //   "default": the form chosen from this project's measurements (docs/pomcpe.md).
 //   "custom": nothing preset; every field as given.

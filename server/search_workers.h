@@ -4,14 +4,13 @@
 // that the server's RPC threads, and clients on the same machine, take a
 // core from a search the moment they wake instead of waiting for the
 // kernel's next preemption point. Why: with every core searching, the
-// request of a Plan and the answer of another waited milliseconds for a
-// core, and that wait was most of the deadline overshoot at 32 sessions
-// (docs/decisions/0004-deadline-experiments.md, background priority). A search loses
-// little by it where the cores are the server's own (a dedicated host, a
-// container's cgroup): the other work is short. Beside other busy processes
-// it gets no CPU at all and misses its deadline (a lone session's 50 ms
-// Plans answered 1.4 s late beside two busy processes), so the server uses
-// these threads only when asked (ServiceLimits::background_searches).
+// request of a Plan and the answer of another wait for a core, and under
+// many sessions that wait is most of a Plan's overshoot
+// (docs/decisions/0004-deadline-experiments.md). A search loses little by it
+// where the cores are the server's own (a dedicated host, a container's
+// cgroup): the other work is short. Beside other busy processes it gets no
+// CPU at all and misses its deadline by far, so the server uses these
+// threads only when asked (ServiceLimits::background_searches).
 //
 // A thread that has lowered its priority cannot raise it again without
 // CAP_SYS_NICE (or RLIMIT_NICE >= 20), which a container's user does not

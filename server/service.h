@@ -41,9 +41,9 @@ struct ServiceLimits {
   // Searches that run at once (server/cpu_slots.h): 0 = one per core,
   // -1 = no admission control (every Plan searches in its own thread).
   int search_slots = 0;
-  // How long a search keeps its slot while others wait (cpu_slots.h). 2 ms
-  // rather than 1: each turn costs thread hand-offs, and at 32 sessions 2 ms
-  // turns searched 21 % more with no longer a tail (docs/decisions/0004-deadline-experiments.md).
+  // How long a search keeps its slot while others wait (cpu_slots.h): long
+  // enough that the hand-offs of a turn cost little search, short enough
+  // that no answer waits long (docs/decisions/0004-deadline-experiments.md).
   absl::Duration search_slice = absl::Milliseconds(2);
   // true: searches run at background priority on their own threads
   // (server/search_workers.h), so RPC handling preempts them. Off by

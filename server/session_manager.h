@@ -102,9 +102,9 @@ class SessionManager {
   // Removes the session from memory (a store keeps its record); its tree is
   // freed once no call holds it. The freed
   // memory goes back to the system soon after, not in this call: trimming
-  // glibc's heap (malloc_trim) took 1-61 ms here (median 6 ms with 32 busy
-  // sessions) and stalls every thread allocating meanwhile, so the manager's
-  // own thread does it, at most once per `trim_interval`.
+  // glibc's heap (malloc_trim) can take milliseconds and stalls every thread
+  // allocating meanwhile (docs/decisions/0004-deadline-experiments.md), so
+  // the manager's own thread does it, at most once per `trim_interval`.
   // A search running on it stops (Session::deleted).
   absl::Status Remove(const std::string& id);
   // Removes it from memory only (a store keeps it): calls that hold it go on.

@@ -1,6 +1,6 @@
 // Copyright 2026 The pomcpe Authors.
 //
-// Long Hallway checked against facts derived by hand from SPEC.md section 2.
+// Long Hallway checked against facts derived by hand from the layout in domains/long_hallway.h.
 
 #include "domains/long_hallway.h"
 

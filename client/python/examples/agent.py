@@ -2,7 +2,7 @@
 """Plays Long Hallway episodes against a running pomcpe-server.
 
 The agent keeps its own tiny copy of the world (the hallway's rooms and
-walls, SPEC.md section 2), asks the server for an action, acts in its world,
+walls, as domains/long_hallway.h lays them out), asks the server for an action, acts in its world,
 and reports the action and the observation it perceived by name. It checks
 its observation names against the server's DescribeDomain.
 
