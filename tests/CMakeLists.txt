@@ -100,3 +100,7 @@ target_compile_definitions(failover_test PRIVATE POMCPE_BIN_DIR="${CMAKE_BINARY_
 add_dependencies(failover_test pomcpe-server pomcpe)
 gtest_discover_tests(failover_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 add_subdirectory(hostile)
+
+add_test(NAME Plots.EveryFigureIsDrawnFromResultsTheToolsWrote
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(Plots.EveryFigureIsDrawnFromResultsTheToolsWrote PROPERTIES TIMEOUT 300)

@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# scripts/plot draws every figure from results made here by the real tools:
+# tiny pomcpe-experiment grids for the return curves and the search_threads
+# bars, and pomcpe-load against a pomcpe-server on loopback for the
+# overshoot distribution. Each PNG must be written and be a PNG. Bounded:
+# a few seconds of episodes, 3 rounds of load.
+#   tests/plot_test.sh BUILD/bin SOURCE_DIR
+set -euo pipefail
+bin=$1
+source_dir=$2
+. "$(dirname "$0")/server_lib.sh"
+results=$tmp/results
+mkdir -p "$results/curves" "$results/bench"
+exp=("$bin/pomcpe-experiment" --episodes=2 --threads=2 --json)
+for a in pomcp pomcpe; do
+  for p in k1=1,k2=1 k1=1,k2=1,start=E k1=2,k2=2; do
+    "${exp[@]}" --params="$p" --algorithm=$a --max_steps=30 --grid='sims_per_step=20,60' \
+      >>"$results/curves/hallway-sims.jsonl"
+    "${exp[@]}" --params="$p" --algorithm=$a --max_steps=30 --sims_per_step=0 \
+      --grid='time_per_step_ms=0.5,1' >>"$results/curves/hallway-time.jsonl"
+  done
+  for f in tiger.95 4x3.95 paint.95 hallway; do
+    "${exp[@]}" --domain=pomdp_file --params="path=$source_dir/models/$f.pomdp" --algorithm=$a \
+      --max_steps=5 --grid='sims_per_step=20,60' >>"$results/curves/files-sims.jsonl"
+  done
+done
+for run in "1 root_trees" "2 root_trees" "2 shared_tree"; do
+  set -- $run
+  "${exp[@]}" --max_steps=10 --sims_per_step=0 --time_per_step_ms=1 --search_threads="$1" \
+    --parallel_search="$2" >>"$results/bench/parallel.jsonl"
+done
+start_server
+for sessions in 1 2; do
+  "$bin/pomcpe-load" --server="$address" --sessions=$sessions --rounds=3 --budget_ms=5 \
+    --overhead_samples=0 --json --overshoot_samples |
+    sed 's/^{/{"search_slots": 0, /' >>"$results/bench/load.jsonl"
+done
+stop_server
+grep -q '"overshoot_ms": \[' "$results/bench/load.jsonl" || fail "pomcpe-load listed no overshoots"
+
+"$source_dir/scripts/plot" "$results" "$tmp/images" >"$tmp/plot.out" 2>"$tmp/plot.err" ||
+  fail "scripts/plot: $(cat "$tmp/plot.err")"
+grep -q skipped "$tmp/plot.err" && fail "scripts/plot skipped a figure: $(cat "$tmp/plot.err")"
+for png in hallway-return-vs-sims hallway-return-vs-time files-return-vs-sims plan-overshoot \
+           search-threads; do
+  f=$tmp/images/$png.png
+  [ -s "$f" ] || fail "$png.png not written"
+  [ "$(head -c 8 "$f" | od -An -tx1 | tr -d ' \n')" = 89504e470d0a1a0a ] || fail "$png.png is not a PNG"
+done
+echo "PASS: scripts/plot drew 5 figures"
