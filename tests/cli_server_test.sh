@@ -21,8 +21,8 @@ help_names() {  # help_names BINARY FLAG...
 help_names pomcpe-server address max_sessions max_model_bytes session_store deadline_margin \
   stalled_stream_timeout
 help_names pomcpe server json budget retry_for episodes
-help_names pomcpe-experiment domain episodes grid seed
-help_names pomcpe-load sessions budget_ms deadline_ms
+help_names pomcpe-experiment domain episodes grid seed trace tree_dot
+help_names pomcpe-load sessions budget_ms deadline_ms overshoot_samples
 
 start_server --v=1 --models_dir="$models"
 cli() { timeout 60 "$bin/pomcpe" --server="$address" "$@"; }
