@@ -85,6 +85,13 @@ namespace {
 
 namespace v1 = ::pomcpe::v1;
 using Clock = std::chrono::steady_clock;
+
+// The end of every JSON line: where it came from (port/provenance.h).
+std::string ProvenanceJson() {
+  const pomcpe::Provenance here = pomcpe::CurrentProvenance();
+  return absl::StrFormat(", \"commit\": \"%s\", \"host\": \"%s\", \"date\": \"%s\", \"cpus\": %d",
+                         here.commit, here.host, here.date, here.cpus);
+}
 using ::pomcpe::Percentile;
 
 // VmRSS or VmHWM of a process, in MiB; 0 when it cannot be read.
@@ -358,10 +365,11 @@ int RunIdle(pomcpe::Connection* client, int count, int pid) {
         "{\"idle_sessions\": %d, \"domain\": \"%s\", \"particles\": %d, \"errors\": %d, "
         "\"server_rss_before_mib\": %.1f, \"server_rss_with_sessions_mib\": %.1f, "
         "\"server_rss_after_delete_mib\": %.1f, \"kib_per_session\": %.2f, "
-        "\"store_records\": %d, \"store_bytes_per_session\": %.0f}\n",
+        "\"store_records\": %d, \"store_bytes_per_session\": %.0f%s}\n",
         made.size(), absl::GetFlag(FLAGS_domain), absl::GetFlag(FLAGS_particles), errors, before,
         with, after, per, stored.records,
-        stored.records > 0 ? static_cast<double>(stored.bytes) / stored.records : 0.0);
+        stored.records > 0 ? static_cast<double>(stored.bytes) / stored.records : 0.0,
+        ProvenanceJson());
   } else {
     std::cout << absl::StrFormat(
         "%d idle %s sessions (%d particles): server RSS %.1f MiB before, %.1f MiB with them "
@@ -427,9 +435,9 @@ int RunRestores(pomcpe::Connection* origin, pomcpe::Connection* other, const pom
   const double first = Percentile(first_ms, 0.5), second = Percentile(second_ms, 0.5);
   std::cout << absl::StrFormat(
       "{\"restores\": %d, \"particles\": %d, \"errors\": %d, \"restoring_call_p50_ms\": %.3f, "
-      "\"restoring_call_p99_ms\": %.3f, \"plain_call_p50_ms\": %.3f, \"restore_p50_ms\": %.3f}\n",
+      "\"restoring_call_p99_ms\": %.3f, \"plain_call_p50_ms\": %.3f, \"restore_p50_ms\": %.3f%s}\n",
       first_ms.size(), absl::GetFlag(FLAGS_particles), errors, first,
-      Percentile(first_ms, 0.99), second, first - second);
+      Percentile(first_ms, 0.99), second, first - second, ProvenanceJson());
   return errors == 0 ? 0 : 1;
 }
 
@@ -527,7 +535,6 @@ int main(int argc, char** argv) {
   const double lateness_p50 = Percentile(totals.lateness_ms, 0.5);
   const double lateness_p99 = Percentile(totals.lateness_ms, 0.99);
   if (absl::GetFlag(FLAGS_json)) {
-    const pomcpe::Provenance here = pomcpe::CurrentProvenance();
     std::cout << absl::StrFormat(
         "{\"sessions\": %d, \"rounds\": %d, \"budget_ms\": %d, \"domain\": \"%s\", "
         "\"plans\": %d, \"errors\": %d, \"overshoot_p50_ms\": %.3f, \"overshoot_p99_ms\": %.3f, "
@@ -539,8 +546,7 @@ int main(int argc, char** argv) {
         "\"rpc_overhead_p50_us\": %.1f, \"server_rss_before_mib\": %.1f, "
         "\"server_rss_peak_mib\": %.1f, \"server_rss_after_mib\": %.1f, \"seconds\": %.2f, "
         "\"deadline_ms\": %d, \"deadline_missed\": %d, \"lateness_p50_ms\": %.3f, "
-        "\"lateness_p99_ms\": %.3f, \"commit\": \"%s\", \"host\": \"%s\", "
-        "\"date\": \"%s\", \"cpus\": %d%s}\n",
+        "\"lateness_p99_ms\": %.3f%s%s}\n",
         sessions, absl::GetFlag(FLAGS_rounds), absl::GetFlag(FLAGS_budget_ms),
         absl::GetFlag(FLAGS_domain), totals.plans, errors, p50, p99, max, later_p99, search_p50,
         search_p99,
@@ -548,7 +554,7 @@ int main(int argc, char** argv) {
         static_cast<double>(totals.simulations) / seconds, overhead.rpc_us,
         overhead.in_process_us, overhead_us, rss_before, rss_peak_during, rss_after, seconds,
         absl::GetFlag(FLAGS_deadline_ms), totals.deadline_missed, lateness_p50, lateness_p99,
-        here.commit, here.host, here.date, here.cpus,
+        ProvenanceJson(),
         absl::GetFlag(FLAGS_overshoot_samples)
             ? absl::StrCat(", \"overshoot_ms\": [",
                            absl::StrJoin(totals.overshoot_ms, ", ",
