@@ -27,7 +27,8 @@ if(POMCPE_FUZZ)
   add_link_options(-fsanitize=address,undefined)
   find_package(absl CONFIG REQUIRED)
   add_library(pomcpe_model INTERFACE)
-  target_include_directories(pomcpe_model INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(pomcpe_model INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include
+    ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(pomcpe_model INTERFACE absl::status absl::statusor absl::strings)
   add_subdirectory(domains)
   add_subdirectory(planner)
@@ -65,10 +66,16 @@ set(GRPC_PROTO_DIR /usr/share/grpc-proto CACHE PATH "where grpc-proto installed 
 proto_library(grpc_health_proto GRPC IMPORT_DIR ${GRPC_PROTO_DIR}
   PROTOS grpc/health/v1/health.proto)
 
-# The generative-model interface: the only thing the planner and the domains share.
+# The SDK (include/pomcpe/): the generative-model interface the planner, the
+# domains and domain plugins share, and the plugin ABI. The source root is on
+# the in-tree include path too, for the project's own directories; an
+# installed SDK has include/ alone (cmake/pomcpe-config.cmake).
 add_library(pomcpe_model INTERFACE)
-target_include_directories(pomcpe_model INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(pomcpe_model INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include
+  ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pomcpe_model INTERFACE absl::status absl::statusor absl::strings)
+add_library(pomcpe::model ALIAS pomcpe_model)
+include(cmake/pomcpe_plugin.cmake)
 
 add_subdirectory(port)
 add_subdirectory(domains)
@@ -78,6 +85,20 @@ add_subdirectory(bench)
 add_subdirectory(store)
 add_subdirectory(server)
 add_subdirectory(client)
+
+# The example plugins, built in the tree as they are out of it (their
+# CMakeLists use find_package(pomcpe) only when pomcpe::model is missing).
+add_subdirectory(examples/plugins/tag)
+
+# `cmake --install build --prefix P`: the binaries, the SDK headers and the
+# CMake package (find_package(pomcpe CONFIG) -> pomcpe::model,
+# pomcpe_add_domain_plugin).
+install(TARGETS pomcpe pomcpe-server pomcpe-experiment pomcpe-load pomcpe-bench
+  RUNTIME DESTINATION bin)
+install(FILES include/pomcpe/model.h include/pomcpe/random.h include/pomcpe/plugin.h
+  DESTINATION include/pomcpe)
+install(FILES cmake/pomcpe-config.cmake cmake/pomcpe_plugin.cmake
+  DESTINATION lib/cmake/pomcpe)
 
 enable_testing()
 add_subdirectory(tests)

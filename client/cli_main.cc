@@ -47,6 +47,7 @@
 #include "absl/time/time.h"
 #include "client/connection.h"
 #include "client/tree_format.h"
+#include "domains/plugins.h"
 #include "domains/registry.h"
 #include "experiment/progress.h"
 #include "experiment/run_flags.h"
@@ -533,6 +534,12 @@ class RemotePlanner final : public pomcpe::EpisodePlanner {
 };
 
 int Run(Connection& client) {
+  // `run` plays the world with its own copy of the model: a plugin's domain
+  // needs the plugin here as on the server.
+  if (absl::Status s = pomcpe::LoadDomainPluginsFromFlag(absl::GetFlag(FLAGS_domain_plugins));
+      !s.ok()) {
+    return Fail(s);
+  }
   absl::StatusOr<pomcpe::ExperimentConfig> made = pomcpe::ExperimentConfigFromFlags();
   if (!made.ok()) return Fail(made.status());
   pomcpe::ExperimentConfig config = *std::move(made);

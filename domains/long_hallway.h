@@ -30,7 +30,7 @@
 #include <string>
 #include <vector>
 
-#include "domains/model.h"
+#include "pomcpe/model.h"
 
 namespace pomcpe {
 

@@ -3,6 +3,7 @@
 #include "domains/registry.h"
 
 #include <functional>
+#include <optional>
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/numbers.h"
@@ -10,6 +11,7 @@
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "domains/long_hallway.h"
+#include "domains/plugins.h"
 #include "domains/pomdp_file/file_model.h"
 #include "domains/pomdp_file/pomdp.h"
 #include "domains/rocksample.h"
@@ -21,11 +23,11 @@ namespace {
 
 using Params = std::map<std::string, std::string>;
 
-const DomainInfo* FindDomain(absl::string_view name) {
-  for (const DomainInfo& info : BuiltinDomains()) {
-    if (info.name == name) return &info;
+std::optional<DomainInfo> FindDomain(absl::string_view name) {
+  for (DomainInfo& info : AllDomains()) {
+    if (info.name == name) return std::move(info);
   }
-  return nullptr;
+  return std::nullopt;
 }
 
 // Fills in defaults and rejects parameters the domain does not have.
@@ -168,6 +170,12 @@ const std::vector<DomainInfo>& BuiltinDomains() {
   return *domains;
 }
 
+std::vector<DomainInfo> AllDomains() {
+  std::vector<DomainInfo> all = BuiltinDomains();
+  for (DomainInfo& d : PluginDomains()) all.push_back(std::move(d));
+  return all;
+}
+
 absl::StatusOr<std::map<std::string, std::string>> ParseDomainParams(
     absl::string_view text) {
   Params params;
@@ -194,10 +202,10 @@ absl::StatusOr<std::map<std::string, std::string>> ParseDomainParams(
 absl::StatusOr<std::unique_ptr<Model>> MakeModel(absl::string_view name,
                                                  absl::string_view params_text,
                                                  const PomdpLimits& limits) {
-  const DomainInfo* info = FindDomain(name);
-  if (info == nullptr) {
+  const std::optional<DomainInfo> info = FindDomain(name);
+  if (!info.has_value()) {
     std::vector<std::string> names;
-    for (const DomainInfo& d : BuiltinDomains()) names.push_back(d.name);
+    for (const DomainInfo& d : AllDomains()) names.push_back(d.name);
     return absl::NotFoundError(absl::StrCat("unknown domain ", Quote(name),
                                             "; available: ", absl::StrJoin(names, ", ")));
   }
@@ -205,6 +213,7 @@ absl::StatusOr<std::unique_ptr<Model>> MakeModel(absl::string_view name,
   if (!given.ok()) return given.status();
   absl::StatusOr<Params> params = Complete(*info, *std::move(given));
   if (!params.ok()) return params.status();
+  if (!info->plugin.empty()) return MakePluginModel(info->name, *params);
   if (info->name == "long_hallway") return MakeLongHallway(*info, *params);
   if (info->name == "tiger") return MakeTiger(*info, *params);
   if (info->name == "pomdp_file") return MakePomdpFile(*info, *params, limits);
@@ -215,7 +224,7 @@ absl::StatusOr<std::unique_ptr<Model>> MakePomdpModelFromText(absl::string_view 
                                                               absl::string_view text,
                                                               absl::string_view name,
                                                               const PomdpLimits& limits) {
-  const DomainInfo* info = FindDomain("pomdp_file");
+  const std::optional<DomainInfo> info = FindDomain("pomdp_file");
   absl::StatusOr<Params> given = ParseDomainParams(params_text);
   if (!given.ok()) return given.status();
   if (given->count("path") > 0) {

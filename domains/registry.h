@@ -16,7 +16,7 @@
 
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
-#include "domains/model.h"
+#include "pomcpe/model.h"
 #include "domains/pomdp_file/pomdp.h"
 #include "domains/pomdp_file/row_sampler.h"
 
@@ -32,10 +32,15 @@ struct DomainInfo {
   std::string name;
   std::string description;
   std::vector<DomainParameter> parameters;
+  std::string plugin;  // the library that registered it; empty for a built-in domain
 };
 
 // Every built-in domain, in a fixed order.
 const std::vector<DomainInfo>& BuiltinDomains();
+
+// The built-in domains, then those of the plugins loaded so far
+// (domains/plugins.h), in load order.
+std::vector<DomainInfo> AllDomains();
 
 // Parses "key=value,key=value". Whitespace around keys and values is ignored;
 // an empty string is no parameters. Duplicate keys and entries without '='
@@ -43,8 +48,8 @@ const std::vector<DomainInfo>& BuiltinDomains();
 absl::StatusOr<std::map<std::string, std::string>> ParseDomainParams(
     absl::string_view text);
 
-// Creates domain `name` with `params`; parameters not given take their
-// defaults. NOT_FOUND for an unknown name, INVALID_ARGUMENT for an unknown
+// Creates domain `name` (built-in or a plugin's) with `params`; parameters
+// not given take their defaults. NOT_FOUND for an unknown name, INVALID_ARGUMENT for an unknown
 // parameter or a bad value. A pomdp_file's path is opened as given, and
 // parsed within `limits`.
 absl::StatusOr<std::unique_ptr<Model>> MakeModel(absl::string_view name,

@@ -33,7 +33,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
-#include "domains/model.h"
+#include "pomcpe/model.h"
 
 namespace pomcpe {
 

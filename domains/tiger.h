@@ -15,7 +15,7 @@
 
 #include <string>
 
-#include "domains/model.h"
+#include "pomcpe/model.h"
 
 namespace pomcpe {
 

@@ -20,6 +20,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "client/tree_format.h"
+#include "domains/plugins.h"
 #include "domains/pomdp_file/writer.h"
 #include "domains/registry.h"
 #include "experiment/progress.h"
@@ -119,6 +120,10 @@ int main(int argc, char** argv) {
     return Fail(absl::InvalidArgumentError(absl::StrCat("unexpected argument '", rest[1], "'")));
   }
 
+  if (absl::Status s = pomcpe::LoadDomainPluginsFromFlag(absl::GetFlag(FLAGS_domain_plugins));
+      !s.ok()) {
+    return Fail(s);
+  }
   absl::StatusOr<pomcpe::ExperimentConfig> config = pomcpe::ExperimentConfigFromFlags();
   if (!config.ok()) return Fail(config.status());
   pomcpe::ExperimentConfig base = *std::move(config);

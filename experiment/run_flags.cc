@@ -7,8 +7,12 @@
 
 #include "absl/flags/flag.h"
 #include "absl/strings/str_cat.h"
+#include "domains/plugins.h"
 
-ABSL_FLAG(std::string, domain, "long_hallway", "long_hallway, tiger, rocksample or pomdp_file (with --params=path=FILE)");
+ABSL_FLAG(std::string, domain_plugins, "", pomcpe::kDomainPluginsHelp);
+ABSL_FLAG(std::string, domain, "long_hallway",
+          "long_hallway, tiger, rocksample, pomdp_file (with --params=path=FILE) or a "
+          "domain of a --domain_plugins library");
 ABSL_FLAG(std::string, params, "", "domain parameters, e.g. k1=1,k2=1,start=E or n=7,k=8");
 ABSL_FLAG(std::string, algorithm, "pomcpe", "pomcp or pomcpe");
 ABSL_FLAG(std::string, variant, "default",

@@ -16,6 +16,7 @@
 #include "experiment/runner.h"
 
 ABSL_DECLARE_FLAG(std::string, domain);
+ABSL_DECLARE_FLAG(std::string, domain_plugins);
 ABSL_DECLARE_FLAG(std::string, params);
 ABSL_DECLARE_FLAG(uint64_t, seed);
 

@@ -23,7 +23,7 @@
 
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
-#include "domains/model.h"
+#include "pomcpe/model.h"
 #include "planner/options.h"
 #include "planner/planner.h"
 #include "pomcpe/v1/summary.pb.h"

@@ -22,7 +22,7 @@
 #include <memory>
 
 #include "absl/types/span.h"
-#include "domains/model.h"
+#include "pomcpe/model.h"
 
 namespace pomcpe {
 

@@ -57,7 +57,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
-#include "domains/model.h"
+#include "pomcpe/model.h"
 #include "planner/node_arena.h"
 #include "planner/options.h"
 #include "planner/particle_counts.h"

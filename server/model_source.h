@@ -16,7 +16,7 @@
 
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
-#include "domains/model.h"
+#include "pomcpe/model.h"
 
 namespace pomcpe {
 

@@ -17,6 +17,7 @@
 #include "absl/flags/usage.h"
 #include "absl/strings/str_cat.h"
 #include "absl/time/time.h"
+#include "domains/plugins.h"
 #include "port/usage.h"
 #include "server/metered_store.h"
 #include "server/metrics.h"
@@ -34,6 +35,7 @@ ABSL_FLAG(int64_t, max_nodes_per_session, 2000000,
 ABSL_FLAG(absl::Duration, max_budget, absl::Seconds(60), "longest time budget a Plan may ask");
 ABSL_FLAG(absl::Duration, session_idle_timeout, absl::Minutes(30),
           "sessions idle this long are deleted (0: never)");
+ABSL_FLAG(std::string, domain_plugins, "", pomcpe::kDomainPluginsHelp);
 ABSL_FLAG(std::string, models_dir, "",
           "directory of .pomdp files that sessions may name (domain pomdp_file, "
           "params path=RELATIVE); empty: model files only inline");
@@ -133,6 +135,12 @@ int main(int argc, char** argv) {
   std::vector<char*> rest = absl::ParseCommandLine(argc, argv);
   if (rest.size() > 1) {
     std::cerr << "pomcpe-server: unexpected argument '" << rest[1] << "'\n";
+    return 2;
+  }
+  // Before anything serves: a refused plugin stops the server here.
+  if (absl::Status s = pomcpe::LoadDomainPluginsFromFlag(absl::GetFlag(FLAGS_domain_plugins));
+      !s.ok()) {
+    std::cerr << "pomcpe-server: " << s << "\n";
     return 2;
   }
   pomcpe::ServiceLimits limits;

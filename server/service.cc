@@ -432,7 +432,7 @@ absl::StatusOr<PlanResult> PlannerService::Search(Session& session, Budget budge
 grpc::Status PlannerService::ListDomains(grpc::ServerContext* context, const v1::ListDomainsRequest*,
                                          v1::ListDomainsResponse* response) {
   return Serve(*context, "ListDomains", "", [&]() -> grpc::Status {
-    for (const DomainInfo& info : BuiltinDomains()) {
+    for (const DomainInfo& info : AllDomains()) {
       v1::DomainInfo* d = response->add_domains();
       d->set_name(info.name);
       d->set_description(info.description);

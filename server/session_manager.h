@@ -21,7 +21,7 @@
 #include "absl/container/flat_hash_map.h"
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
-#include "domains/model.h"
+#include "pomcpe/model.h"
 #include "planner/planner.h"
 #include "port/mutex.h"
 #include "server/session_record.h"

@@ -6,7 +6,7 @@
 #ifndef POMCPE_SERVER_TREE_MESSAGE_H_
 #define POMCPE_SERVER_TREE_MESSAGE_H_
 
-#include "domains/model.h"
+#include "pomcpe/model.h"
 #include "planner/planner.h"
 #include "pomcpe/v1/planner_service.pb.h"
 

@@ -104,3 +104,27 @@ add_subdirectory(hostile)
 add_test(NAME Plots.EveryFigureIsDrawnFromResultsTheToolsWrote
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
 set_tests_properties(Plots.EveryFigureIsDrawnFromResultsTheToolsWrote PROPERTIES TIMEOUT 300)
+
+# Domain plugins: one library per refusal the loader must make, and a good
+# one (tests/plugins/test_plugin.cc), plus the example Tag plugin.
+set(TEST_PLUGIN_KINDS good wrong_abi taken_name throwing_factory bad_default bad_name empty
+  no_entry)
+set(kind_number 0)
+foreach(kind IN LISTS TEST_PLUGIN_KINDS)
+  pomcpe_add_domain_plugin(test_plugin_${kind} plugins/test_plugin.cc)
+  target_compile_definitions(test_plugin_${kind} PRIVATE TEST_PLUGIN_KIND=${kind_number})
+  list(APPEND TEST_PLUGIN_DEFINES TEST_PLUGIN_${kind}="$<TARGET_FILE:test_plugin_${kind}>")
+  math(EXPR kind_number "${kind_number} + 1")
+endforeach()
+pomcpe_test(plugins_test plugins_test.cc tag_test.cc)
+target_compile_definitions(plugins_test PRIVATE ${TEST_PLUGIN_DEFINES}
+  TAG_PLUGIN="$<TARGET_FILE:tag>" POMCPE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+add_dependencies(plugins_test tag)
+foreach(kind IN LISTS TEST_PLUGIN_KINDS)
+  add_dependencies(plugins_test test_plugin_${kind})
+endforeach()
+
+add_test(NAME Sdk.ATagPluginBuiltOutOfTreeAgainstTheInstalledSdkPlansThroughTheServer
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sdk_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(Sdk.ATagPluginBuiltOutOfTreeAgainstTheInstalledSdkPlansThroughTheServer
+  PROPERTIES TIMEOUT 300)

@@ -8,7 +8,7 @@
 #include <cmath>
 #include <vector>
 
-#include "domains/random.h"
+#include "pomcpe/random.h"
 #include "gtest/gtest.h"
 #include "planner/particle_counts.h"
 

@@ -24,7 +24,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "bench/sample_stats.h"
-#include "domains/random.h"
+#include "pomcpe/random.h"
 #include "google/protobuf/util/time_util.h"
 #include "grpcpp/grpcpp.h"
 #include "pomcpe/v1/planner_service.grpc.pb.h"

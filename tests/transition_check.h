@@ -11,7 +11,7 @@
 #include <map>
 #include <utility>
 
-#include "domains/model.h"
+#include "pomcpe/model.h"
 #include "gtest/gtest.h"
 
 namespace pomcpe {

@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
-#include "domains/model.h"
+#include "pomcpe/model.h"
 #include "domains/pomdp_file/pomdp.h"
 #include "domains/pomdp_file/row_sampler.h"
 

@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "domains/pomdp_file/pomdp.h"
-#include "domains/random.h"
+#include "pomcpe/random.h"
 
 namespace pomcpe {
 

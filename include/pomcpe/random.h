@@ -6,8 +6,8 @@
 // (their algorithms are implementation-defined). xoshiro256++ (Blackman &
 // Vigna, 2019) seeded through SplitMix64.
 
-#ifndef POMCPE_DOMAINS_RANDOM_H_
-#define POMCPE_DOMAINS_RANDOM_H_
+#ifndef POMCPE_RANDOM_H_
+#define POMCPE_RANDOM_H_
 
 #include <array>
 #include <cstdint>
@@ -92,4 +92,4 @@ class Rng {
 
 }  // namespace pomcpe
 
-#endif  // POMCPE_DOMAINS_RANDOM_H_
+#endif  // POMCPE_RANDOM_H_

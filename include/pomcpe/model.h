@@ -1,30 +1,48 @@
 // Copyright 2026 The pomcpe Authors.
 //
 // The generative-model interface: the one boundary between the search
-// (planner/) and the worlds it plans in (domains/). The planner only ever
-// calls what is declared here; a domain never sees the planner.
+// (planner/) and the worlds it plans in (domains/, and domain plugins built
+// against the installed SDK, pomcpe/plugin.h). The planner only ever calls
+// what is declared here; a domain never sees the planner. This header,
+// pomcpe/random.h and pomcpe/plugin.h are the SDK: a change that a model
+// compiled against the old ones would misread raises
+// kDomainPluginAbiVersion.
 //
 // A model is a black-box simulator G(s, a) -> (s', o, r, terminal) in the
 // sense of Silver & Veness (2010), plus an initial-state sampler and names for
-// its actions and observations. States are opaque 64-bit values that the
-// model encodes as it likes (a room and a heading, a position and a bit mask
-// of rocks, an index into a .pomdp file's state list). That keeps every
-// particle a plain integer: no heap object per particle, and hashing and
-// equality for the particle counts come for free.
+// its actions and observations.
 //
-// Thread safety: a Model is immutable after construction; all methods are
-// const and may be called concurrently. Randomness comes only from the Rng
-// argument, so a run is reproducible from its seeds.
+// What every model must guarantee (the planner's correctness and a
+// session's reproducibility rest on it):
+//  - Determinism: all randomness comes from the Rng argument; the same
+//    state, action and generator state give the same result on every run
+//    and every machine (so no std::*_distribution, whose algorithms vary).
+//  - Thread safety: immutable after construction; every method is const
+//    and may be called from several threads at once (a session searches
+//    with several threads, and sessions share a model).
+//  - States are 64-bit values the model encodes as it likes (a room and a
+//    heading, a position and a bit mask of rocks, an index into a table);
+//    a particle is that value and nothing else, so everything a step needs
+//    must be in it. IsValidState says which values the model can produce:
+//    a session restored from a store checks its particles with it.
+//  - Terminal states: Step's `terminal` equals IsTerminal(next); the planner
+//    never steps from a terminal state; episodic() is true when any exist.
+//  - Rewards: every Step's reward lies in [min_reward(), max_reward()]; the
+//    planner scales its exploration constants by that range, so it should
+//    be tight (the range of one step, not of an episode).
+//  - Actions are 0 .. num_actions() - 1 and observations 0 ..
+//    num_observations() - 1, each with a name, all available in every
+//    state; discount() is in (0, 1].
 
-#ifndef POMCPE_DOMAINS_MODEL_H_
-#define POMCPE_DOMAINS_MODEL_H_
+#ifndef POMCPE_MODEL_H_
+#define POMCPE_MODEL_H_
 
 #include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include "domains/random.h"
+#include "pomcpe/random.h"
 
 namespace pomcpe {
 
@@ -132,4 +150,4 @@ class Model {
 
 }  // namespace pomcpe
 
-#endif  // POMCPE_DOMAINS_MODEL_H_
+#endif  // POMCPE_MODEL_H_
