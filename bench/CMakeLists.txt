@@ -2,9 +2,19 @@ add_executable(pomcpe-entropy-numerics entropy_numerics.cc)
 target_link_libraries(pomcpe-entropy-numerics PRIVATE pomcpe_planner)
 
 # Google Benchmark: `build/bin/pomcpe-bench --help`. Not part of the tests.
-add_executable(pomcpe-bench bench_main.cc pomdp_file_bench.cc planner_bench.cc)
+# The Tag example compiled in, beside the same source loaded as a plugin
+# (plugin_bench.cc); its entry point renamed so the two do not meet.
+add_library(pomcpe_tag_compiled_in OBJECT ${PROJECT_SOURCE_DIR}/examples/plugins/tag/tag.cc)
+target_link_libraries(pomcpe_tag_compiled_in PRIVATE pomcpe_model)
+target_compile_definitions(pomcpe_tag_compiled_in PRIVATE
+  pomcpe_domain_plugin=pomcpe_tag_compiled_in)
+
+add_executable(pomcpe-bench bench_main.cc pomdp_file_bench.cc planner_bench.cc plugin_bench.cc
+  $<TARGET_OBJECTS:pomcpe_tag_compiled_in>)
 target_link_libraries(pomcpe-bench PRIVATE pomcpe_planner pomcpe_domains pomcpe_provenance
   benchmark::benchmark)
+target_compile_definitions(pomcpe-bench PRIVATE TAG_PLUGIN="$<TARGET_FILE:tag>")
+add_dependencies(pomcpe-bench tag)
 target_compile_definitions(pomcpe-bench PRIVATE POMCPE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 
 # Load generator against a running server: `build/bin/pomcpe-load --help`.

@@ -96,8 +96,10 @@ int MoveByAction(int cell, int action) {
 
 class Tag final : public pomcpe::Model {
  public:
+  // Every move is looked up, not computed: the layout is walked once here.
   Tag() {
     for (int robot = 0; robot < kCells; ++robot) {
+      for (int action = 0; action < 5; ++action) moves_[robot][action] = MoveByAction(robot, action);
       for (int opponent = 0; opponent < kCells; ++opponent) {
         escapes_[robot][opponent] = Escapes(robot, opponent);
       }
@@ -138,7 +140,7 @@ class Tag final : public pomcpe::Model {
       return {Encode(robot, kTagged), kSeen, 10.0, true, pomcpe::Outcome::kSuccess};
     }
     if (action == kTag) return {s, Observe(robot, opponent), -10.0, false, pomcpe::Outcome::kNone};
-    const int next_robot = MoveByAction(robot, action);
+    const int next_robot = moves_[robot][action];
     // The opponent's five possible cells, each with probability 0.2.
     const int next_opponent = escapes_[robot][opponent][rng.Uniform(5)];
     const State next = Encode(next_robot, next_opponent);
@@ -222,6 +224,7 @@ class Tag final : public pomcpe::Model {
     return out;
   }
 
+  std::array<std::array<int, 5>, kCells> moves_{};
   std::array<std::array<std::array<int, 5>, kCells>, kCells> escapes_{};
 };
 
