@@ -53,8 +53,7 @@ constexpr std::pair<Recommendation, const char*> kRecommendations[] = {
     {Recommendation::kValuePlusInformation, "value_plus_information"}};
 constexpr std::pair<ValueScale, const char*> kValueScales[] = {
     {ValueScale::kAbsolute, "absolute"}, {ValueScale::kTreeRange, "tree_range"},
-    {ValueScale::kNodeRange, "node_range"},
-    {ValueScale::kNodeDeviation, "node_sd"}};
+    {ValueScale::kNodeRange, "node_range"}};
 constexpr std::pair<ParallelSearch, const char*> kParallelSearches[] = {
     {ParallelSearch::kRootTrees, "root_trees"}, {ParallelSearch::kSharedTree, "shared_tree"}};
 

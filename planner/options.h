@@ -67,12 +67,6 @@ enum class ValueScale {
   // exploration everywhere, as they do on kTreeRange; by default c = 1 and
   // e = 0.25.
   kNodeRange,
-  // Multiples of the standard deviation of the returns of the simulations
-  // through the selecting node (since it was made), and the reward range
-  // until two differ. The deviation measures how noisy the estimates are,
-  // the scale UCB's bonus is meant to be on, which neither Q's spread nor
-  // one-step rewards measure; by default c = 1 and e = 0.25.
-  kNodeDeviation,
 };
 
 // How search_threads > 1 share the work of one Plan.
@@ -182,7 +176,7 @@ const char* EntropyDecayName(EntropyDecay decay);
 absl::StatusOr<EntropyDecay> ParseEntropyDecay(absl::string_view name);
 const char* RecommendationName(Recommendation recommendation);
 absl::StatusOr<Recommendation> ParseRecommendation(absl::string_view name);
-// "absolute", "tree_range", "node_range", "node_sd".
+// "absolute", "tree_range", "node_range".
 const char* ValueScaleName(ValueScale scale);
 absl::StatusOr<ValueScale> ParseValueScale(absl::string_view name);
 // "root_trees", "shared_tree".

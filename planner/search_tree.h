@@ -66,9 +66,6 @@ class SearchTree {
     int32_t next_sibling = -1;
     int32_t observation = -1;
     uint64_t memory = 0;  // the model's rollout memory at this history
-    // The sum of the squared returns counted in this node's actions' Q
-    // (ValueScale::kNodeDeviation keeps it; 0 otherwise).
-    double return_sq = 0;
   };
 
   // A tree of one unexpanded root node without particles; `entropy` keeps

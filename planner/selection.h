@@ -20,7 +20,6 @@
 #define POMCPE_PLANNER_SELECTION_H_
 
 #include <algorithm>
-#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -58,10 +57,6 @@ class ActionSelection {
   // max Q - min Q over the visited actions among `n` at `actions`, or
   // `otherwise` where fewer than two differ.
   static double NodeSpread(const SearchTree::ActionNode* actions, int n, double otherwise);
-  // The standard deviation of the returns counted in the `n` actions at
-  // `actions` of `node`, or `otherwise` where fewer than two differ.
-  static double NodeDeviation(const SearchTree::BeliefNode& node,
-                              const SearchTree::ActionNode* actions, int n, double otherwise);
 
  private:
   PlannerOptions options_;
@@ -80,11 +75,7 @@ inline int ActionSelection::Select(const SearchTree& tree, int32_t b, double h, 
   const SearchTree::ActionNode* actions = &tree.action(node.first_action);
   double c = options_.c, e = options_.e;
   if (options_.value_scale != ValueScale::kAbsolute) {
-    if (options_.value_scale == ValueScale::kNodeRange) {
-      scale = NodeSpread(actions, num_actions, scale);
-    } else if (options_.value_scale == ValueScale::kNodeDeviation) {
-      scale = NodeDeviation(node, actions, num_actions, scale);
-    }
+    if (options_.value_scale == ValueScale::kNodeRange) scale = NodeSpread(actions, num_actions, scale);
     c *= scale;
     e *= scale;
   }
@@ -141,22 +132,6 @@ inline double ActionSelection::NodeSpread(const SearchTree::ActionNode* actions,
     hi = std::max(hi, actions[i].q);
   }
   return hi > lo ? hi - lo : otherwise;
-}
-
-inline double ActionSelection::NodeDeviation(const SearchTree::BeliefNode& node,
-                                             const SearchTree::ActionNode* actions, int n,
-                                             double otherwise) {
-  double count = 0, sum = 0;
-  for (int i = 0; i < n; ++i) {
-    count += static_cast<double>(actions[i].visits);
-    sum += static_cast<double>(actions[i].visits) * actions[i].q;
-  }
-  if (count < 2) return otherwise;
-  const double mean = sum / count;
-  const double variance = node.return_sq / count - mean * mean;
-  // Below this the difference is rounding, not spread.
-  const double rounding = 1e-12 * (mean * mean + 1.0);
-  return variance > rounding ? std::sqrt(variance) : otherwise;
 }
 
 }  // namespace pomcpe

@@ -193,9 +193,6 @@ void SharedTreeSearch::Simulate(State s, SearchThread& thread, TreeLock& tree_lo
     const double value = level->reward_and_shaping + p.gamma_ * future;
     SearchTree::ActionNode& action = tree.action(level->an);
     action.q += (value - level->loss) / static_cast<double>(action.visits);
-    if (p.node_deviation_) {
-      tree.belief(level->b).return_sq += value * value - level->loss * level->loss;
-    }
     below = p.FinishBackUp(level->b, level->an, below, level->hb);
     future = value;
   }

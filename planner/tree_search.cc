@@ -28,8 +28,6 @@ TreeSearch::TreeSearch(std::shared_ptr<const Model> model, const PlannerOptions&
   shaping_ = entropy_ && options_.shaping > 0;
   tree_range_ = options_.value_scale == ValueScale::kTreeRange;
   node_range_ = options_.value_scale == ValueScale::kNodeRange;
-  node_deviation_ = options_.value_scale == ValueScale::kNodeDeviation;
-  node_scale_ = node_range_ || node_deviation_;
   reward_range_ = model_->max_reward() - model_->min_reward();
   virtual_loss_ = options_.virtual_loss * options_.c *
                   (options_.value_scale == ValueScale::kAbsolute ? 1.0 : reward_range_);
@@ -81,9 +79,7 @@ TreeSearch::Attached TreeSearch::Attach(int32_t an, const ModelStepResult& stepp
 
 void TreeSearch::CountVisit(int32_t b, int32_t an, double value) {
   ActionNode& action = tree_.action(an);
-  BeliefNode& belief = tree_.belief(b);
-  ++belief.visits;
-  if (node_deviation_) belief.return_sq += value * value;
+  ++tree_.belief(b).visits;
   ++action.visits;
   action.q += (value - action.q) / static_cast<double>(action.visits);
   action.explore = InvSqrt(action.visits);

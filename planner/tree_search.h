@@ -127,10 +127,10 @@ class TreeSearch {
   // (the offer of the child's actions) and hb = H(b).
   double FinishBackUp(int32_t b, int32_t an, double below, double hb);
   // The multiplier of c and e: the tree's spread of Q on kTreeRange; on
-  // kNodeRange and kNodeDeviation the reward range, which Select uses only
-  // where the node's returns do not differ yet.
+  // kNodeRange the reward range, which Select uses only where the node's
+  // actions do not differ in Q yet.
   double SelectionScale() const {
-    return tree_range_ ? ValueSpread() : (node_scale_ ? reward_range_ : 1.0);
+    return tree_range_ ? ValueSpread() : (node_range_ ? reward_range_ : 1.0);
   }
 
   // POMCPe's bookkeeping (planner/pomcpe_terms.h): DH through the gate,
@@ -183,8 +183,6 @@ class TreeSearch {
   // tree began (Restart); c and e are multiples of their difference.
   bool tree_range_ = false;
   bool node_range_ = false;
-  bool node_deviation_ = false;
-  bool node_scale_ = false;  // either of the two
   double reward_range_ = 0.0;
   double q_min_ = std::numeric_limits<double>::infinity();
   double q_max_ = -std::numeric_limits<double>::infinity();

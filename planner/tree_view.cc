@@ -53,10 +53,9 @@ Planner::TreeView TreeSearch::Tree(const Planner::TreeQuery& query) const {
         std::sqrt(std::log(static_cast<double>(std::max<int64_t>(node.visits, 1))));
     // The entropy term's weight as Select computes it at this node.
     double scale = SelectionScale();
-    const ActionNode* actions = &tree_.action(node.first_action);
-    if (node_range_) scale = ActionSelection::NodeSpread(actions, tree_.num_actions(), scale);
-    if (node_deviation_) {
-      scale = ActionSelection::NodeDeviation(node, actions, tree_.num_actions(), scale);
+    if (node_range_) {
+      scale = ActionSelection::NodeSpread(&tree_.action(node.first_action), tree_.num_actions(),
+                                          scale);
     }
     const double e = options_.e * scale;
     const double entropy_scale =

@@ -5,7 +5,6 @@
 // same search whatever the scale of the model's rewards, which a fixed c in
 // units of return is not.
 
-#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -63,8 +62,7 @@ std::vector<int64_t> RootVisits(std::shared_ptr<const Model> model, PlannerOptio
 }
 
 TEST(ValueScale, OnTheTreesOrTheNodesRangeOneCIsTheSameSearchAtAnyRewardScale) {
-  for (ValueScale scale :
-       {ValueScale::kTreeRange, ValueScale::kNodeRange, ValueScale::kNodeDeviation}) {
+  for (ValueScale scale : {ValueScale::kTreeRange, ValueScale::kNodeRange}) {
   for (Algorithm algorithm : {Algorithm::kPomcp, Algorithm::kPomcpe}) {
     for (std::shared_ptr<const Model> model : std::vector<std::shared_ptr<const Model>>{
              std::make_shared<Tiger>(), std::make_shared<LongHallway>(1, 1, false)}) {
@@ -109,35 +107,6 @@ TEST(ValueScale, OnTheNodesRangeTheSpreadIsThatOfItsVisitedActions) {
   EXPECT_EQ(ActionSelection::NodeSpread(actions.data(), 4, 99.0), 99.0);
 }
 
-TEST(ValueScale, OnTheNodesDeviationTheScaleIsTheDeviationOfItsReturns) {
-  // Returns 1, 3 (action 0) and 8 (action 2): mean 4, variance 26 / 3.
-  std::vector<SearchTree::ActionNode> actions(3);
-  actions[0].visits = 2;
-  actions[0].q = 2.0;
-  actions[2].visits = 1;
-  actions[2].q = 8.0;
-  SearchTree::BeliefNode node;
-  node.return_sq = 1 + 9 + 64;
-  EXPECT_DOUBLE_EQ(ActionSelection::NodeDeviation(node, actions.data(), 3, 99.0),
-                   std::sqrt(26.0 / 3.0));
-  // One return, or returns that do not differ: the fallback.
-  actions[0].visits = 0;
-  node.return_sq = 64;
-  EXPECT_EQ(ActionSelection::NodeDeviation(node, actions.data(), 3, 99.0), 99.0);
-  actions[2].visits = 3;
-  node.return_sq = 3 * 64;
-  EXPECT_EQ(ActionSelection::NodeDeviation(node, actions.data(), 3, 99.0), 99.0);
-}
-
-TEST(ValueScale, TheNodesDeviationIsAnotherSearchThanTheNodesRange) {
-  PlannerOptions o;
-  o.value_scale = ValueScale::kNodeRange;
-  auto tiger = std::make_shared<Tiger>();
-  const std::vector<int64_t> range = RootVisits(tiger, o);
-  o.value_scale = ValueScale::kNodeDeviation;
-  EXPECT_NE(RootVisits(tiger, o), range);
-}
-
 // The node's range is not the tree's: the two search differently.
 TEST(ValueScale, TheNodesRangeIsAnotherSearchThanTheTreesRange) {
   PlannerOptions o;
@@ -164,8 +133,6 @@ TEST(ValueScale, DefaultsAreUnitlessOnTheTreesRangeAndTheRewardRangeOtherwise) {
   EXPECT_EQ(DefaultExploration(tiger, ValueScale::kNodeRange), 1);
   EXPECT_EQ(DefaultEntropyWeight(tiger, ValueScale::kNodeRange), 0.25);
   EXPECT_EQ(*ParseValueScale("node_range"), ValueScale::kNodeRange);
-  EXPECT_EQ(*ParseValueScale("node_sd"), ValueScale::kNodeDeviation);
-  EXPECT_EQ(DefaultExploration(tiger, ValueScale::kNodeDeviation), 1);
   EXPECT_EQ(*ParseValueScale("absolute"), ValueScale::kAbsolute);
   EXPECT_FALSE(ParseValueScale("relative").ok());
 }
