@@ -38,9 +38,8 @@ ABSL_FLAG(std::optional<std::string>, recommendation, std::nullopt, "q, visits, 
 ABSL_FLAG(std::optional<double>, shaping, std::nullopt,
           "weight of potential-based entropy shaping (0 = off)");
 ABSL_FLAG(std::optional<std::string>, value_scale, std::nullopt,
-          "what c and e are measured in: absolute (units of return), tree_range (multiples "
-          "of the spread of Q in the tree) or node_range (of the spread among the selecting "
-          "node's actions)");
+          "what c and e are measured in: absolute (units of return) or tree_range (multiples "
+          "of the spread of Q in the tree)");
 ABSL_FLAG(int, particles, 1000, "root particles");
 ABSL_FLAG(int, search_threads, 1,
           "threads per Plan (1: one tree, one thread)");

@@ -52,8 +52,7 @@ constexpr std::pair<Recommendation, const char*> kRecommendations[] = {
     {Recommendation::kVisitsThenQ, "visits_then_q"},
     {Recommendation::kValuePlusInformation, "value_plus_information"}};
 constexpr std::pair<ValueScale, const char*> kValueScales[] = {
-    {ValueScale::kAbsolute, "absolute"}, {ValueScale::kTreeRange, "tree_range"},
-    {ValueScale::kNodeRange, "node_range"}};
+    {ValueScale::kAbsolute, "absolute"}, {ValueScale::kTreeRange, "tree_range"}};
 constexpr std::pair<ParallelSearch, const char*> kParallelSearches[] = {
     {ParallelSearch::kRootTrees, "root_trees"}, {ParallelSearch::kSharedTree, "shared_tree"}};
 

@@ -61,12 +61,6 @@ enum class ValueScale {
   // values differ. One unitless c then serves models whose returns differ in
   // scale and in horizon; by default c = 1 and e = 0.25.
   kTreeRange,
-  // Multiples of the spread of Q among the selecting node's own visited
-  // actions (max - min), and the reward range while they do not differ.
-  // A few very bad histories elsewhere in the tree then do not widen the
-  // exploration everywhere, as they do on kTreeRange; by default c = 1 and
-  // e = 0.25.
-  kNodeRange,
 };
 
 // How search_threads > 1 share the work of one Plan.
@@ -176,7 +170,7 @@ const char* EntropyDecayName(EntropyDecay decay);
 absl::StatusOr<EntropyDecay> ParseEntropyDecay(absl::string_view name);
 const char* RecommendationName(Recommendation recommendation);
 absl::StatusOr<Recommendation> ParseRecommendation(absl::string_view name);
-// "absolute", "tree_range", "node_range".
+// "absolute", "tree_range".
 const char* ValueScaleName(ValueScale scale);
 absl::StatusOr<ValueScale> ParseValueScale(absl::string_view name);
 // "root_trees", "shared_tree".

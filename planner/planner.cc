@@ -63,11 +63,11 @@ absl::Status Validate(const Model& model, const PlannerOptions& o) {
 }  // namespace
 
 double DefaultExploration(const Model& model, ValueScale scale) {
-  return scale == ValueScale::kAbsolute ? model.max_reward() - model.min_reward() : 1.0;
+  return scale == ValueScale::kTreeRange ? 1.0 : model.max_reward() - model.min_reward();
 }
 
 double DefaultEntropyWeight(const Model& model, ValueScale scale) {
-  return scale == ValueScale::kAbsolute ? (model.max_reward() - model.min_reward()) / 4 : 0.25;
+  return scale == ValueScale::kTreeRange ? 0.25 : (model.max_reward() - model.min_reward()) / 4;
 }
 
 absl::StatusOr<std::unique_ptr<Planner>> Planner::Create(

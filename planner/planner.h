@@ -36,8 +36,7 @@
 // c and e are in units of return (PlannerOptions::value_scale absolute, the
 // default: c the one-step reward range, as Silver & Veness set it), or
 // multiples of the spread of Q over the tree's action nodes (tree_range, as
-// MuZero normalises Q), or of the spread of Q among the selecting node's
-// actions (node_range): argmax of the score is then the same for rewards of
+// MuZero normalises Q): argmax of the score is then the same for rewards of
 // any scale, and c = 1 means "the spread of values seen so far".
 //
 // log(N(b,a) + 1) replaces the thesis's log N(b,a), which is 0 at
@@ -103,11 +102,11 @@ struct PendingAdvance {
 
 // c when PlannerOptions::c is NaN: the model's one-step reward range
 // R = max_reward - min_reward (Silver & Veness set c from the reward range),
-// or 1 on the tree's or the node's range. The grid behind this and the next
-// rule is in docs/pomcpe.md.
+// or 1 on ValueScale::kTreeRange. The grid behind this and the next rule is
+// in docs/pomcpe.md.
 double DefaultExploration(const Model& model, ValueScale scale = ValueScale::kAbsolute);
-// e when PlannerOptions::e is NaN: R / 4 (docs/pomcpe.md), or 0.25 on the
-// tree's or the node's range.
+// e when PlannerOptions::e is NaN: R / 4 (docs/pomcpe.md), or 0.25 on
+// ValueScale::kTreeRange.
 double DefaultEntropyWeight(const Model& model, ValueScale scale = ValueScale::kAbsolute);
 
 class Planner {

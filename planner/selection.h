@@ -40,9 +40,7 @@ class ActionSelection {
 
   // The action to try at belief node `b` of `tree`, whose entropy is `h`
   // (unused by POMCP); c and e are multiplied by `scale` (1, or the tree's
-  // spread of Q on ValueScale::kTreeRange), or on kNodeRange by the spread
-  // of Q among b's visited actions (NodeSpread), `scale` where they do not
-  // differ; `rng` breaks ties.
+  // spread of Q on ValueScale::kTreeRange); `rng` breaks ties.
   int Select(const SearchTree& tree, int32_t b, double h, double scale, Rng& rng) const;
 
   // The action to execute from root statistics `stats` (one tree's, or
@@ -53,10 +51,6 @@ class ActionSelection {
   // The entropy term's decay at `visits` visits, without the UCB form's
   // sqrt(log N(b)) (the caller's).
   double EntropyDecayAt(int64_t visits) const;
-
-  // max Q - min Q over the visited actions among `n` at `actions`, or
-  // `otherwise` where fewer than two differ.
-  static double NodeSpread(const SearchTree::ActionNode* actions, int n, double otherwise);
 
  private:
   PlannerOptions options_;
@@ -71,11 +65,8 @@ inline int ActionSelection::Select(const SearchTree& tree, int32_t b, double h, 
   constexpr double kInfinity = std::numeric_limits<double>::infinity();
   const SearchTree::BeliefNode& node = tree.belief(b);
   const double sqrt_log_n = SqrtLog(std::max<int64_t>(node.visits, 1));
-  const int num_actions = tree.num_actions();
-  const SearchTree::ActionNode* actions = &tree.action(node.first_action);
   double c = options_.c, e = options_.e;
-  if (options_.value_scale != ValueScale::kAbsolute) {
-    if (options_.value_scale == ValueScale::kNodeRange) scale = NodeSpread(actions, num_actions, scale);
+  if (options_.value_scale == ValueScale::kTreeRange) {
     c *= scale;
     e *= scale;
   }
@@ -90,6 +81,8 @@ inline int ActionSelection::Select(const SearchTree& tree, int32_t b, double h, 
     threshold = options_.entropy_gate * static_cast<double>(node.particles.distinct() - 1) / 2.0;
     subtract = options_.entropy_gate_hard ? 0.0 : threshold;
   }
+  const int num_actions = tree.num_actions();
+  const SearchTree::ActionNode* actions = &tree.action(node.first_action);
   const SearchTree::ActionEntropy* entropy =
       entropy_ ? &tree.entropy_of(node.first_action) : nullptr;
   double best = -kInfinity;
@@ -121,17 +114,6 @@ inline int ActionSelection::Select(const SearchTree& tree, int32_t b, double h, 
     }
   }
   return choice;
-}
-
-inline double ActionSelection::NodeSpread(const SearchTree::ActionNode* actions, int n,
-                                          double otherwise) {
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (int i = 0; i < n; ++i) {
-    if (actions[i].visits == 0) continue;
-    lo = std::min(lo, actions[i].q);
-    hi = std::max(hi, actions[i].q);
-  }
-  return hi > lo ? hi - lo : otherwise;
 }
 
 }  // namespace pomcpe

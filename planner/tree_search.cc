@@ -27,10 +27,8 @@ TreeSearch::TreeSearch(std::shared_ptr<const Model> model, const PlannerOptions&
       tree_(model_->num_actions(), entropy_) {
   shaping_ = entropy_ && options_.shaping > 0;
   tree_range_ = options_.value_scale == ValueScale::kTreeRange;
-  node_range_ = options_.value_scale == ValueScale::kNodeRange;
   reward_range_ = model_->max_reward() - model_->min_reward();
-  virtual_loss_ = options_.virtual_loss * options_.c *
-                  (options_.value_scale == ValueScale::kAbsolute ? 1.0 : reward_range_);
+  virtual_loss_ = options_.virtual_loss * options_.c * (tree_range_ ? reward_range_ : 1.0);
   offer_per_level_ = options_.entropy_discount * (options_.entropy_gamma_discount ? gamma_ : 1.0);
   ParticleCounts initial;
   for (int i = 0; i < options_.particles; ++i) {

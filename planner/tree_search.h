@@ -126,12 +126,8 @@ class TreeSearch {
   // tree's value range, and POMCPe's offer to the level above from `below`
   // (the offer of the child's actions) and hb = H(b).
   double FinishBackUp(int32_t b, int32_t an, double below, double hb);
-  // The multiplier of c and e: the tree's spread of Q on kTreeRange; on
-  // kNodeRange the reward range, which Select uses only where the node's
-  // actions do not differ in Q yet.
-  double SelectionScale() const {
-    return tree_range_ ? ValueSpread() : (node_range_ ? reward_range_ : 1.0);
-  }
+  // The multiplier of c and e: the spread of Q on ValueScale::kTreeRange.
+  double SelectionScale() const { return tree_range_ ? ValueSpread() : 1.0; }
 
   // POMCPe's bookkeeping (planner/pomcpe_terms.h): DH through the gate,
   // shaping from H(b) = h (*h_child is the estimate to pass down), and the
@@ -182,7 +178,6 @@ class TreeSearch {
   // ValueScale::kTreeRange: the smallest and largest Q backed up since the
   // tree began (Restart); c and e are multiples of their difference.
   bool tree_range_ = false;
-  bool node_range_ = false;
   double reward_range_ = 0.0;
   double q_min_ = std::numeric_limits<double>::infinity();
   double q_max_ = -std::numeric_limits<double>::infinity();

@@ -51,13 +51,7 @@ Planner::TreeView TreeSearch::Tree(const Planner::TreeQuery& query) const {
     const double h = node.particles.entropy();
     const double sqrt_log_n =
         std::sqrt(std::log(static_cast<double>(std::max<int64_t>(node.visits, 1))));
-    // The entropy term's weight as Select computes it at this node.
-    double scale = SelectionScale();
-    if (node_range_) {
-      scale = ActionSelection::NodeSpread(&tree_.action(node.first_action), tree_.num_actions(),
-                                          scale);
-    }
-    const double e = options_.e * scale;
+    const double e = options_.e * (tree_range_ ? ValueSpread() : 1.0);
     const double entropy_scale =
         e * (options_.entropy_decay == EntropyDecay::kUcb ? sqrt_log_n : 1.0);
     for (int i = 0; i < tree_.num_actions(); ++i) {

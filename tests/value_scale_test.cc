@@ -1,9 +1,8 @@
 // Copyright 2026 The pomcpe Authors.
 //
-// ValueScale::kTreeRange and kNodeRange: c and e are multiples of the spread
-// of Q in the tree or among a node's actions, so a search with one c is the
-// same search whatever the scale of the model's rewards, which a fixed c in
-// units of return is not.
+// ValueScale::kTreeRange: c and e are multiples of the spread of Q in the
+// tree, so a search with one c is the same search whatever the scale of the
+// model's rewards, which a fixed c in units of return is not.
 
 #include <memory>
 #include <string>
@@ -13,7 +12,6 @@
 #include "domains/tiger.h"
 #include "gtest/gtest.h"
 #include "planner/planner.h"
-#include "planner/selection.h"
 #include "tests/planner_testing.h"
 
 namespace pomcpe {
@@ -61,21 +59,20 @@ std::vector<int64_t> RootVisits(std::shared_ptr<const Model> model, PlannerOptio
   return visits;
 }
 
-TEST(ValueScale, OnTheTreesOrTheNodesRangeOneCIsTheSameSearchAtAnyRewardScale) {
-  for (ValueScale scale : {ValueScale::kTreeRange, ValueScale::kNodeRange}) {
+TEST(ValueScale, OnTheTreesRangeOneCIsTheSameSearchAtAnyRewardScale) {
   for (Algorithm algorithm : {Algorithm::kPomcp, Algorithm::kPomcpe}) {
     for (std::shared_ptr<const Model> model : std::vector<std::shared_ptr<const Model>>{
              std::make_shared<Tiger>(), std::make_shared<LongHallway>(1, 1, false)}) {
       PlannerOptions o;
       o.algorithm = algorithm;
-      o.value_scale = scale;
+      o.value_scale = ValueScale::kTreeRange;
       o.c = 1;
       o.e = 0.25;
       const std::vector<int64_t> base = RootVisits(model, o);
       EXPECT_EQ(RootVisits(std::make_shared<ScaledRewards>(model, 1024.0), o), base)
-          << model->name() << " " << ValueScaleName(scale);
+          << model->name();
       EXPECT_EQ(RootVisits(std::make_shared<ScaledRewards>(model, 1.0 / 64), o), base)
-          << model->name() << " " << ValueScaleName(scale);
+          << model->name();
       // The same c in units of return is another search on another scale.
       o.value_scale = ValueScale::kAbsolute;
       o.c = 50;
@@ -84,37 +81,6 @@ TEST(ValueScale, OnTheTreesOrTheNodesRangeOneCIsTheSameSearchAtAnyRewardScale) {
           << model->name();
     }
   }
-  }
-}
-
-TEST(ValueScale, OnTheNodesRangeTheSpreadIsThatOfItsVisitedActions) {
-  std::vector<SearchTree::ActionNode> actions(4);
-  actions[0].visits = 3;
-  actions[0].q = -2.5;
-  actions[1].visits = 0;
-  actions[1].q = -100;  // never visited: not a value seen
-  actions[2].visits = 1;
-  actions[2].q = 4.0;
-  actions[3].visits = 7;
-  actions[3].q = 1.0;
-  EXPECT_EQ(ActionSelection::NodeSpread(actions.data(), 4, 99.0), 6.5);
-  // Until two visited actions differ, the fallback (the reward range).
-  actions[2].visits = 0;
-  actions[3].q = -2.5;
-  EXPECT_EQ(ActionSelection::NodeSpread(actions.data(), 4, 99.0), 99.0);
-  actions[0].visits = 0;
-  actions[3].visits = 0;
-  EXPECT_EQ(ActionSelection::NodeSpread(actions.data(), 4, 99.0), 99.0);
-}
-
-// The node's range is not the tree's: the two search differently.
-TEST(ValueScale, TheNodesRangeIsAnotherSearchThanTheTreesRange) {
-  PlannerOptions o;
-  o.value_scale = ValueScale::kTreeRange;
-  auto tiger = std::make_shared<Tiger>();
-  const std::vector<int64_t> tree = RootVisits(tiger, o);
-  o.value_scale = ValueScale::kNodeRange;
-  EXPECT_NE(RootVisits(tiger, o), tree);
 }
 
 TEST(ValueScale, DefaultsAreUnitlessOnTheTreesRangeAndTheRewardRangeOtherwise) {
@@ -130,9 +96,6 @@ TEST(ValueScale, DefaultsAreUnitlessOnTheTreesRangeAndTheRewardRangeOtherwise) {
   EXPECT_EQ(p->options().c, 1);
   EXPECT_EQ(p->options().e, 0.25);
   EXPECT_EQ(ValueScaleName(ValueScale::kTreeRange), std::string("tree_range"));
-  EXPECT_EQ(DefaultExploration(tiger, ValueScale::kNodeRange), 1);
-  EXPECT_EQ(DefaultEntropyWeight(tiger, ValueScale::kNodeRange), 0.25);
-  EXPECT_EQ(*ParseValueScale("node_range"), ValueScale::kNodeRange);
   EXPECT_EQ(*ParseValueScale("absolute"), ValueScale::kAbsolute);
   EXPECT_FALSE(ParseValueScale("relative").ok());
 }
