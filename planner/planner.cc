@@ -185,6 +185,8 @@ size_t Planner::MemoryBytes() const {
 
 const ParticleCounts& Planner::TEST_root_particles() const { return first_->root().particles; }
 
+double Planner::TEST_ValueSpread() const { return first_->TEST_ValueSpread(); }
+
 std::vector<Planner::ChildView> Planner::TEST_RootChildren(int action) const {
   return first_->TEST_RootChildren(action);
 }

@@ -240,6 +240,8 @@ class Planner {
   std::vector<ChildView> TEST_RootChildren(int action) const;
   // DH(b, a) of a root action computed from its definition, O(children).
   double TEST_RootReductionByDefinition(int action) const;
+  // What c and e multiply on ValueScale::kTreeRange (the first tree's).
+  double TEST_ValueSpread() const;
 
  private:
   Planner(std::shared_ptr<const Model> model, const PlannerOptions& options);

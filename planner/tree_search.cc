@@ -139,8 +139,7 @@ void TreeSearch::CollectStats(PlanResult* result) const {
 
 void TreeSearch::Restart(const ParticleCounts& particles, uint64_t memory) {
   tree_.Clear();
-  q_min_ = std::numeric_limits<double>::infinity();
-  q_max_ = -std::numeric_limits<double>::infinity();
+  ForgetValueRange();
   SetRoot(0, particles, memory);
 }
 
@@ -299,10 +298,10 @@ void TreeSearch::Commit(PendingAdvance pending) {
   if (pending.child >= 0) {
     SetRoot(pending.child, std::move(pending.particles), pending.memory);
   } else {
-    // Nothing of the tree is kept: a new root.
+    // Nothing of the tree is kept: a new tree, as Restart begins one.
     tree_.Clear();
-    SetRoot(0, std::move(pending.particles),
-            pending.memory);
+    ForgetValueRange();
+    SetRoot(0, std::move(pending.particles), pending.memory);
   }
 }
 

@@ -82,6 +82,7 @@ class TreeSearch {
 
   std::vector<Planner::ChildView> TEST_RootChildren(int action) const;
   double TEST_RootReductionByDefinition(int action) const;
+  double TEST_ValueSpread() const { return ValueSpread(); }
 
  private:
   friend class SharedTreeSearch;
@@ -176,11 +177,16 @@ class TreeSearch {
   bool tree_full_ = false;
   double virtual_loss_ = 0.0;  // options_.virtual_loss * c, in units of value
   // ValueScale::kTreeRange: the smallest and largest Q backed up since the
-  // tree began (Restart); c and e are multiples of their difference.
+  // tree began (Restart, or an Advance that keeps none of it); c and e are
+  // multiples of their difference.
   bool tree_range_ = false;
   double reward_range_ = 0.0;
   double q_min_ = std::numeric_limits<double>::infinity();
   double q_max_ = -std::numeric_limits<double>::infinity();
+  void ForgetValueRange() {
+    q_min_ = std::numeric_limits<double>::infinity();
+    q_max_ = -std::numeric_limits<double>::infinity();
+  }
   void NoteValue(double q) {
     if (q < q_min_) q_min_ = q;
     if (q > q_max_) q_max_ = q;

@@ -83,6 +83,39 @@ TEST(ValueScale, OnTheTreesRangeOneCIsTheSameSearchAtAnyRewardScale) {
   }
 }
 
+// The range is that of the tree being searched: an Advance that keeps a
+// subtree keeps it, one that keeps nothing begins a new tree, as Restore
+// does, with the reward range.
+TEST(ValueScale, OnTheTreesRangeAnAdvanceThatKeepsNothingStartsTheRangeAnew) {
+  PlannerOptions o;
+  o.value_scale = ValueScale::kTreeRange;
+  auto tiger = std::make_shared<Tiger>();  // reward range 110
+  for (bool keep : {true, false}) {
+    auto p = MakePlanner(tiger, o);
+    ASSERT_NE(p, nullptr);
+    // Four simulations: every action once, and most (action, observation)
+    // pairs still without a child.
+    ASSERT_TRUE(p->Plan(Sims(4)).ok());
+    const double spread = p->TEST_ValueSpread();
+    ASSERT_NE(spread, 110.0);
+    int action = -1, observation = -1;
+    for (int a = 0; a < tiger->num_actions() && action < 0; ++a) {
+      for (int z = 0; z < tiger->num_observations(); ++z) {
+        bool seen = false;
+        for (const Planner::ChildView& c : p->TEST_RootChildren(a)) seen |= c.observation == z;
+        if (seen == keep) {
+          action = a;
+          observation = z;
+          break;
+        }
+      }
+    }
+    ASSERT_GE(action, 0) << keep;
+    ASSERT_TRUE(p->Advance(action, observation).ok()) << keep;
+    EXPECT_EQ(p->TEST_ValueSpread(), keep ? spread : 110.0) << keep;
+  }
+}
+
 TEST(ValueScale, DefaultsAreUnitlessOnTheTreesRangeAndTheRewardRangeOtherwise) {
   Tiger tiger;  // rewards in [-100, 10]
   EXPECT_EQ(DefaultExploration(tiger), 110);
