@@ -27,11 +27,13 @@ struct Domain {
   const char* params;
 };
 
-// RockSample with random rollouts: the setting of Silver & Veness's speed
-// figures, and the one the speed target is stated in.
+// Random rollouts everywhere: RockSample's is the setting of Silver &
+// Veness's speed figures and the one the speed target is stated in, and
+// Tiger's keeps the figures comparable across its change of default
+// rollout (docs/decisions/0012).
 inline const std::vector<Domain>& Domains() {
   static const auto* domains = new std::vector<Domain>{
-      {"tiger", "tiger", ""},
+      {"tiger", "tiger", "rollout=random"},
       {"rocksample_7_8", "rocksample", "n=7,k=8,rollout=random"},
       {"rocksample_11_11", "rocksample", "n=11,k=11,rollout=random"},
       {"long_hallway_1_1", "long_hallway", "k1=1,k2=1"},

@@ -82,7 +82,12 @@ absl::StatusOr<std::unique_ptr<Model>> MakeTiger(const DomainInfo& info,
         absl::StrCat(info.name, ": parameter accuracy must be a number in [0.5, 1], got '",
                      p.at("accuracy"), "'"));
   }
-  return std::make_unique<Tiger>(accuracy);
+  const std::string& rollout = p.at("rollout");
+  if (rollout != "random" && rollout != "mdp") {
+    return absl::InvalidArgumentError(absl::StrCat(
+        info.name, ": parameter rollout must be random or mdp, got ", Quote(rollout)));
+  }
+  return std::make_unique<Tiger>(accuracy, rollout == "mdp");
 }
 
 absl::StatusOr<std::unique_ptr<Model>> MakeRockSample(const DomainInfo& info,
@@ -152,7 +157,10 @@ const std::vector<DomainInfo>& BuiltinDomains() {
         {"start", "A", "A (room A facing north) or E (room E facing west)"}}},
       {"tiger",
        "Tiger (Kaelbling, Littman & Cassandra 1998)",
-       {{"accuracy", "0.85", "probability that listening hears the tiger's side"}}},
+       {{"accuracy", "0.85", "probability that listening hears the tiger's side"},
+        {"rollout", "mdp",
+         "rollout policy: mdp (the fully observed MDP's greedy policy: open the door "
+         "without the tiger) or random"}}},
       {"rocksample",
        "RockSample(n, k) (Smith & Simmons 2004), published layouts for (7,8), (11,11) and (15,15)",
        {{"n", "7", "grid size"},

@@ -9,6 +9,14 @@
 //
 // States: 0 = tiger left, 1 = tiger right. Actions: listen, open_left,
 // open_right. Observations: tiger_left, tiger_right (what was heard).
+//
+// With `mdp_rollout` the model offers the fully observed MDP's greedy policy
+// as its rollout policy (open the door without the tiger), the policy a
+// .pomdp file's model computes for itself (rollout=mdp). A random rollout
+// here opens the tiger's door a third of the time whatever the belief, so
+// its return is the same from either state in expectation and differs only
+// by noise of +-100 per door; the MDP's rollout returns 10 per step from
+// either state, without noise.
 
 #ifndef POMCPE_DOMAINS_TIGER_H_
 #define POMCPE_DOMAINS_TIGER_H_
@@ -24,8 +32,8 @@ class Tiger final : public Model {
   enum Action { kListen = 0, kOpenLeft, kOpenRight };
   enum TigerSide { kTigerLeft = 0, kTigerRight = 1 };
 
-  explicit Tiger(double listen_accuracy = 0.85)
-      : listen_accuracy_(listen_accuracy) {}
+  explicit Tiger(double listen_accuracy = 0.85, bool mdp_rollout = false)
+      : listen_accuracy_(listen_accuracy), mdp_rollout_(mdp_rollout) {}
 
   std::string name() const override { return "tiger"; }
   int num_actions() const override { return 3; }
@@ -41,6 +49,10 @@ class Tiger final : public Model {
   State SampleInitialState(Rng& rng) const override;
   StepResult Step(State s, int action, Rng& rng) const override;
   bool IsTerminal(State) const override { return false; }
+  bool has_rollout_policy() const override { return mdp_rollout_; }
+  int RolloutAction(State s, uint64_t /*memory*/, Rng& /*rng*/) const override {
+    return s == kTigerLeft ? kOpenRight : kOpenLeft;
+  }
 
   bool enumerable() const override { return true; }
   std::vector<State> States() const override;
@@ -51,6 +63,7 @@ class Tiger final : public Model {
 
  private:
   double listen_accuracy_;
+  bool mdp_rollout_;
 };
 
 }  // namespace pomcpe

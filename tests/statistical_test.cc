@@ -14,10 +14,11 @@ namespace {
 TEST(Statistical, PomcpOnTigerBeatsListeningForeverAndOpeningAtRandom) {
   ExperimentConfig c;
   c.domain = "tiger";
+  c.params = "rollout=random";
   c.planner.algorithm = Algorithm::kPomcp;
-  // Tiger's returns span far more than its one-step reward range (random
-  // rollouts to a 90-step horizon), so the default c = 110 explores too
-  // little; 200 is the best of a small grid (docs/pomcpe.md).
+  // With random rollouts Tiger's returns span far more than its one-step
+  // reward range, so c = 110 explores too little; 200 is the best of a
+  // small grid (docs/pomcpe.md).
   c.planner.c = 200;
   c.episodes = 40;
   c.max_steps = 30;
@@ -29,6 +30,23 @@ TEST(Statistical, PomcpOnTigerBeatsListeningForeverAndOpeningAtRandom) {
   // -45 per step, -354 discounted.
   EXPECT_GT(s->mean_discounted() - 3 * s->se_discounted(), -15.7) << ToJson(*s);
   EXPECT_GT(s->success_rate(), 0.8) << ToJson(*s);
+}
+
+TEST(Statistical, PomcpeWithTigersDefaultsOpensTheRightDoorWhereRandomRolloutsDoNot) {
+  // Tiger's default rollout is the MDP's (open the door without the tiger):
+  // no noise from random door openings in the leaf values, so the default
+  // c = 110 serves. With rollout=random the same search scores about -20
+  // here, below the bound.
+  ExperimentConfig c;
+  c.domain = "tiger";
+  c.episodes = 20;
+  c.max_steps = 30;
+  c.sims_per_step = 2000;
+  c.seed = 3;
+  auto s = RunExperiment(c);
+  ASSERT_TRUE(s.ok()) << s.status();
+  EXPECT_GT(s->mean_discounted() - 3 * s->se_discounted(), 0.0) << ToJson(*s);
+  EXPECT_GT(s->success_rate(), 0.95) << ToJson(*s);
 }
 
 TEST(Statistical, PomcpeReachesTheStarWherePomcpDoesNot) {
