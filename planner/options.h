@@ -57,9 +57,8 @@ enum class ValueScale {
   kAbsolute,
   // Multiples of the spread of Q in the tree: max Q - min Q over every
   // action node backed up since the tree began (restored, or advanced to a
-  // history it had not reached), as
-  // MuZero's search normalises Q to [0, 1], and the reward range until two
-  // values differ. One unitless c then serves models whose returns differ in
+  // history it had not reached), as MuZero's search normalises Q to [0, 1],
+  // and the reward range until two values differ. One unitless c then serves models whose returns differ in
   // scale and in horizon; by default c = 1 and e = 0.25.
   kTreeRange,
 };
