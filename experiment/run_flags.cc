@@ -40,6 +40,9 @@ ABSL_FLAG(std::optional<double>, shaping, std::nullopt,
 ABSL_FLAG(std::optional<std::string>, value_scale, std::nullopt,
           "what c and e are measured in: absolute (units of return) or tree_range (multiples "
           "of the spread of Q in the tree)");
+ABSL_FLAG(std::optional<std::string>, leaf_value, std::nullopt,
+          "how a new leaf is valued: rollout (from the simulated state) or belief_bound (a "
+          "point-based lower bound at the exact belief; enumerable models, discount < 1)");
 ABSL_FLAG(int, particles, 1000, "root particles");
 ABSL_FLAG(int, search_threads, 1,
           "threads per Plan (1: one tree, one thread)");
@@ -87,6 +90,7 @@ absl::StatusOr<ExperimentConfig> ExperimentConfigFromFlags() {
   if (auto v = absl::GetFlag(FLAGS_entropy_decay)) settings.emplace_back("entropy_decay", *v);
   if (auto v = absl::GetFlag(FLAGS_recommendation)) settings.emplace_back("recommendation", *v);
   if (auto v = absl::GetFlag(FLAGS_value_scale)) settings.emplace_back("value_scale", *v);
+  if (auto v = absl::GetFlag(FLAGS_leaf_value)) settings.emplace_back("leaf_value", *v);
   if (auto v = absl::GetFlag(FLAGS_entropy_gate_hard)) {
     settings.emplace_back("entropy_gate_hard", *v ? "true" : "false");
   }

@@ -222,6 +222,10 @@ absl::Status SetOption(const std::string& key, const std::string& value,
     absl::StatusOr<ValueScale> scale = ParseValueScale(value);
     if (!scale.ok()) return scale.status();
     o.value_scale = *scale;
+  } else if (key == "leaf_value") {
+    absl::StatusOr<LeafValue> leaf = ParseLeafValue(value);
+    if (!leaf.ok()) return leaf.status();
+    o.leaf_value = *leaf;
   } else if (key == "parallel_search") {
     absl::StatusOr<ParallelSearch> parallel = ParseParallelSearch(value);
     if (!parallel.ok()) return parallel.status();
@@ -242,7 +246,7 @@ absl::Status SetOption(const std::string& key, const std::string& value,
         "unknown option '", key,
         "'; allowed: algorithm, variant, c, e, k_threshold, entropy_discount, "
         "entropy_gate, entropy_gate_hard, entropy_decay, entropy_gamma_discount, "
-        "recommendation, shaping, value_scale, particles, search_threads, parallel_search, "
+        "recommendation, shaping, value_scale, leaf_value, particles, search_threads, parallel_search, "
         "sims_per_step, time_per_step_ms"));
   }
   return absl::OkStatus();
@@ -261,6 +265,7 @@ pomcpe::v1::ExperimentSummary Summarize(const ExperimentConfig& config, const Mo
   s.set_c(std::isnan(o.c) ? DefaultExploration(model, o.value_scale) : o.c);
   s.set_e(!entropy ? 0 : std::isnan(o.e) ? DefaultEntropyWeight(model, o.value_scale) : o.e);
   s.set_value_scale(ValueScaleName(o.value_scale));
+  s.set_leaf_value(LeafValueName(o.leaf_value));
   s.set_k_threshold(o.k_threshold);
   s.set_entropy_discount(o.entropy_discount);
   s.set_entropy_gate(o.entropy_gate);

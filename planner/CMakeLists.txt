@@ -1,4 +1,5 @@
 add_library(pomcpe_planner
+  belief_bound.cc
   checkpoint.cc
   deep_stack.cc
   entropy.cc
@@ -13,4 +14,5 @@ add_library(pomcpe_planner
   tree_view.cc
   visit_tables.cc)
 target_link_libraries(pomcpe_planner PUBLIC pomcpe_model absl::status absl::statusor
-  absl::strings absl::time absl::span Threads::Threads)
+  absl::strings absl::time absl::span absl::flat_hash_map absl::flat_hash_set
+  Threads::Threads)

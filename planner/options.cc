@@ -53,6 +53,8 @@ constexpr std::pair<Recommendation, const char*> kRecommendations[] = {
     {Recommendation::kValuePlusInformation, "value_plus_information"}};
 constexpr std::pair<ValueScale, const char*> kValueScales[] = {
     {ValueScale::kAbsolute, "absolute"}, {ValueScale::kTreeRange, "tree_range"}};
+constexpr std::pair<LeafValue, const char*> kLeafValues[] = {
+    {LeafValue::kRollout, "rollout"}, {LeafValue::kBeliefBound, "belief_bound"}};
 constexpr std::pair<ParallelSearch, const char*> kParallelSearches[] = {
     {ParallelSearch::kRootTrees, "root_trees"}, {ParallelSearch::kSharedTree, "shared_tree"}};
 
@@ -89,6 +91,10 @@ absl::StatusOr<Recommendation> ParseRecommendation(absl::string_view name) {
 const char* ValueScaleName(ValueScale v) { return NameOf(kValueScales, v); }
 absl::StatusOr<ValueScale> ParseValueScale(absl::string_view name) {
   return Parse(kValueScales, "value_scale", name);
+}
+const char* LeafValueName(LeafValue v) { return NameOf(kLeafValues, v); }
+absl::StatusOr<LeafValue> ParseLeafValue(absl::string_view name) {
+  return Parse(kLeafValues, "leaf_value", name);
 }
 const char* ParallelSearchName(ParallelSearch p) { return NameOf(kParallelSearches, p); }
 absl::StatusOr<ParallelSearch> ParseParallelSearch(absl::string_view name) {

@@ -63,6 +63,18 @@ enum class ValueScale {
   kTreeRange,
 };
 
+// How the search values a belief node it has just added to the tree.
+enum class LeafValue {
+  // A rollout from the simulated state to the horizon: random actions, or
+  // the model's rollout policy.
+  kRollout,
+  // The lower bound of planner/belief_bound.h at the exact belief there,
+  // which each simulation filters along its path from the root's
+  // particles. For enumerable models with a discount below 1; where
+  // information is far from its use, it is what points the search at it.
+  kBeliefBound,
+};
+
 // How search_threads > 1 share the work of one Plan.
 enum class ParallelSearch {
   // Root parallelisation: independent trees, root statistics merged.
@@ -88,6 +100,7 @@ struct PlannerOptions {
   // makes POMCPe select exactly as POMCP.
   double e = std::numeric_limits<double>::quiet_NaN();
   ValueScale value_scale = ValueScale::kAbsolute;
+  LeafValue leaf_value = LeafValue::kRollout;
   // A one-step reduction is offered upward (to maxDH) only once its action
   // node's children hold at least this many particles. The thesis uses 10.
   int k_threshold = 20;
@@ -173,6 +186,9 @@ absl::StatusOr<Recommendation> ParseRecommendation(absl::string_view name);
 // "absolute", "tree_range".
 const char* ValueScaleName(ValueScale scale);
 absl::StatusOr<ValueScale> ParseValueScale(absl::string_view name);
+// "rollout", "belief_bound".
+const char* LeafValueName(LeafValue leaf);
+absl::StatusOr<LeafValue> ParseLeafValue(absl::string_view name);
 // "root_trees", "shared_tree".
 const char* ParallelSearchName(ParallelSearch parallel);
 absl::StatusOr<ParallelSearch> ParseParallelSearch(absl::string_view name);

@@ -85,9 +85,20 @@ absl::StatusOr<std::unique_ptr<Planner>> Planner::Create(
                                                          : Recommendation::kQ;
   }
   if (absl::Status s = Validate(*model, o); !s.ok()) return s;
+  std::shared_ptr<const BeliefBound> bound;
+  if (o.leaf_value == LeafValue::kBeliefBound) {
+    absl::StatusOr<std::shared_ptr<const BeliefBound>> built =
+        BeliefBound::Build(*model, o.gamma, BeliefBound::Limits());
+    if (!built.ok()) {
+      return absl::Status(built.status().code(),
+                          absl::StrCat("planner option leaf_value belief_bound: ",
+                                       built.status().message()));
+    }
+    bound = *std::move(built);
+  }
   if (o.search_threads > 1 && o.parallel_search == ParallelSearch::kSharedTree) {
     // planner/shared_tree.cc: one tree, search_threads generators.
-    std::unique_ptr<Planner> planner(new Planner(model, o));
+    std::unique_ptr<Planner> planner(new Planner(model, o, bound));
     planner->shared_ = std::make_unique<SharedTreeSearch>(*planner->first_, o.search_threads);
     return planner;
   }
@@ -96,7 +107,7 @@ absl::StatusOr<std::unique_ptr<Planner>> Planner::Create(
   // of the node limit.
   const int trees = o.search_threads;
   if (trees > 1 && o.max_nodes > 0) o.max_nodes = (o.max_nodes + trees - 1) / trees;
-  std::unique_ptr<Planner> planner(new Planner(model, o));
+  std::unique_ptr<Planner> planner(new Planner(model, o, bound));
   if (trees > 1) {
     planner->root_parallel_ =
         std::make_unique<RootParallelSearch>(*planner->first_, model, o, trees);
@@ -104,8 +115,11 @@ absl::StatusOr<std::unique_ptr<Planner>> Planner::Create(
   return planner;
 }
 
-Planner::Planner(std::shared_ptr<const Model> model, const PlannerOptions& options)
-    : model_(model), options_(options), first_(std::make_unique<TreeSearch>(model, options)) {}
+Planner::Planner(std::shared_ptr<const Model> model, const PlannerOptions& options,
+                 std::shared_ptr<const BeliefBound> bound)
+    : model_(model),
+      options_(options),
+      first_(std::make_unique<TreeSearch>(model, options, std::move(bound))) {}
 
 Planner::~Planner() = default;
 

@@ -74,6 +74,7 @@ namespace pomcpe {
 class TreeSearch;          // one tree's search (planner/tree_search.h)
 class RootParallelSearch;  // the other trees of root_trees (planner/root_parallel.h)
 class SharedTreeSearch;    // the other threads of shared_tree (planner/shared_tree.h)
+class BeliefBound;         // leaf values on LeafValue::kBeliefBound (planner/belief_bound.h)
 
 // What a planner's state is without its search tree (planner/checkpoint.cc):
 // the root's particles, the model's rollout memory at the root, and the
@@ -244,7 +245,8 @@ class Planner {
   double TEST_ValueSpread() const;
 
  private:
-  Planner(std::shared_ptr<const Model> model, const PlannerOptions& options);
+  Planner(std::shared_ptr<const Model> model, const PlannerOptions& options,
+          std::shared_ptr<const BeliefBound> bound);
 
   std::shared_ptr<const Model> model_;
   PlannerOptions options_;  // resolved; max_nodes is each tree's share

@@ -27,7 +27,7 @@ RootParallelSearch::RootParallelSearch(TreeSearch& first, const std::shared_ptr<
     PlannerOptions w = options;
     w.search_threads = 1;
     w.seed = DeriveSeed(options.seed, static_cast<uint64_t>(i));
-    workers_.push_back(std::make_unique<TreeSearch>(model, w));
+    workers_.push_back(std::make_unique<TreeSearch>(model, w, first.bound()));
   }
 }
 

@@ -146,6 +146,7 @@ void SharedTreeSearch::Simulate(State s, SearchThread& thread, TreeLock& tree_lo
     thread.max_depth = std::max(thread.max_depth, depth);
     if (tree.belief(b).first_action < 0) {  // expansion, then the rollout
       tree.Expand(b);
+      p.SeedFromBound(b, thread.beliefs, depth);
       ++tree.belief(b).visits;
       rollout = true;
       rollout_state = s;
@@ -167,6 +168,7 @@ void SharedTreeSearch::Simulate(State s, SearchThread& thread, TreeLock& tree_lo
     path.push_back({b, an, stepped.step.reward + at.shaping, hb, loss});
 
     if (stepped.step.terminal) break;
+    p.FollowPath(thread.beliefs, depth, a, stepped.step.observation);
     ++depth;
     gamma_pow *= p.gamma_;
     if (at.child < 0) {  // the tree stops growing here: roll out below it
@@ -183,8 +185,8 @@ void SharedTreeSearch::Simulate(State s, SearchThread& thread, TreeLock& tree_lo
   double future = 0.0;
   if (rollout && gamma_pow >= p.options_.epsilon && depth < p.options_.max_depth) {
     lock.unlock();
-    future =
-        p.Rollout(rollout_state, rollout_memory, depth, gamma_pow, thread.rng, thread.steps);
+    future = p.LeafValue(thread.beliefs, depth, rollout_state, rollout_memory, gamma_pow,
+                         thread.rng, thread.steps);
     lock.lock();
   }
   // Backup: each level's virtual return becomes the real one.

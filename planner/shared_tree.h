@@ -48,6 +48,7 @@ class SharedTreeSearch {
       double loss;  // the return its virtual visit counted
     };
     std::vector<Level> path;
+    TreeSearch::PathBeliefs beliefs;  // with a belief bound
   };
   // TreeSearch::Simulate's phases in a loop, descent then backup, so that
   // the model's steps and the rollout between them run without the lock.

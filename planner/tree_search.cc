@@ -16,7 +16,8 @@
 
 namespace pomcpe {
 
-TreeSearch::TreeSearch(std::shared_ptr<const Model> model, const PlannerOptions& options)
+TreeSearch::TreeSearch(std::shared_ptr<const Model> model, const PlannerOptions& options,
+                       std::shared_ptr<const BeliefBound> bound)
     : model_(std::move(model)),
       options_(options),
       selection_(options),
@@ -24,7 +25,8 @@ TreeSearch::TreeSearch(std::shared_ptr<const Model> model, const PlannerOptions&
       rollout_knowledge_(model_->has_rollout_policy()),
       gamma_(options.gamma),
       rng_(options.seed),
-      tree_(model_->num_actions(), entropy_) {
+      tree_(model_->num_actions(), entropy_),
+      bound_(std::move(bound)) {
   shaping_ = entropy_ && options_.shaping > 0;
   tree_range_ = options_.value_scale == ValueScale::kTreeRange;
   reward_range_ = model_->max_reward() - model_->min_reward();
@@ -57,6 +59,42 @@ double TreeSearch::Rollout(State s, uint64_t memory, int depth, double gamma_pow
     ++depth;
   }
   return total;
+}
+
+double TreeSearch::LeafValue(PathBeliefs& path, int depth, State s, uint64_t memory,
+                             double gamma_pow, Rng& rng, int64_t& steps) const {
+  if (bound_ != nullptr) {
+    if (depth == 0 && root_belief_known_) return bound_->Value(root_belief_);
+    if (depth > 0 && path.known[depth]) return bound_->Value(path.at[depth]);
+  }
+  return Rollout(s, memory, depth, gamma_pow, rng, steps);
+}
+
+void TreeSearch::SeedFromBound(int32_t b, PathBeliefs& path, int depth) {
+  if (bound_ == nullptr) return;
+  if (depth == 0 ? !root_belief_known_ : !path.known[depth]) return;
+  const BeliefBound::Belief& at = depth == 0 ? root_belief_ : path.at[depth];
+  const int32_t first = tree_.belief(b).first_action;
+  for (int i = 0; i < model_->num_actions(); ++i) {
+    ActionNode& a = tree_.action(first + i);
+    a.q = bound_->Lookahead(at, i, path.scratch);
+    a.visits = 1;
+    a.unplaced = 1;
+    a.explore = 1.0;
+  }
+}
+
+void TreeSearch::FollowPath(PathBeliefs& path, int depth, int action, int observation) const {
+  if (bound_ == nullptr) return;
+  const size_t next = static_cast<size_t>(depth) + 1;
+  if (path.at.size() <= next) {
+    path.at.resize(next + 1);
+    path.known.resize(next + 1, 0);
+  }
+  const bool known = depth == 0 ? root_belief_known_ : path.known[depth] != 0;
+  const BeliefBound::Belief& from = depth == 0 ? root_belief_ : path.at[depth];
+  path.known[next] =
+      known && bound_->Update(from, action, observation, path.scratch, &path.at[next]);
 }
 
 TreeSearch::ModelStepResult TreeSearch::ModelStep(State s, uint64_t memory, int a, Rng& rng,
@@ -94,8 +132,9 @@ TreeSearch::SimResult TreeSearch::Simulate(State s, int32_t b, int depth, double
   max_depth_seen_ = std::max(max_depth_seen_, depth);
   if (tree_.belief(b).first_action < 0) {  // expansion, then the rollout
     tree_.Expand(b);
+    SeedFromBound(b, path_, depth);
     ++tree_.belief(b).visits;
-    return {Rollout(s, tree_.belief(b).memory, depth, gamma_pow, rng_, steps_), 0.0};
+    return {LeafValue(path_, depth, s, tree_.belief(b).memory, gamma_pow, rng_, steps_), 0.0};
   }
 
   // Selection. H(b) is fixed while this simulation is below b (its particle
@@ -109,12 +148,14 @@ TreeSearch::SimResult TreeSearch::Simulate(State s, int32_t b, int depth, double
   double future = 0.0, below = 0.0;
   if (!stepped.step.terminal) {
     const double next_pow = gamma_pow * gamma_;
+    FollowPath(path_, depth, a, stepped.step.observation);
     if (at.child >= 0 && depth + 1 < tree_depth_limit_) {
       const SimResult sub = Simulate(stepped.step.next, at.child, depth + 1, next_pow, at.h_child);
       future = sub.value;
       below = sub.offer;
     } else {  // the tree stops growing here: roll out below it
-      future = Rollout(stepped.step.next, stepped.child_memory, depth + 1, next_pow, rng_, steps_);
+      future = LeafValue(path_, depth + 1, stepped.step.next, stepped.child_memory, next_pow,
+                         rng_, steps_);
     }
   }
 
@@ -203,6 +244,9 @@ void TreeSearch::SetRoot(int32_t child, ParticleCounts particles, uint64_t memor
     root_samples_.insert(root_samples_.end(), static_cast<size_t>(e.count), e.state);
   }
   terminal_ = root_samples_.empty();
+  if (bound_ != nullptr) {
+    root_belief_known_ = bound_->FromSamples(root_samples_, path_.scratch, &root_belief_);
+  }
 }
 
 // Importance resampling: `candidates` steps from the old root's particles,

@@ -34,6 +34,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "planner/belief_bound.h"
 #include "planner/options.h"
 #include "planner/particle_counts.h"
 #include "planner/planner.h"
@@ -46,8 +47,10 @@ namespace pomcpe {
 class TreeSearch {
  public:
   // `options` are validated and resolved (Planner::Create); the root takes
-  // options.particles samples of the model's initial distribution.
-  TreeSearch(std::shared_ptr<const Model> model, const PlannerOptions& options);
+  // options.particles samples of the model's initial distribution. `bound`
+  // is the model's BeliefBound when options.leaf_value is kBeliefBound.
+  TreeSearch(std::shared_ptr<const Model> model, const PlannerOptions& options,
+             std::shared_ptr<const BeliefBound> bound = nullptr);
 
   TreeSearch(const TreeSearch&) = delete;
   TreeSearch& operator=(const TreeSearch&) = delete;
@@ -77,6 +80,7 @@ class TreeSearch {
   Planner::MemoryReport Memory() const;
 
   bool terminal() const { return terminal_; }
+  const std::shared_ptr<const BeliefBound>& bound() const { return bound_; }
   const SearchTree& tree() const { return tree_; }
   const SearchTree::BeliefNode& root() const { return tree_.belief(tree_.root()); }
 
@@ -110,6 +114,15 @@ class TreeSearch {
     double h_child;
   };
 
+  // LeafValue::kBeliefBound: the exact belief at each level of one
+  // simulation's path (level 0 is the root's, root_belief_), and whether
+  // the filter could follow the path that far.
+  struct PathBeliefs {
+    std::vector<BeliefBound::Belief> at;
+    std::vector<char> known;
+    BeliefBound::Scratch scratch;
+  };
+
   // Selection, expansion, rollout and backup from belief node b at `depth`
   // (gamma^depth = gamma_pow); `h` is the entropy estimate of b used by
   // entropy shaping: H(b) once b holds k_threshold particles, else its
@@ -121,6 +134,19 @@ class TreeSearch {
   // `steps` counts the model calls.
   double Rollout(State s, uint64_t memory, int depth, double gamma_pow, Rng& rng,
                  int64_t& steps) const;
+  // The value of the leaf at `depth`, where the simulation is in state s
+  // with rollout memory `memory`: the bound at the path's belief there, or
+  // the rollout when there is no bound or the filter lost the path.
+  double LeafValue(PathBeliefs& path, int depth, State s, uint64_t memory, double gamma_pow,
+                   Rng& rng, int64_t& steps) const;
+  // Just expanded b at `depth`: with a bound, each action starts at the
+  // bound's one-step lookahead (BeliefBound::Lookahead) as one visit whose
+  // particle went nowhere, so that selection starts from what the bound
+  // knows instead of trying every action once.
+  void SeedFromBound(int32_t b, PathBeliefs& path, int depth);
+  // Filters the path's belief at `depth` through (action, observation) into
+  // level depth + 1. Nothing without a bound.
+  void FollowPath(PathBeliefs& path, int depth, int action, int observation) const;
   // One more visit of b and of its action node `an`, which returned `value`.
   void CountVisit(int32_t b, int32_t an, double value);
   // The rest of the backup of `an` once its Q holds the real return: the
@@ -168,6 +194,12 @@ class TreeSearch {
   Rng rng_;
   SearchTree tree_;
   std::vector<State> root_samples_;  // the root's non-terminal particles, flat
+  std::shared_ptr<const BeliefBound> bound_;
+  // With a bound: the belief root_samples_ weigh equally, and whether each
+  // of them is a state the bound knows.
+  BeliefBound::Belief root_belief_;
+  bool root_belief_known_ = false;
+  PathBeliefs path_;  // the single-thread search's
   bool terminal_ = false;
   // Per Plan call.
   int max_depth_seen_ = 0;

@@ -80,6 +80,11 @@ absl::StatusOr<PlannerOptions> OptionsFromConfig(const v1::PlannerConfig& config
     if (!v.ok()) return absl::InvalidArgumentError(absl::StrCat("planner.", v.status().message()));
     o.value_scale = *v;
   }
+  if (!config.leaf_value().empty()) {
+    absl::StatusOr<LeafValue> v = ParseLeafValue(config.leaf_value());
+    if (!v.ok()) return absl::InvalidArgumentError(absl::StrCat("planner.", v.status().message()));
+    o.leaf_value = *v;
+  }
   return o;
 }
 
@@ -106,6 +111,7 @@ v1::PlannerConfig ConfigFromOptions(const PlannerOptions& o, const std::string& 
   out.set_parallel_search(ParallelSearchName(o.parallel_search));
   out.set_virtual_loss(o.virtual_loss);
   out.set_value_scale(ValueScaleName(o.value_scale));
+  out.set_leaf_value(LeafValueName(o.leaf_value));
   return out;
 }
 

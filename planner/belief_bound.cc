@@ -1,0 +1,452 @@
+// Copyright 2026 The pomcpe Authors.
+
+#include "planner/belief_bound.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <utility>
+
+#include "absl/container/flat_hash_set.h"
+#include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
+
+namespace pomcpe {
+
+// The construction's working state: expected rewards, the belief set and
+// the backups. Only Build sees it.
+class BeliefBound::Builder {
+ public:
+  Builder(BeliefBound& bound, double gamma) : bound_(bound), gamma_(gamma) {}
+
+  absl::Status Tables(const Model& model, const Limits& limits);
+  void BlindVectors();
+  void ReachableBeliefs(const Belief& start, int max_beliefs);
+  void Perseus(int64_t max_work);
+  int belief_count() const { return static_cast<int>(beliefs_.size()); }
+
+ private:
+  int32_t n() const { return bound_.num_states_; }
+  int actions() const { return bound_.num_actions_; }
+  double Dot(const double* alpha, const Belief& b) const {
+    double v = 0.0;
+    for (size_t k = 0; k < b.states.size(); ++k) v += alpha[b.states[k]] * b.probabilities[k];
+    return v;
+  }
+  const double* Alpha(const std::vector<double>& set, size_t k) const {
+    return set.data() + k * static_cast<size_t>(n());
+  }
+  size_t Count(const std::vector<double>& set) const { return set.size() / n(); }
+  // The best value over `set` at b, and which vector gives it.
+  double Best(const std::vector<double>& set, const Belief& b, size_t* which) const;
+  void Successors(const Belief& b, int a) { bound_.Successors(b, a, scratch_); }
+  // One point-based backup at b over alphas: appends the new vector to out.
+  void Backup(const Belief& b, std::vector<double>* out);
+
+  BeliefBound& bound_;
+  const double gamma_;
+  std::vector<char> terminal_;
+  double reward_range_ = 0.0;
+  std::vector<Belief> beliefs_;
+  // Successors(): per observation, next states and their mass.
+  Scratch scratch_;
+  std::vector<std::vector<std::pair<int32_t, double>>>& per_obs_ = scratch_.per_obs;
+  std::vector<int32_t>& seen_obs_ = scratch_.seen_obs;
+};
+
+absl::Status BeliefBound::Builder::Tables(const Model& model, const Limits& limits) {
+  const std::vector<State> states = model.States();
+  if (static_cast<int64_t>(states.size()) > limits.max_states) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "the belief bound needs at most ", limits.max_states, " states; ", model.name(),
+        " has ", states.size()));
+  }
+  bound_.num_states_ = static_cast<int32_t>(states.size());
+  bound_.num_actions_ = model.num_actions();
+  for (size_t i = 0; i < states.size(); ++i) {
+    if (!bound_.index_.emplace(states[i], static_cast<int32_t>(i)).second) {
+      return absl::FailedPreconditionError(
+          absl::StrCat(model.name(), " lists state ", states[i], " twice"));
+    }
+  }
+  terminal_.assign(n(), 0);
+  bound_.rewards_.assign(static_cast<size_t>(n()) * actions(), 0.0);
+  bound_.offsets_.assign(static_cast<size_t>(n()) * actions() + 1, 0);
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (int32_t i = 0; i < n(); ++i) {
+    terminal_[i] = model.IsTerminal(states[i]) ? 1 : 0;
+    for (int a = 0; a < actions(); ++a) {
+      const size_t k = static_cast<size_t>(i) * actions() + a;
+      if (!terminal_[i]) {
+        for (const Transition& t : model.Transitions(states[i], a)) {
+          const auto next = bound_.index_.find(t.next);
+          if (next == bound_.index_.end()) {
+            return absl::FailedPreconditionError(absl::StrCat(
+                model.name(), ": a transition reaches state ", t.next,
+                ", which States() does not list"));
+          }
+          bound_.outcomes_.push_back({next->second, t.observation, t.probability});
+          bound_.rewards_[k] += t.probability * t.reward;
+          lo = std::min(lo, t.reward);
+          hi = std::max(hi, t.reward);
+          if (static_cast<int64_t>(bound_.outcomes_.size()) > limits.max_outcomes) {
+            return absl::FailedPreconditionError(absl::StrCat(
+                "the belief bound needs at most ", limits.max_outcomes,
+                " transition outcomes; ", model.name(), " has more"));
+          }
+        }
+      }
+      bound_.offsets_[k + 1] = bound_.outcomes_.size();
+    }
+  }
+  reward_range_ = hi > lo ? hi - lo : 1.0;
+  bound_.num_observations_ = model.num_observations();
+  return absl::OkStatus();
+}
+
+void BeliefBound::Builder::BlindVectors() {
+  // From min(0, R_min) / (1 - gamma), below every policy's value, the blind
+  // evaluation operator climbs towards the blind policy's value and, being
+  // monotone, never passes it.
+  double r_min = 0.0;
+  for (double r : bound_.rewards_) r_min = std::min(r_min, r);
+  const double floor = r_min / (1.0 - gamma_);
+  const int sweeps =
+      std::min(5000, static_cast<int>(std::ceil(std::log(1e-10) / std::log(gamma_))));
+  std::vector<double>& alphas = bound_.alphas_;
+  alphas.clear();
+  std::vector<double> v(n()), next(n());
+  for (int a = 0; a < actions(); ++a) {
+    for (int32_t i = 0; i < n(); ++i) v[i] = terminal_[i] ? 0.0 : floor;
+    for (int sweep = 0; sweep < sweeps; ++sweep) {
+      for (int32_t i = 0; i < n(); ++i) {
+        if (terminal_[i]) {
+          next[i] = 0.0;
+          continue;
+        }
+        double future = 0.0;
+        for (const Outcome& o : bound_.Outcomes(i, a)) future += o.probability * v[o.next];
+        next[i] = bound_.rewards_[static_cast<size_t>(i) * actions() + a] + gamma_ * future;
+      }
+      v.swap(next);
+    }
+    alphas.insert(alphas.end(), v.begin(), v.end());
+  }
+}
+
+void BeliefBound::Builder::ReachableBeliefs(const Belief& start, int max_beliefs) {
+  // Beliefs are told apart at a resolution of 1e-9: finer differences are
+  // rounding, and would keep listing the same belief.
+  auto key = [](const Belief& b) {
+    std::string k;
+    for (size_t i = 0; i < b.states.size(); ++i) {
+      const int64_t q = std::llround(b.probabilities[i] * 1e9);
+      if (q == 0) continue;
+      k.append(reinterpret_cast<const char*>(&b.states[i]), sizeof(int32_t));
+      k.append(reinterpret_cast<const char*>(&q), sizeof(q));
+    }
+    return k;
+  };
+  absl::flat_hash_set<std::string> known;
+  beliefs_.clear();
+  beliefs_.push_back(start);
+  known.insert(key(start));
+  for (size_t next = 0; next < beliefs_.size(); ++next) {
+    for (int a = 0; a < actions(); ++a) {
+      Successors(beliefs_[next], a);
+      for (int32_t o : seen_obs_) {
+        if (static_cast<int>(beliefs_.size()) >= max_beliefs) return;
+        double total = 0.0;
+        for (const auto& [s, m] : per_obs_[o]) total += m;
+        if (!(total > 0)) continue;
+        Belief b;
+        for (const auto& [s, m] : per_obs_[o]) {
+          if (terminal_[s]) continue;  // nothing more happens there
+          b.states.push_back(s);
+          b.probabilities.push_back(m / total);
+        }
+        if (b.states.empty()) continue;
+        if (known.insert(key(b)).second) beliefs_.push_back(std::move(b));
+      }
+    }
+  }
+}
+
+double BeliefBound::Builder::Best(const std::vector<double>& set, const Belief& b,
+                                  size_t* which) const {
+  double best = -std::numeric_limits<double>::infinity();
+  *which = 0;
+  for (size_t k = 0; k < Count(set); ++k) {
+    const double v = Dot(Alpha(set, k), b);
+    if (v > best) {
+      best = v;
+      *which = k;
+    }
+  }
+  return best;
+}
+
+void BeliefBound::Builder::Backup(const Belief& b, std::vector<double>* out) {
+  const std::vector<double>& alphas = bound_.alphas_;
+  double best_value = -std::numeric_limits<double>::infinity();
+  int best_action = 0;
+  std::vector<size_t> best_choice, choice;
+  size_t fallback = 0;
+  Best(alphas, b, &fallback);
+  for (int a = 0; a < actions(); ++a) {
+    Successors(b, a);
+    choice.assign(per_obs_.size(), fallback);
+    double value = 0.0;
+    for (size_t k = 0; k < b.states.size(); ++k) {
+      value += b.probabilities[k] * bound_.rewards_[static_cast<size_t>(b.states[k]) * actions() + a];
+    }
+    for (int32_t o : seen_obs_) {
+      double best = -std::numeric_limits<double>::infinity();
+      bound_.work_ += static_cast<int64_t>(Count(alphas) * per_obs_[o].size());
+      for (size_t j = 0; j < Count(alphas); ++j) {
+        const double* alpha = Alpha(alphas, j);
+        double v = 0.0;
+        for (const auto& [s, m] : per_obs_[o]) v += m * alpha[s];
+        if (v > best) {
+          best = v;
+          choice[o] = j;
+        }
+      }
+      value += gamma_ * best;
+    }
+    if (value > best_value) {
+      best_value = value;
+      best_action = a;
+      best_choice = choice;
+    }
+  }
+  // The plan "best_action, then the vector chosen for each observation",
+  // valued from every state.
+  const size_t base = out->size();
+  out->resize(base + n(), 0.0);
+  bound_.work_ += static_cast<int64_t>(bound_.offsets_[static_cast<size_t>(n()) * actions()] /
+                                       actions());
+  for (int32_t i = 0; i < n(); ++i) {
+    if (terminal_[i]) continue;
+    double future = 0.0;
+    for (const Outcome& o : bound_.Outcomes(i, best_action)) {
+      future += o.probability * Alpha(alphas, best_choice[o.observation])[o.next];
+    }
+    (*out)[base + i] =
+        bound_.rewards_[static_cast<size_t>(i) * actions() + best_action] + gamma_ * future;
+  }
+}
+
+void BeliefBound::Builder::Perseus(int64_t max_work) {
+  std::vector<double>& alphas = bound_.alphas_;
+  const size_t m = beliefs_.size();
+  std::vector<double> value(m);
+  size_t unused;
+  for (size_t k = 0; k < m; ++k) value[k] = Best(alphas, beliefs_[k], &unused);
+  // The order of the backups within a sweep comes from a fixed generator:
+  // the bound is the same on every run.
+  Rng rng(0x9e3779b97f4a7c15ULL);
+  std::vector<double> improved(m);
+  std::vector<size_t> open;
+  const double tolerance = 1e-9 * reward_range_;
+  while (bound_.work_ < max_work) {
+    std::vector<double> next;
+    std::fill(improved.begin(), improved.end(), -std::numeric_limits<double>::infinity());
+    open.resize(m);
+    for (size_t k = 0; k < m; ++k) open[k] = k;
+    while (!open.empty()) {
+      const size_t pick = rng.Uniform(static_cast<uint32_t>(open.size()));
+      const Belief& b = beliefs_[open[pick]];
+      const size_t base = next.size();
+      if (bound_.work_ < max_work) {
+        Backup(b, &next);
+        ++bound_.backups_;
+      }
+      if (next.size() == base ||
+          Dot(next.data() + base, b) < value[open[pick]]) {
+        // Keep the old vector that is best here, so no belief loses value.
+        next.resize(base);
+        size_t which;
+        Best(alphas, b, &which);
+        next.insert(next.end(), Alpha(alphas, which), Alpha(alphas, which) + n());
+      }
+      const double* added = next.data() + base;
+      size_t w = 0;
+      for (size_t k : open) bound_.work_ += static_cast<int64_t>(beliefs_[k].states.size());
+      for (size_t r = 0; r < open.size(); ++r) {
+        const size_t k = open[r];
+        improved[k] = std::max(improved[k], Dot(added, beliefs_[k]));
+        if (improved[k] < value[k]) open[w++] = k;
+      }
+      open.resize(w);
+    }
+    double rise = 0.0;
+    for (size_t k = 0; k < m; ++k) {
+      rise = std::max(rise, improved[k] - value[k]);
+      value[k] = std::max(value[k], improved[k]);
+    }
+    alphas.swap(next);
+    if (rise > tolerance) continue;
+    // A sweep closes a belief as soon as some new vector keeps its value,
+    // without backing it up; a sweep without a rise is therefore no proof
+    // of convergence. Back up every belief: stop only if none rises.
+    std::vector<double> added;
+    for (size_t k = 0; k < m && bound_.work_ < max_work; ++k) {
+      const size_t base = added.size();
+      Backup(beliefs_[k], &added);
+      ++bound_.backups_;
+      const double v = Dot(added.data() + base, beliefs_[k]);
+      if (v > value[k] + tolerance) {
+        value[k] = v;
+      } else {
+        added.resize(base);
+      }
+    }
+    if (added.empty()) break;
+    alphas.insert(alphas.end(), added.begin(), added.end());
+  }
+}
+
+absl::StatusOr<std::shared_ptr<const BeliefBound>> BeliefBound::Build(const Model& model,
+                                                                      double gamma,
+                                                                      const Limits& limits) {
+  if (!model.enumerable()) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "the belief bound needs a model that lists its distributions; ", model.name(),
+        " does not"));
+  }
+  if (!(gamma > 0 && gamma < 1)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("the belief bound needs a discount in (0, 1), got ", gamma));
+  }
+  std::shared_ptr<BeliefBound> bound(new BeliefBound());
+  bound->gamma_ = gamma;
+  Builder builder(*bound, gamma);
+  if (absl::Status s = builder.Tables(model, limits); !s.ok()) return s;
+  Scratch scratch;
+  Belief start;
+  for (const auto& [s, p] : model.InitialDistribution()) {
+    const auto i = bound->index_.find(s);
+    if (i == bound->index_.end()) {
+      return absl::FailedPreconditionError(
+          absl::StrCat(model.name(), ": an initial state is not among States()"));
+    }
+    start.states.push_back(i->second);
+    start.probabilities.push_back(p);
+  }
+  builder.BlindVectors();
+  builder.ReachableBeliefs(start, std::max(1, limits.max_beliefs));
+  builder.Perseus(limits.max_work);
+  bound->num_beliefs_ = builder.belief_count();
+  bound->initial_value_ = bound->Value(start);
+  return std::shared_ptr<const BeliefBound>(std::move(bound));
+}
+
+bool BeliefBound::Collect(Scratch& scratch, Belief* out) const {
+  out->clear();
+  double total = 0.0;
+  for (int32_t s : scratch.touched) total += scratch.mass[s];
+  const bool ok = total > 0;
+  for (int32_t s : scratch.touched) {
+    if (ok) {
+      out->states.push_back(s);
+      out->probabilities.push_back(scratch.mass[s] / total);
+    }
+    scratch.mass[s] = 0.0;
+  }
+  scratch.touched.clear();
+  return ok;
+}
+
+bool BeliefBound::FromSamples(absl::Span<const State> samples, Scratch& scratch,
+                              Belief* out) const {
+  scratch.mass.resize(num_states_, 0.0);
+  bool known = true;
+  for (State s : samples) {
+    const auto i = index_.find(s);
+    if (i == index_.end()) {
+      known = false;
+      continue;
+    }
+    if (scratch.mass[i->second] == 0.0) scratch.touched.push_back(i->second);
+    scratch.mass[i->second] += 1.0;
+  }
+  return Collect(scratch, out) && known;
+}
+
+bool BeliefBound::Update(const Belief& b, int action, int observation, Scratch& scratch,
+                         Belief* out) const {
+  scratch.mass.resize(num_states_, 0.0);
+  for (size_t k = 0; k < b.states.size(); ++k) {
+    for (const Outcome& o : Outcomes(b.states[k], action)) {
+      if (o.observation != observation) continue;
+      if (scratch.mass[o.next] == 0.0) scratch.touched.push_back(o.next);
+      scratch.mass[o.next] += b.probabilities[k] * o.probability;
+    }
+  }
+  return Collect(scratch, out);
+}
+
+void BeliefBound::Successors(const Belief& b, int a, Scratch& scratch) const {
+  std::vector<std::vector<std::pair<int32_t, double>>>& per_obs_ = scratch.per_obs;
+  std::vector<int32_t>& seen_obs_ = scratch.seen_obs;
+  if (per_obs_.size() < static_cast<size_t>(num_observations_)) per_obs_.resize(num_observations_);
+  for (int32_t o : seen_obs_) per_obs_[o].clear();
+  seen_obs_.clear();
+  for (size_t k = 0; k < b.states.size(); ++k) {
+    for (const Outcome& out : Outcomes(b.states[k], a)) {
+      std::vector<std::pair<int32_t, double>>& list = per_obs_[out.observation];
+      if (list.empty()) seen_obs_.push_back(out.observation);
+      list.emplace_back(out.next, b.probabilities[k] * out.probability);
+    }
+  }
+  // Merge repeated next states, so each list is a sparse vector.
+  for (int32_t o : seen_obs_) {
+    std::vector<std::pair<int32_t, double>>& list = per_obs_[o];
+    std::sort(list.begin(), list.end());
+    size_t w = 0;
+    for (size_t r = 0; r < list.size(); ++r) {
+      if (w > 0 && list[w - 1].first == list[r].first) {
+        list[w - 1].second += list[r].second;
+      } else {
+        list[w++] = list[r];
+      }
+    }
+    list.resize(w);
+  }
+}
+
+double BeliefBound::Lookahead(const Belief& b, int action, Scratch& scratch) const {
+  Successors(b, action, scratch);
+  double value = 0.0;
+  for (size_t k = 0; k < b.states.size(); ++k) {
+    value += b.probabilities[k] * rewards_[static_cast<size_t>(b.states[k]) * num_actions_ + action];
+  }
+  // V is linear in the unnormalised belief: P(o) V(b^{a,o}) = max over
+  // alpha of the mass's dot product with it.
+  const size_t n = static_cast<size_t>(num_states_);
+  for (int32_t o : scratch.seen_obs) {
+    double best = -std::numeric_limits<double>::infinity();
+    for (size_t k = 0; k + n <= alphas_.size(); k += n) {
+      double v = 0.0;
+      for (const auto& [s, m] : scratch.per_obs[o]) v += alphas_[k + s] * m;
+      best = std::max(best, v);
+    }
+    value += gamma_ * best;
+  }
+  return value;
+}
+
+double BeliefBound::Value(const Belief& b) const {
+  double best = -std::numeric_limits<double>::infinity();
+  const size_t n = static_cast<size_t>(num_states_);
+  for (size_t k = 0; k + n <= alphas_.size(); k += n) {
+    double v = 0.0;
+    for (size_t j = 0; j < b.states.size(); ++j) v += alphas_[k + b.states[j]] * b.probabilities[j];
+    best = std::max(best, v);
+  }
+  return best;
+}
+
+}  // namespace pomcpe

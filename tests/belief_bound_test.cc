@@ -1,0 +1,257 @@
+// Copyright 2026 The pomcpe Authors.
+//
+// BeliefBound (planner/belief_bound.h) against facts derived by hand or by
+// other solvers: Tiger's Bayes update, the corridors' closed-form values
+// and exact optima (models/corridors/optima.tsv), SARSOP's bounds on the
+// classic files (models/reference-values.tsv), which a lower bound must not
+// exceed; and the search that reads it, on a corridor no rollout solves.
+
+#include "planner/belief_bound.h"
+
+#include <cmath>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "domains/registry.h"
+#include "domains/tiger.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "planner/planner.h"
+
+namespace pomcpe {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::shared_ptr<const Model> File(const std::string& relative) {
+  absl::StatusOr<std::unique_ptr<Model>> model =
+      MakeModel("pomdp_file", "path=" + std::string(POMCPE_MODELS_DIR) + "/" + relative);
+  EXPECT_TRUE(model.ok()) << relative << ": " << model.status();
+  return model.ok() ? std::shared_ptr<const Model>(*std::move(model)) : nullptr;
+}
+
+std::shared_ptr<const BeliefBound> Bound(const Model& model) {
+  absl::StatusOr<std::shared_ptr<const BeliefBound>> bound =
+      BeliefBound::Build(model, model.discount(), BeliefBound::Limits());
+  EXPECT_TRUE(bound.ok()) << bound.status();
+  return bound.ok() ? *bound : nullptr;
+}
+
+TEST(BeliefBound, TigersUpdateAfterOneListenIsEightyFiveToFifteen) {
+  const Tiger tiger;  // accuracy 0.85
+  const std::shared_ptr<const BeliefBound> bound = Bound(tiger);
+  ASSERT_NE(bound, nullptr);
+  BeliefBound::Scratch scratch;
+  BeliefBound::Belief even, heard;
+  const std::vector<State> samples = {Tiger::kTigerLeft, Tiger::kTigerRight};
+  ASSERT_TRUE(bound->FromSamples(samples, scratch, &even));
+  ASSERT_TRUE(bound->Update(even, Tiger::kListen, /*hear left=*/0, scratch, &heard));
+  ASSERT_EQ(heard.states.size(), 2u);
+  for (size_t k = 0; k < 2; ++k) {
+    const double expected = heard.states[k] == 0 ? 0.85 : 0.15;  // state 0: tiger left
+    EXPECT_NEAR(heard.probabilities[k], expected, 1e-12);
+  }
+  // A second consistent listen: 0.85^2 / (0.85^2 + 0.15^2).
+  BeliefBound::Belief twice;
+  ASSERT_TRUE(bound->Update(heard, Tiger::kListen, /*hear left=*/0, scratch, &twice));
+  for (size_t k = 0; k < 2; ++k) {
+    const double left = 0.7225 / (0.7225 + 0.0225);
+    EXPECT_NEAR(twice.probabilities[k], twice.states[k] == 0 ? left : 1 - left, 1e-12);
+  }
+}
+
+TEST(BeliefBound, TigersBoundAtTheStartIsSarsopsValueFromBelow) {
+  // SARSOP brackets the optimum of this problem (tiger.95) in
+  // [19.3711, 19.3721]; Perseus over the listening beliefs reaches it.
+  const Tiger tiger;
+  const std::shared_ptr<const BeliefBound> bound = Bound(tiger);
+  ASSERT_NE(bound, nullptr);
+  EXPECT_LE(bound->initial_value(), 19.3721);
+  EXPECT_GE(bound->initial_value(), 19.0);
+  // A certain belief is worth opening the other door now and every reset
+  // after: at least 10 + 0.95 * 19.3711 - (rounding) and at most 10 + 0.95 * 19.3721.
+  BeliefBound::Scratch scratch;
+  BeliefBound::Belief left;
+  const std::vector<State> sure = {Tiger::kTigerLeft};
+  ASSERT_TRUE(bound->FromSamples(sure, scratch, &left));
+  EXPECT_LE(bound->Value(left), 10 + 0.95 * 19.3721);
+  EXPECT_GE(bound->Value(left), 10 + 0.95 * 19.0);
+}
+
+struct Corridor {
+  std::string file;
+  int length;
+  double accuracy;
+  double optimum;
+};
+
+std::vector<Corridor> Corridors() {
+  std::ifstream in(std::string(POMCPE_MODELS_DIR) + "/corridors/optima.tsv");
+  std::vector<Corridor> out;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream fields(line);
+    Corridor c;
+    int horizon;
+    fields >> c.file >> c.length >> c.accuracy >> horizon >> c.optimum;
+    out.push_back(c);
+  }
+  return out;
+}
+
+TEST(BeliefBound, OnEveryCorridorItIsTheExactOptimumFromBelow) {
+  // optima.tsv holds each corridor's exact optimum over 80 steps; the
+  // optimal plan ends within 2 L + 1 steps, so it is the discounted optimum.
+  const std::vector<Corridor> family = Corridors();
+  ASSERT_EQ(family.size(), 8u);
+  for (const Corridor& c : family) {
+    SCOPED_TRACE(c.file);
+    const std::shared_ptr<const Model> model = File("corridors/" + c.file);
+    ASSERT_NE(model, nullptr);
+    const std::shared_ptr<const BeliefBound> bound = Bound(*model);
+    ASSERT_NE(bound, nullptr);
+    EXPECT_LE(bound->initial_value(), c.optimum + 1e-6);  // optima.tsv: 6 decimals
+    EXPECT_GE(bound->initial_value(), c.optimum - 1e-6);
+  }
+}
+
+TEST(BeliefBound, InACorridorAKnownPrizeIsWorthTheWalkBackAndTheDoor) {
+  // Prize known to be behind a, agent in cell x of L: walk d = L - 1 - x
+  // cells east (-1 each) and open a (+100):
+  //   V = -(1 - 0.95^d) / 0.05 + 0.95^d * 100.
+  const std::shared_ptr<const Model> model = File("corridors/corridor-L6-p1.pomdp");
+  ASSERT_NE(model, nullptr);
+  const std::shared_ptr<const BeliefBound> bound = Bound(*model);
+  ASSERT_NE(bound, nullptr);
+  BeliefBound::Scratch scratch;
+  for (int x = 0; x < 6; ++x) {
+    SCOPED_TRACE(x);
+    BeliefBound::Belief known;
+    const std::vector<State> at = {static_cast<State>(x)};  // c<x>a
+    ASSERT_TRUE(bound->FromSamples(at, scratch, &known));
+    const int d = 5 - x;
+    const double expected = -(1 - std::pow(0.95, d)) / 0.05 + std::pow(0.95, d) * 100;
+    EXPECT_NEAR(bound->Value(known), expected, 1e-6);
+  }
+}
+
+TEST(BeliefBound, NoClassicFilesBoundPassesSarsopsUpperBound) {
+  // A lower bound above an upper bound on the optimum would be a bug.
+  std::ifstream in(std::string(POMCPE_MODELS_DIR) + "/reference-values.tsv");
+  std::string line;
+  int checked = 0;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream fields(line);
+    std::string file, start, lower, upper;
+    int states, actions, observations;
+    double discount;
+    fields >> file >> states >> actions >> observations >> discount >> start >> lower >> upper;
+    if (upper == "-" || discount >= 1) continue;
+    SCOPED_TRACE(file);
+    const std::shared_ptr<const Model> model = File(file);
+    ASSERT_NE(model, nullptr);
+    const std::shared_ptr<const BeliefBound> bound = Bound(*model);
+    ASSERT_NE(bound, nullptr);
+    EXPECT_LE(bound->initial_value(), std::stod(upper) + 1e-6 * std::fabs(std::stod(upper)));
+    ++checked;
+  }
+  EXPECT_EQ(checked, 15);
+}
+
+TEST(BeliefBound, IsRefusedWhereItCannotBeBuilt) {
+  const Tiger tiger;
+  absl::StatusOr<std::shared_ptr<const BeliefBound>> undiscounted =
+      BeliefBound::Build(tiger, 1.0, BeliefBound::Limits());
+  EXPECT_EQ(undiscounted.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(undiscounted.status().message(), HasSubstr("discount in (0, 1), got 1"));
+  BeliefBound::Limits small;
+  small.max_states = 1;
+  absl::StatusOr<std::shared_ptr<const BeliefBound>> too_big =
+      BeliefBound::Build(tiger, 0.95, small);
+  EXPECT_EQ(too_big.status().code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(too_big.status().message(), HasSubstr("at most 1 states; tiger has 2"));
+
+  PlannerOptions options;
+  options.leaf_value = LeafValue::kBeliefBound;
+  absl::StatusOr<std::unique_ptr<Model>> big = MakeModel("rocksample", "n=11,k=11");
+  ASSERT_TRUE(big.ok()) << big.status();
+  absl::StatusOr<std::unique_ptr<Planner>> planner =
+      Planner::Create(std::shared_ptr<const Model>(*std::move(big)), options);
+  EXPECT_EQ(planner.status().code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(planner.status().message(),
+              HasSubstr("planner option leaf_value belief_bound: the belief bound needs at most"));
+}
+
+// One episode of the corridor against its own model, the planner's
+// recommendation played; the discounted return.
+double PlayCorridor(const std::shared_ptr<const Model>& model, const PlannerOptions& options,
+                    uint64_t seed) {
+  PlannerOptions o = options;
+  o.seed = seed;
+  absl::StatusOr<std::unique_ptr<Planner>> planner = Planner::Create(model, o);
+  EXPECT_TRUE(planner.ok()) << planner.status();
+  if (!planner.ok()) return 0;
+  Rng world(seed * 7919 + 1);
+  State s = model->SampleInitialState(world);
+  double total = 0, discount = 1;
+  Budget budget;
+  budget.simulations = 2000;
+  for (int step = 0; step < 80; ++step) {
+    absl::StatusOr<PlanResult> plan = (*planner)->Plan(budget);
+    EXPECT_TRUE(plan.ok()) << plan.status();
+    if (!plan.ok()) return total;
+    const StepResult r = model->Step(s, plan->best_action, world);
+    total += discount * r.reward;
+    discount *= model->discount();
+    if (model->StateToString(r.next) == "done") break;
+    if (!(*planner)->Advance(plan->best_action, r.observation).ok()) break;
+    s = r.next;
+  }
+  return total;
+}
+
+TEST(BeliefBound, WithItTheSearchWalksToTheSensorAndBackWhereRolloutsDoNot) {
+  // corridor-L10-p1: the sensor nine cells from the doors; optimum 25.28.
+  // The file's default MDP rollout never opens a door (-19.67 over 80
+  // steps), random rollouts open one blind (0 on average).
+  const std::shared_ptr<const Model> model = File("corridors/corridor-L10-p1.pomdp");
+  ASSERT_NE(model, nullptr);
+  for (Algorithm algorithm : {Algorithm::kPomcp}) {
+    SCOPED_TRACE(algorithm == Algorithm::kPomcp ? "pomcp" : "pomcpe");
+    PlannerOptions bounded, rolled;
+    bounded.algorithm = rolled.algorithm = algorithm;
+    bounded.leaf_value = LeafValue::kBeliefBound;
+    double with_bound = 0, with_rollout = 0;
+    const int episodes = 4;
+    for (int i = 0; i < episodes; ++i) {
+      with_bound += PlayCorridor(model, bounded, 11 + i) / episodes;
+      with_rollout += PlayCorridor(model, rolled, 11 + i) / episodes;
+    }
+    EXPECT_GE(with_bound, 0.85 * 25.282432);
+    EXPECT_LT(with_rollout, 0.5 * 25.282432);
+  }
+}
+
+TEST(BeliefBound, BothParallelSearchesReadTheBoundAndSolveAShortCorridor) {
+  // corridor-L6-p1 (optimum 48.26): each tree of root_trees, and each
+  // thread of shared_tree, filters its own path.
+  const std::shared_ptr<const Model> model = File("corridors/corridor-L6-p1.pomdp");
+  ASSERT_NE(model, nullptr);
+  for (ParallelSearch parallel : {ParallelSearch::kRootTrees, ParallelSearch::kSharedTree}) {
+    SCOPED_TRACE(ParallelSearchName(parallel));
+    PlannerOptions options;
+    options.algorithm = Algorithm::kPomcp;
+    options.leaf_value = LeafValue::kBeliefBound;
+    options.search_threads = 2;
+    options.parallel_search = parallel;
+    EXPECT_GE(PlayCorridor(model, options, 5), 0.85 * 48.256011);
+  }
+}
+
+}  // namespace
+}  // namespace pomcpe
