@@ -41,6 +41,11 @@ class BeliefBound::Builder {
   // The best value over `set` at b, and which vector gives it.
   double Best(const std::vector<double>& set, const Belief& b, size_t* which) const;
   void Successors(const Belief& b, int a) { bound_.Successors(b, a, scratch_); }
+  // The successor for observation o after Successors(), normalised, without
+  // terminal states; false if it is empty.
+  bool Successor(int32_t o, Belief* out) const;
+  // The fully observed MDP's optimal values after `sweeps` of value iteration.
+  std::vector<double> MdpValues(int sweeps) const;
   // One point-based backup at b over alphas: appends the new vector to out.
   void Backup(const Belief& b, std::vector<double>* out);
 
@@ -135,6 +140,37 @@ void BeliefBound::Builder::BlindVectors() {
   }
 }
 
+bool BeliefBound::Builder::Successor(int32_t o, Belief* out) const {
+  out->clear();
+  double total = 0.0;
+  for (const auto& [s, m] : per_obs_[o]) total += m;
+  if (!(total > 0)) return false;
+  for (const auto& [s, m] : per_obs_[o]) {
+    if (terminal_[s]) continue;  // nothing more happens there
+    out->states.push_back(s);
+    out->probabilities.push_back(m / total);
+  }
+  return !out->states.empty();
+}
+
+std::vector<double> BeliefBound::Builder::MdpValues(int sweeps) const {
+  std::vector<double> v(n(), 0.0), next(n());
+  for (int sweep = 0; sweep < sweeps; ++sweep) {
+    for (int32_t i = 0; i < n(); ++i) {
+      double best = terminal_[i] ? 0.0 : -std::numeric_limits<double>::infinity();
+      for (int a = 0; a < actions() && !terminal_[i]; ++a) {
+        double q = bound_.rewards_[static_cast<size_t>(i) * actions() + a];
+        for (const Outcome& o : bound_.Outcomes(i, a)) q += gamma_ * o.probability * v[o.next];
+        best = std::max(best, q);
+      }
+      next[i] = best;
+    }
+    v.swap(next);
+  }
+  bound_.work_ += static_cast<int64_t>(sweeps) * static_cast<int64_t>(bound_.outcomes_.size());
+  return v;
+}
+
 void BeliefBound::Builder::ReachableBeliefs(const Belief& start, int max_beliefs) {
   // Beliefs are told apart at a resolution of 1e-9: finer differences are
   // rounding, and would keep listing the same belief.
@@ -152,23 +188,83 @@ void BeliefBound::Builder::ReachableBeliefs(const Belief& start, int max_beliefs
   beliefs_.clear();
   beliefs_.push_back(start);
   known.insert(key(start));
-  for (size_t next = 0; next < beliefs_.size(); ++next) {
-    for (int a = 0; a < actions(); ++a) {
+  auto full = [&] { return static_cast<int>(beliefs_.size()) >= max_beliefs; };
+
+  // Breadth first, up to half the beliefs: every short history, which is
+  // where information is gathered and first used.
+  const int breadth = std::max(1, max_beliefs / 2);
+  Belief b;
+  bool exhausted = true;
+  for (size_t next = 0; next < beliefs_.size() && exhausted; ++next) {
+    for (int a = 0; a < actions() && exhausted; ++a) {
       Successors(beliefs_[next], a);
       for (int32_t o : seen_obs_) {
-        if (static_cast<int>(beliefs_.size()) >= max_beliefs) return;
-        double total = 0.0;
-        for (const auto& [s, m] : per_obs_[o]) total += m;
-        if (!(total > 0)) continue;
-        Belief b;
-        for (const auto& [s, m] : per_obs_[o]) {
-          if (terminal_[s]) continue;  // nothing more happens there
-          b.states.push_back(s);
-          b.probabilities.push_back(m / total);
+        if (static_cast<int>(beliefs_.size()) >= breadth) {
+          exhausted = false;
+          break;
         }
-        if (b.states.empty()) continue;
-        if (known.insert(key(b)).second) beliefs_.push_back(std::move(b));
+        if (Successor(o, &b) && known.insert(key(b)).second) beliefs_.push_back(b);
       }
+    }
+  }
+  if (exhausted) return;  // every reachable belief is listed
+
+  // The rest along simulated histories as long as the horizon, so that
+  // beliefs far from the start, near a distant goal, are backed up too:
+  // each step takes, at even odds, a uniformly random action or the action
+  // best for the belief by the fully observed MDP's values (QMDP), and an
+  // observation drawn from its probability. The generator is fixed, as in
+  // Perseus.
+  const int horizon =
+      std::min(1000, static_cast<int>(std::ceil(std::log(0.01) / std::log(gamma_))));
+  const int sweeps =
+      std::min(5000, static_cast<int>(std::ceil(std::log(1e-6) / std::log(gamma_))));
+  const std::vector<double> mdp = MdpValues(sweeps);
+  Rng rng(0x243f6a8885a308d3ULL);
+  const int64_t max_steps = int64_t{50} * max_beliefs;
+  int64_t steps = 0;
+  while (!full() && steps < max_steps) {
+    Belief at = start;
+    for (int t = 0; t < horizon && !full() && steps < max_steps; ++t, ++steps) {
+      int action = static_cast<int>(rng.Uniform(static_cast<uint32_t>(actions())));
+      if (rng.Uniform(2) == 0) {
+        double best = -std::numeric_limits<double>::infinity();
+        for (int a = 0; a < actions(); ++a) {
+          double q = 0.0;
+          for (size_t k = 0; k < at.states.size(); ++k) {
+            const int32_t i = at.states[k];
+            double qi = bound_.rewards_[static_cast<size_t>(i) * actions() + a];
+            const absl::Span<const Outcome> outcomes = bound_.Outcomes(i, a);
+            for (const Outcome& o : outcomes) qi += gamma_ * o.probability * mdp[o.next];
+            q += at.probabilities[k] * qi;
+            bound_.work_ += static_cast<int64_t>(outcomes.size());
+          }
+          if (q > best) {
+            best = q;
+            action = a;
+          }
+        }
+      }
+      Successors(at, action);
+      if (seen_obs_.empty()) break;
+      double total = 0.0;
+      for (int32_t o : seen_obs_) {
+        for (const auto& [s, m] : per_obs_[o]) total += m;
+      }
+      double u = rng.UniformDouble() * total;
+      int32_t observation = seen_obs_.back();
+      for (int32_t o : seen_obs_) {
+        double mass = 0.0;
+        for (const auto& [s, m] : per_obs_[o]) mass += m;
+        if (u < mass) {
+          observation = o;
+          break;
+        }
+        u -= mass;
+      }
+      if (!Successor(observation, &b)) break;  // the history ended
+      if (known.insert(key(b)).second) beliefs_.push_back(b);
+      at = b;
     }
   }
 }

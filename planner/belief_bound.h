@@ -21,7 +21,11 @@
 //    action forever (a "blind" policy), evaluated from below by iterating
 //    alpha <- R_a + gamma T_a alpha from min(0, R_min) / (1 - gamma);
 //  - the beliefs reachable from the initial distribution are listed
-//    breadth-first, every action and observation, up to max_beliefs;
+//    breadth-first, every action and observation, up to half of
+//    max_beliefs; if there are more, the rest come from simulated histories
+//    as long as the horizon (random and QMDP-greedy actions at even odds,
+//    observations drawn from their probabilities), so that beliefs far from
+//    the start are backed up too;
 //  - Perseus (Spaan & Vlassis, "Perseus: Randomized Point-based Value
 //    Iteration for POMDPs", JAIR 24, 2005) improves Gamma by point-based
 //    backups over those beliefs until the values settle or max_work is

@@ -139,28 +139,41 @@ TEST(BeliefBound, InACorridorAKnownPrizeIsWorthTheWalkBackAndTheDoor) {
   }
 }
 
-TEST(BeliefBound, NoClassicFilesBoundPassesSarsopsUpperBound) {
-  // A lower bound above an upper bound on the optimum would be a bug.
+TEST(BeliefBound, OnTheClassicFilesItStaysBelowSarsopsUpperBoundAndMeetsItsLowerWhereItConverged) {
+  // A lower bound above an upper bound on the optimum would be a bug; where
+  // SARSOP converged, its lower bound is the optimum to 4 digits, and the
+  // bound reaches it. (A tenth of the default work: enough for those.)
   std::ifstream in(std::string(POMCPE_MODELS_DIR) + "/reference-values.tsv");
   std::string line;
-  int checked = 0;
+  int checked = 0, converged = 0;
+  BeliefBound::Limits limits;
+  limits.max_work /= 10;
   while (std::getline(in, line)) {
     if (line.empty() || line[0] == '#') continue;
     std::istringstream fields(line);
-    std::string file, start, lower, upper;
+    std::string file, start, lower, upper, cpu, status;
     int states, actions, observations;
     double discount;
-    fields >> file >> states >> actions >> observations >> discount >> start >> lower >> upper;
+    fields >> file >> states >> actions >> observations >> discount >> start >> lower >> upper >>
+        cpu >> status;
     if (upper == "-" || discount >= 1) continue;
     SCOPED_TRACE(file);
     const std::shared_ptr<const Model> model = File(file);
     ASSERT_NE(model, nullptr);
-    const std::shared_ptr<const BeliefBound> bound = Bound(*model);
-    ASSERT_NE(bound, nullptr);
-    EXPECT_LE(bound->initial_value(), std::stod(upper) + 1e-6 * std::fabs(std::stod(upper)));
+    absl::StatusOr<std::shared_ptr<const BeliefBound>> bound =
+        BeliefBound::Build(*model, model->discount(), limits);
+    ASSERT_TRUE(bound.ok()) << bound.status();
+    const double value = (*bound)->initial_value();
+    const double hi = std::stod(upper), lo = std::stod(lower);
+    EXPECT_LE(value, hi + 1e-6 * std::fabs(hi));
+    if (status == "converged") {
+      EXPECT_GE(value, lo - 1e-5 * std::fabs(lo));
+      ++converged;
+    }
     ++checked;
   }
   EXPECT_EQ(checked, 15);
+  EXPECT_EQ(converged, 9);
 }
 
 TEST(BeliefBound, IsRefusedWhereItCannotBeBuilt) {
