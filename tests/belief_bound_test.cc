@@ -81,6 +81,27 @@ TEST(BeliefBound, TigersBoundAtTheStartIsSarsopsValueFromBelow) {
   EXPECT_GE(bound->Value(left), 10 + 0.95 * 19.0);
 }
 
+TEST(BeliefBound, TigersLookaheadIsTheStepsRewardPlusTheDiscountedBoundAfterIt) {
+  // From the even belief: opening a door pays -100 or +10 at even odds and
+  // restarts the problem (the even belief again); listening costs 1 and
+  // hears either side with probability 1/2, each worth the same by symmetry.
+  const Tiger tiger;
+  const std::shared_ptr<const BeliefBound> bound = Bound(tiger);
+  ASSERT_NE(bound, nullptr);
+  BeliefBound::Scratch scratch;
+  BeliefBound::Belief even, heard;
+  const std::vector<State> samples = {Tiger::kTigerLeft, Tiger::kTigerRight};
+  ASSERT_TRUE(bound->FromSamples(samples, scratch, &even));
+  ASSERT_TRUE(bound->Update(even, Tiger::kListen, /*hear left=*/0, scratch, &heard));
+  const double v_even = bound->Value(even);
+  EXPECT_NEAR(bound->Lookahead(even, Tiger::kOpenLeft, scratch), -45 + 0.95 * v_even, 1e-9);
+  EXPECT_NEAR(bound->Lookahead(even, Tiger::kOpenRight, scratch), -45 + 0.95 * v_even, 1e-9);
+  EXPECT_NEAR(bound->Lookahead(even, Tiger::kListen, scratch),
+              -1 + 0.95 * bound->Value(heard), 1e-9);
+  // Where the backups have converged, the bound is its own best lookahead.
+  EXPECT_NEAR(bound->Lookahead(even, Tiger::kListen, scratch), v_even, 1e-6);
+}
+
 struct Corridor {
   std::string file;
   int length;
