@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <string>
 #include <utility>
@@ -18,7 +19,20 @@ namespace pomcpe {
 // the backups. Only Build sees it.
 class BeliefBound::Builder {
  public:
-  Builder(BeliefBound& bound, double gamma) : bound_(bound), gamma_(gamma) {}
+  Builder(BeliefBound& bound, double gamma, const std::function<absl::Status()>& interrupted)
+      : bound_(bound), gamma_(gamma), interrupted_(interrupted) {}
+
+  // Asks `interrupted` every 10^7 multiply-adds; once it says stop, every
+  // loop ends and Build returns its status.
+  bool Stopped() {
+    if (!stop_.ok()) return true;
+    if (interrupted_ && bound_.work_ >= next_check_) {
+      next_check_ = bound_.work_ + 10'000'000;
+      stop_ = interrupted_();
+    }
+    return !stop_.ok();
+  }
+  const absl::Status& stop() const { return stop_; }
 
   absl::Status Tables(const Model& model, const Limits& limits);
   void BlindVectors();
@@ -51,6 +65,9 @@ class BeliefBound::Builder {
 
   BeliefBound& bound_;
   const double gamma_;
+  const std::function<absl::Status()>& interrupted_;
+  absl::Status stop_;
+  int64_t next_check_ = 0;
   std::vector<char> terminal_;
   double reward_range_ = 0.0;
   std::vector<Belief> beliefs_;
@@ -223,7 +240,7 @@ void BeliefBound::Builder::ReachableBeliefs(const Belief& start, int max_beliefs
   Rng rng(0x243f6a8885a308d3ULL);
   const int64_t max_steps = int64_t{50} * max_beliefs;
   int64_t steps = 0;
-  while (!full() && steps < max_steps) {
+  while (!full() && steps < max_steps && !Stopped()) {
     Belief at = start;
     for (int t = 0; t < horizon && !full() && steps < max_steps; ++t, ++steps) {
       int action = static_cast<int>(rng.Uniform(static_cast<uint32_t>(actions())));
@@ -346,7 +363,7 @@ void BeliefBound::Builder::Perseus(int64_t max_work) {
   std::vector<double> improved(m);
   std::vector<size_t> open;
   const double tolerance = 1e-9 * reward_range_;
-  while (bound_.work_ < max_work) {
+  while (bound_.work_ < max_work && !Stopped()) {
     std::vector<double> next;
     std::fill(improved.begin(), improved.end(), -std::numeric_limits<double>::infinity());
     open.resize(m);
@@ -355,7 +372,7 @@ void BeliefBound::Builder::Perseus(int64_t max_work) {
       const size_t pick = rng.Uniform(static_cast<uint32_t>(open.size()));
       const Belief& b = beliefs_[open[pick]];
       const size_t base = next.size();
-      if (bound_.work_ < max_work) {
+      if (bound_.work_ < max_work && !Stopped()) {
         Backup(b, &next);
         ++bound_.backups_;
       }
@@ -388,7 +405,7 @@ void BeliefBound::Builder::Perseus(int64_t max_work) {
     // without backing it up; a sweep without a rise is therefore no proof
     // of convergence. Back up every belief: stop only if none rises.
     std::vector<double> added;
-    for (size_t k = 0; k < m && bound_.work_ < max_work; ++k) {
+    for (size_t k = 0; k < m && bound_.work_ < max_work && !Stopped(); ++k) {
       const size_t base = added.size();
       Backup(beliefs_[k], &added);
       ++bound_.backups_;
@@ -404,9 +421,9 @@ void BeliefBound::Builder::Perseus(int64_t max_work) {
   }
 }
 
-absl::StatusOr<std::shared_ptr<const BeliefBound>> BeliefBound::Build(const Model& model,
-                                                                      double gamma,
-                                                                      const Limits& limits) {
+absl::StatusOr<std::shared_ptr<const BeliefBound>> BeliefBound::Build(
+    const Model& model, double gamma, const Limits& limits,
+    const std::function<absl::Status()>& interrupted) {
   if (!model.enumerable()) {
     return absl::FailedPreconditionError(absl::StrCat(
         "the belief bound needs a model that lists its distributions; ", model.name(),
@@ -418,7 +435,7 @@ absl::StatusOr<std::shared_ptr<const BeliefBound>> BeliefBound::Build(const Mode
   }
   std::shared_ptr<BeliefBound> bound(new BeliefBound());
   bound->gamma_ = gamma;
-  Builder builder(*bound, gamma);
+  Builder builder(*bound, gamma, interrupted);
   if (absl::Status s = builder.Tables(model, limits); !s.ok()) return s;
   Scratch scratch;
   Belief start;
@@ -434,6 +451,7 @@ absl::StatusOr<std::shared_ptr<const BeliefBound>> BeliefBound::Build(const Mode
   builder.BlindVectors();
   builder.ReachableBeliefs(start, std::max(1, limits.max_beliefs));
   builder.Perseus(limits.max_work);
+  if (!builder.stop().ok()) return builder.stop();
   bound->num_beliefs_ = builder.belief_count();
   bound->initial_value_ = bound->Value(start);
   return std::shared_ptr<const BeliefBound>(std::move(bound));

@@ -46,6 +46,7 @@
 #define POMCPE_PLANNER_BELIEF_BOUND_H_
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <utility>
 #include <vector>
@@ -94,10 +95,12 @@ class BeliefBound {
 
   // `gamma` in (0, 1): a discount of 1 has no finite blind values.
   // FAILED_PRECONDITION for a model that is not enumerable or is over the
-  // limits, INVALID_ARGUMENT for gamma.
-  static absl::StatusOr<std::shared_ptr<const BeliefBound>> Build(const Model& model,
-                                                                  double gamma,
-                                                                  const Limits& limits);
+  // limits, INVALID_ARGUMENT for gamma. `interrupted` (may be empty) is
+  // asked every 10^7 multiply-adds; its first non-OK status ends the build
+  // and is returned (a server's deadline for creating a session).
+  static absl::StatusOr<std::shared_ptr<const BeliefBound>> Build(
+      const Model& model, double gamma, const Limits& limits,
+      const std::function<absl::Status()>& interrupted = nullptr);
 
   // The belief that gives each of `samples` the same weight. False if one
   // of them is not among the model's States().

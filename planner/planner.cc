@@ -71,7 +71,8 @@ double DefaultEntropyWeight(const Model& model, ValueScale scale) {
 }
 
 absl::StatusOr<std::unique_ptr<Planner>> Planner::Create(
-    std::shared_ptr<const Model> model, const PlannerOptions& options) {
+    std::shared_ptr<const Model> model, const PlannerOptions& options,
+    const std::function<absl::Status()>& interrupted) {
   if (model == nullptr) return absl::InvalidArgumentError("no model");
   PlannerOptions o = options;
   if (std::isnan(o.c)) o.c = DefaultExploration(*model, o.value_scale);
@@ -88,7 +89,7 @@ absl::StatusOr<std::unique_ptr<Planner>> Planner::Create(
   std::shared_ptr<const BeliefBound> bound;
   if (o.leaf_value == LeafValue::kBeliefBound) {
     absl::StatusOr<std::shared_ptr<const BeliefBound>> built =
-        BeliefBound::Build(*model, o.gamma, BeliefBound::Limits());
+        BeliefBound::Build(*model, o.gamma, BeliefBound::Limits(), interrupted);
     if (!built.ok()) {
       return absl::Status(built.status().code(),
                           absl::StrCat("planner option leaf_value belief_bound: ",

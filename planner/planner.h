@@ -59,6 +59,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -115,8 +116,12 @@ class Planner {
   // Validates `options` (INVALID_ARGUMENT naming the bad field), resolves
   // NaN defaults, and samples the root's particles from the model's initial
   // distribution. `model` must outlive nothing: the planner shares it.
+  // With LeafValue::kBeliefBound the bound is built here (up to about a
+  // second); `interrupted` (may be empty) is asked as it goes and its first
+  // non-OK status is returned.
   static absl::StatusOr<std::unique_ptr<Planner>> Create(
-      std::shared_ptr<const Model> model, const PlannerOptions& options);
+      std::shared_ptr<const Model> model, const PlannerOptions& options,
+      const std::function<absl::Status()>& interrupted = nullptr);
 
   Planner(const Planner&) = delete;
   Planner& operator=(const Planner&) = delete;

@@ -490,7 +490,8 @@ absl::StatusOr<DurableSessions::Built> PlannerService::Build(
         "planner.search_threads must be in [1, ", max_threads,
         "] on this server (--max_search_threads), got ", options->search_threads));
   }
-  absl::StatusOr<std::unique_ptr<Planner>> planner = Planner::Create(built.model, *options);
+  absl::StatusOr<std::unique_ptr<Planner>> planner =
+      Planner::Create(built.model, *options, interrupted);
   if (!planner.ok()) return planner.status();
   built.planner = *std::move(planner);
   return built;

@@ -210,6 +210,18 @@ TEST(BeliefBound, IsRefusedWhereItCannotBeBuilt) {
   EXPECT_EQ(too_big.status().code(), absl::StatusCode::kFailedPrecondition);
   EXPECT_THAT(too_big.status().message(), HasSubstr("at most 1 states; tiger has 2"));
 
+  // A deadline ends the build: the second question (after 10^7
+  // multiply-adds of hallway's backups) says stop.
+  const std::shared_ptr<const Model> hallway = File("hallway.pomdp");
+  ASSERT_NE(hallway, nullptr);
+  int asked = 0;
+  absl::StatusOr<std::shared_ptr<const BeliefBound>> stopped = BeliefBound::Build(
+      *hallway, 0.95, BeliefBound::Limits(), [&asked]() -> absl::Status {
+        return ++asked < 2 ? absl::OkStatus() : absl::DeadlineExceededError("load time is up");
+      });
+  EXPECT_EQ(stopped.status().code(), absl::StatusCode::kDeadlineExceeded);
+  EXPECT_EQ(asked, 2);
+
   PlannerOptions options;
   options.leaf_value = LeafValue::kBeliefBound;
   absl::StatusOr<std::unique_ptr<Model>> big = MakeModel("rocksample", "n=11,k=11");

@@ -110,6 +110,42 @@ TEST_F(ServiceModelsTest, FileUnderModelsDirAndASymlinkThatStaysInsideLoad) {
   EXPECT_EQ(description.observation_names(1), "tiger-right");
 }
 
+TEST_F(ServiceModelsTest, ASessionValuesLeavesByTheBeliefBoundWhenAskedAndSaysWhyNot) {
+  // tiger.95 with leaf_value=belief_bound: the session echoes it, and its
+  // first recommendation is to listen. A model with discount 1 has no such
+  // bound: refused, naming the option and the reason.
+  v1::CreateSessionRequest request;
+  request.set_domain("pomdp_file");
+  request.set_params("path=sub/tiger.pomdp");
+  request.mutable_planner()->set_leaf_value("belief_bound");
+  v1::Session session;
+  grpc::Status s = stub_->CreateSession(Context().get(), request, &session);
+  ASSERT_TRUE(s.ok()) << s.error_message();
+  Remember(session);
+  EXPECT_EQ(session.planner().leaf_value(), "belief_bound");
+  v1::PlanRequest plan;
+  plan.set_session_id(session.session_id());
+  plan.set_max_simulations(2000);
+  v1::PlanResponse planned;
+  ASSERT_TRUE(stub_->Plan(Context().get(), plan, &planned).ok());
+  EXPECT_EQ(planned.best_action_name(), "listen");
+
+  std::string undiscounted = ReadText(std::string(POMCPE_MODELS_DIR) + "/tiger.95.pomdp");
+  const size_t at = undiscounted.find("discount: 0.95");
+  ASSERT_NE(at, std::string::npos);
+  undiscounted.replace(at, 14, "discount: 1.0");
+  request.set_params("");
+  request.set_model_text(undiscounted);
+  s = stub_->CreateSession(Context().get(), request, &session);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(s.error_message(), HasSubstr("leaf_value belief_bound: the belief bound needs a "
+                                           "discount in (0, 1), got 1"));
+  request.mutable_planner()->set_leaf_value("exact");
+  s = stub_->CreateSession(Context().get(), request, &session);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(s.error_message(), HasSubstr("unknown leaf_value 'exact'; allowed: rollout, belief_bound"));
+}
+
 TEST_F(ServiceModelsTest, PathsOutsideModelsDirAreRefused) {
   v1::Session session;
   for (const std::string& params :
