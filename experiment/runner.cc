@@ -272,9 +272,8 @@ pomcpe::v1::ExperimentSummary Summarize(const ExperimentConfig& config, const Mo
   s.set_entropy_decay(EntropyDecayName(o.entropy_decay));
   s.set_entropy_gamma_discount(o.entropy_gamma_discount);
   s.set_entropy_gate_hard(o.entropy_gate_hard);
-  // kAuto means visits for POMCPe and Q for POMCP (Planner::Create).
   Recommendation r = o.recommendation;
-  if (r == Recommendation::kAuto) r = entropy ? Recommendation::kVisits : Recommendation::kQ;
+  if (r == Recommendation::kAuto) r = DefaultRecommendation(o.algorithm, o.leaf_value);
   s.set_recommendation(RecommendationName(r));
   s.set_particles(o.particles);
   s.set_shaping(entropy ? o.shaping : 0);

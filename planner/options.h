@@ -34,7 +34,8 @@ enum class EntropyDecay {
 
 // How the action to execute is chosen after the search.
 enum class Recommendation {
-  // kVisits for POMCPe, kQ for POMCP; resolved by Planner::Create.
+  // kVisits for POMCPe with rollouts, kQ otherwise (DefaultRecommendation,
+  // planner/planner.h); resolved by Planner::Create.
   kAuto,
   kQ,       // argmax Q (ties: more visits): the thesis's rule.
   kVisits,  // argmax N(b,a) (ties: higher Q).

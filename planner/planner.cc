@@ -70,6 +70,15 @@ double DefaultEntropyWeight(const Model& model, ValueScale scale) {
   return scale == ValueScale::kTreeRange ? 0.25 : (model.max_reward() - model.min_reward()) / 4;
 }
 
+Recommendation DefaultRecommendation(Algorithm algorithm, LeafValue leaf) {
+  // With a rollout's noisy leaves the visit counts are the steadier
+  // estimate of which action is best; with the bound's leaves and priors Q
+  // is exact where the tree has converged, and the visits are spread by an
+  // exploration constant sized for rollouts' noise.
+  return algorithm == Algorithm::kPomcpe && leaf == LeafValue::kRollout ? Recommendation::kVisits
+                                                                         : Recommendation::kQ;
+}
+
 absl::StatusOr<std::unique_ptr<Planner>> Planner::Create(
     std::shared_ptr<const Model> model, const PlannerOptions& options,
     const std::function<absl::Status()>& interrupted) {
@@ -82,8 +91,7 @@ absl::StatusOr<std::unique_ptr<Planner>> Planner::Create(
   if (std::isnan(o.gamma)) o.gamma = model->discount();
   if (o.min_particles == -1) o.min_particles = o.particles;
   if (o.recommendation == Recommendation::kAuto) {
-    o.recommendation = o.algorithm == Algorithm::kPomcpe ? Recommendation::kVisits
-                                                         : Recommendation::kQ;
+    o.recommendation = DefaultRecommendation(o.algorithm, o.leaf_value);
   }
   if (absl::Status s = Validate(*model, o); !s.ok()) return s;
   std::shared_ptr<const BeliefBound> bound;

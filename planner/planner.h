@@ -111,6 +111,11 @@ double DefaultExploration(const Model& model, ValueScale scale = ValueScale::kAb
 // ValueScale::kTreeRange.
 double DefaultEntropyWeight(const Model& model, ValueScale scale = ValueScale::kAbsolute);
 
+// What Recommendation::kAuto resolves to: argmax Q for POMCP, and for
+// POMCPe with leaves valued by the belief bound; argmax visits for POMCPe
+// with rollouts (decisions/0008 and 0013 say why).
+Recommendation DefaultRecommendation(Algorithm algorithm, LeafValue leaf);
+
 class Planner {
  public:
   // Validates `options` (INVALID_ARGUMENT naming the bad field), resolves

@@ -267,7 +267,7 @@ TEST(BeliefBound, WithItTheSearchWalksToTheSensorAndBackWhereRolloutsDoNot) {
   // steps), random rollouts open one blind (0 on average).
   const std::shared_ptr<const Model> model = File("corridors/corridor-L10-p1.pomdp");
   ASSERT_NE(model, nullptr);
-  for (Algorithm algorithm : {Algorithm::kPomcp}) {
+  for (Algorithm algorithm : {Algorithm::kPomcp, Algorithm::kPomcpe}) {
     SCOPED_TRACE(algorithm == Algorithm::kPomcp ? "pomcp" : "pomcpe");
     PlannerOptions bounded, rolled;
     bounded.algorithm = rolled.algorithm = algorithm;
