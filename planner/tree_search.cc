@@ -63,21 +63,17 @@ double TreeSearch::Rollout(State s, uint64_t memory, int depth, double gamma_pow
 
 double TreeSearch::LeafValue(PathBeliefs& path, int depth, State s, uint64_t memory,
                              double gamma_pow, Rng& rng, int64_t& steps) const {
-  if (bound_ != nullptr) {
-    if (depth == 0 && root_belief_known_) return bound_->Value(root_belief_);
-    if (depth > 0 && path.known[depth]) return bound_->Value(path.at[depth]);
-  }
+  if (const BeliefBound::Belief* at = BeliefAt(path, depth)) return bound_->Value(*at);
   return Rollout(s, memory, depth, gamma_pow, rng, steps);
 }
 
 void TreeSearch::SeedFromBound(int32_t b, PathBeliefs& path, int depth) {
-  if (bound_ == nullptr) return;
-  if (depth == 0 ? !root_belief_known_ : !path.known[depth]) return;
-  const BeliefBound::Belief& at = depth == 0 ? root_belief_ : path.at[depth];
+  const BeliefBound::Belief* at = BeliefAt(path, depth);
+  if (at == nullptr) return;
   const int32_t first = tree_.belief(b).first_action;
   for (int i = 0; i < model_->num_actions(); ++i) {
     ActionNode& a = tree_.action(first + i);
-    a.q = bound_->Lookahead(at, i, path.scratch);
+    a.q = bound_->Lookahead(*at, i, path.scratch);
     a.visits = 1;
     a.unplaced = 1;
     a.explore = 1.0;
@@ -91,10 +87,15 @@ void TreeSearch::FollowPath(PathBeliefs& path, int depth, int action, int observ
     path.at.resize(next + 1);
     path.known.resize(next + 1, 0);
   }
-  const bool known = depth == 0 ? root_belief_known_ : path.known[depth] != 0;
-  const BeliefBound::Belief& from = depth == 0 ? root_belief_ : path.at[depth];
+  const BeliefBound::Belief* from = BeliefAt(path, depth);
   path.known[next] =
-      known && bound_->Update(from, action, observation, path.scratch, &path.at[next]);
+      from != nullptr && bound_->Update(*from, action, observation, path.scratch, &path.at[next]);
+}
+
+const BeliefBound::Belief* TreeSearch::BeliefAt(const PathBeliefs& path, int depth) const {
+  if (bound_ == nullptr) return nullptr;
+  if (depth == 0) return root_belief_known_ ? &root_belief_ : nullptr;
+  return path.known[static_cast<size_t>(depth)] ? &path.at[static_cast<size_t>(depth)] : nullptr;
 }
 
 TreeSearch::ModelStepResult TreeSearch::ModelStep(State s, uint64_t memory, int a, Rng& rng,

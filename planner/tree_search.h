@@ -147,6 +147,9 @@ class TreeSearch {
   // Filters the path's belief at `depth` through (action, observation) into
   // level depth + 1. Nothing without a bound.
   void FollowPath(PathBeliefs& path, int depth, int action, int observation) const;
+  // The path's belief at `depth` (the root's at 0), or null when there is
+  // no bound or the filter lost the path before it.
+  const BeliefBound::Belief* BeliefAt(const PathBeliefs& path, int depth) const;
   // One more visit of b and of its action node `an`, which returned `value`.
   void CountVisit(int32_t b, int32_t an, double value);
   // The rest of the backup of `an` once its Q holds the real return: the

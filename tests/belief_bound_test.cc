@@ -20,6 +20,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "planner/planner.h"
+#include "tests/corridor_optima.h"
 
 namespace pomcpe {
 namespace {
@@ -40,15 +41,32 @@ std::shared_ptr<const BeliefBound> Bound(const Model& model) {
   return bound.ok() ? *bound : nullptr;
 }
 
-TEST(BeliefBound, TigersUpdateAfterOneListenIsEightyFiveToFifteen) {
-  const Tiger tiger;  // accuracy 0.85
-  const std::shared_ptr<const BeliefBound> bound = Bound(tiger);
-  ASSERT_NE(bound, nullptr);
+// Tiger's bound with the even belief and the belief after hearing the
+// tiger on the left once.
+struct TigerBeliefs {
+  std::shared_ptr<const BeliefBound> bound;
   BeliefBound::Scratch scratch;
   BeliefBound::Belief even, heard;
+};
+
+// False (with a failure recorded) if the bound or either belief is missing.
+bool TigerAfterOneListen(const Tiger& tiger, TigerBeliefs* out) {
+  out->bound = Bound(tiger);
+  if (out->bound == nullptr) return false;
   const std::vector<State> samples = {Tiger::kTigerLeft, Tiger::kTigerRight};
-  ASSERT_TRUE(bound->FromSamples(samples, scratch, &even));
-  ASSERT_TRUE(bound->Update(even, Tiger::kListen, /*hear left=*/0, scratch, &heard));
+  const bool ok = out->bound->FromSamples(samples, out->scratch, &out->even) &&
+                  out->bound->Update(out->even, Tiger::kListen, /*hear left=*/0, out->scratch,
+                                     &out->heard);
+  EXPECT_TRUE(ok);
+  return ok;
+}
+
+TEST(BeliefBound, TigersUpdateAfterOneListenIsEightyFiveToFifteen) {
+  const Tiger tiger;  // accuracy 0.85
+  TigerBeliefs t;
+  ASSERT_TRUE(TigerAfterOneListen(tiger, &t));
+  const BeliefBound& bound = *t.bound;
+  const BeliefBound::Belief& heard = t.heard;
   ASSERT_EQ(heard.states.size(), 2u);
   for (size_t k = 0; k < 2; ++k) {
     const double expected = heard.states[k] == 0 ? 0.85 : 0.15;  // state 0: tiger left
@@ -56,7 +74,7 @@ TEST(BeliefBound, TigersUpdateAfterOneListenIsEightyFiveToFifteen) {
   }
   // A second consistent listen: 0.85^2 / (0.85^2 + 0.15^2).
   BeliefBound::Belief twice;
-  ASSERT_TRUE(bound->Update(heard, Tiger::kListen, /*hear left=*/0, scratch, &twice));
+  ASSERT_TRUE(bound.Update(heard, Tiger::kListen, /*hear left=*/0, t.scratch, &twice));
   for (size_t k = 0; k < 2; ++k) {
     const double left = 0.7225 / (0.7225 + 0.0225);
     EXPECT_NEAR(twice.probabilities[k], twice.states[k] == 0 ? left : 1 - left, 1e-12);
@@ -86,13 +104,12 @@ TEST(BeliefBound, TigersLookaheadIsTheStepsRewardPlusTheDiscountedBoundAfterIt) 
   // restarts the problem (the even belief again); listening costs 1 and
   // hears either side with probability 1/2, each worth the same by symmetry.
   const Tiger tiger;
-  const std::shared_ptr<const BeliefBound> bound = Bound(tiger);
-  ASSERT_NE(bound, nullptr);
-  BeliefBound::Scratch scratch;
-  BeliefBound::Belief even, heard;
-  const std::vector<State> samples = {Tiger::kTigerLeft, Tiger::kTigerRight};
-  ASSERT_TRUE(bound->FromSamples(samples, scratch, &even));
-  ASSERT_TRUE(bound->Update(even, Tiger::kListen, /*hear left=*/0, scratch, &heard));
+  TigerBeliefs t;
+  ASSERT_TRUE(TigerAfterOneListen(tiger, &t));
+  const BeliefBound* bound = t.bound.get();
+  const BeliefBound::Belief& even = t.even;
+  const BeliefBound::Belief& heard = t.heard;
+  BeliefBound::Scratch& scratch = t.scratch;
   const double v_even = bound->Value(even);
   EXPECT_NEAR(bound->Lookahead(even, Tiger::kOpenLeft, scratch), -45 + 0.95 * v_even, 1e-9);
   EXPECT_NEAR(bound->Lookahead(even, Tiger::kOpenRight, scratch), -45 + 0.95 * v_even, 1e-9);
@@ -102,32 +119,12 @@ TEST(BeliefBound, TigersLookaheadIsTheStepsRewardPlusTheDiscountedBoundAfterIt) 
   EXPECT_NEAR(bound->Lookahead(even, Tiger::kListen, scratch), v_even, 1e-6);
 }
 
-struct Corridor {
-  std::string file;
-  int length;
-  double accuracy;
-  double optimum;
-};
-
-std::vector<Corridor> Corridors() {
-  std::ifstream in(std::string(POMCPE_MODELS_DIR) + "/corridors/optima.tsv");
-  std::vector<Corridor> out;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream fields(line);
-    Corridor c;
-    int horizon;
-    fields >> c.file >> c.length >> c.accuracy >> horizon >> c.optimum;
-    out.push_back(c);
-  }
-  return out;
-}
+using testing_corridors::Corridor;
 
 TEST(BeliefBound, OnEveryCorridorItIsTheExactOptimumFromBelow) {
   // optima.tsv holds each corridor's exact optimum over 80 steps; the
   // optimal plan ends within 2 L + 1 steps, so it is the discounted optimum.
-  const std::vector<Corridor> family = Corridors();
+  const std::vector<Corridor> family = testing_corridors::ReadOptima();
   ASSERT_EQ(family.size(), 8u);
   for (const Corridor& c : family) {
     SCOPED_TRACE(c.file);

@@ -9,45 +9,21 @@
 // form of walking west, sensing once, walking back and opening.
 
 #include <cmath>
-#include <fstream>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "domains/registry.h"
 #include "gtest/gtest.h"
+#include "tests/corridor_optima.h"
 #include "tests/exact_belief_value.h"
 
 namespace pomcpe {
 namespace {
 
-struct Corridor {
-  std::string file;
-  int length;
-  double accuracy;
-  int horizon;
-  double optimum;
-};
-
-std::string CorridorPath(const std::string& file) {
-  return std::string(POMCPE_MODELS_DIR) + "/corridors/" + file;
-}
-
-std::vector<Corridor> ReadOptima() {
-  std::ifstream in(CorridorPath("optima.tsv"));
-  std::vector<Corridor> out;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream fields(line);
-    Corridor c;
-    double blind;
-    fields >> c.file >> c.length >> c.accuracy >> c.horizon >> c.optimum >> blind;
-    out.push_back(c);
-  }
-  return out;
-}
+using testing_corridors::Corridor;
+using testing_corridors::CorridorPath;
+using testing_corridors::ReadOptima;
 
 std::unique_ptr<Model> Load(const Corridor& c) {
   absl::StatusOr<std::unique_ptr<Model>> model =
