@@ -56,8 +56,9 @@ class BeliefBound::Builder {
   double Best(const std::vector<double>& set, const Belief& b, size_t* which) const;
   void Successors(const Belief& b, int a) { bound_.Successors(b, a, scratch_); }
   // The successor for observation o after Successors(), normalised, without
-  // terminal states; false if it is empty.
-  bool Successor(int32_t o, Belief* out) const;
+  // terminal states, its states in increasing order (beliefs are told apart
+  // by their lists); false if it is empty.
+  bool Successor(int32_t o, Belief* out);
   // The fully observed MDP's optimal values after `sweeps` of value iteration.
   std::vector<double> MdpValues(int sweeps) const;
   // One point-based backup at b over alphas: appends the new vector to out.
@@ -157,8 +158,9 @@ void BeliefBound::Builder::BlindVectors() {
   }
 }
 
-bool BeliefBound::Builder::Successor(int32_t o, Belief* out) const {
+bool BeliefBound::Builder::Successor(int32_t o, Belief* out) {
   out->clear();
+  std::sort(per_obs_[o].begin(), per_obs_[o].end());
   double total = 0.0;
   for (const auto& [s, m] : per_obs_[o]) total += m;
   if (!(total > 0)) return false;
@@ -453,7 +455,13 @@ absl::StatusOr<std::shared_ptr<const BeliefBound>> BeliefBound::Build(
   builder.Perseus(limits.max_work);
   if (!builder.stop().ok()) return builder.stop();
   bound->num_beliefs_ = builder.belief_count();
-  bound->initial_value_ = bound->Value(start);
+  const size_t n = static_cast<size_t>(bound->num_states_);
+  const size_t count = bound->alphas_.size() / n;
+  bound->by_state_.resize(bound->alphas_.size());
+  for (size_t k = 0; k < count; ++k) {
+    for (size_t i = 0; i < n; ++i) bound->by_state_[i * count + k] = bound->alphas_[k * n + i];
+  }
+  bound->initial_value_ = bound->Value(start, scratch);
   return std::shared_ptr<const BeliefBound>(std::move(bound));
 }
 
@@ -515,19 +523,25 @@ void BeliefBound::Successors(const Belief& b, int a, Scratch& scratch) const {
       list.emplace_back(out.next, b.probabilities[k] * out.probability);
     }
   }
-  // Merge repeated next states, so each list is a sparse vector.
+  // Merge repeated next states, so each list is a sparse vector: the first
+  // entry of a state takes the later ones' mass (scratch.slot holds its
+  // position while its observation's list is merged, -1 otherwise).
+  std::vector<int32_t>& slot = scratch.slot;
+  if (slot.size() < static_cast<size_t>(num_states_)) slot.assign(num_states_, -1);
   for (int32_t o : seen_obs_) {
     std::vector<std::pair<int32_t, double>>& list = per_obs_[o];
-    std::sort(list.begin(), list.end());
     size_t w = 0;
     for (size_t r = 0; r < list.size(); ++r) {
-      if (w > 0 && list[w - 1].first == list[r].first) {
-        list[w - 1].second += list[r].second;
+      int32_t& at = slot[list[r].first];
+      if (at >= 0) {
+        list[at].second += list[r].second;
       } else {
+        at = static_cast<int32_t>(w);
         list[w++] = list[r];
       }
     }
     list.resize(w);
+    for (const auto& entry : list) slot[entry.first] = -1;
   }
 }
 
@@ -539,27 +553,38 @@ double BeliefBound::Lookahead(const Belief& b, int action, Scratch& scratch) con
   }
   // V is linear in the unnormalised belief: P(o) V(b^{a,o}) = max over
   // alpha of the mass's dot product with it.
-  const size_t n = static_cast<size_t>(num_states_);
   for (int32_t o : scratch.seen_obs) {
-    double best = -std::numeric_limits<double>::infinity();
-    for (size_t k = 0; k + n <= alphas_.size(); k += n) {
-      double v = 0.0;
-      for (const auto& [s, m] : scratch.per_obs[o]) v += alphas_[k + s] * m;
-      best = std::max(best, v);
-    }
-    value += gamma_ * best;
+    const std::vector<std::pair<int32_t, double>>& mass = scratch.per_obs[o];
+    value += gamma_ * MaxDot(mass.size(), [&](size_t j) { return mass[j]; }, scratch);
   }
   return value;
 }
 
+double BeliefBound::Value(const Belief& b, Scratch& scratch) const {
+  return MaxDot(b.states.size(),
+                [&](size_t j) { return std::make_pair(b.states[j], b.probabilities[j]); }, scratch);
+}
+
 double BeliefBound::Value(const Belief& b) const {
-  double best = -std::numeric_limits<double>::infinity();
-  const size_t n = static_cast<size_t>(num_states_);
-  for (size_t k = 0; k + n <= alphas_.size(); k += n) {
-    double v = 0.0;
-    for (size_t j = 0; j < b.states.size(); ++j) v += alphas_[k + b.states[j]] * b.probabilities[j];
-    best = std::max(best, v);
+  Scratch scratch;
+  return Value(b, scratch);
+}
+
+template <typename Entry>
+double BeliefBound::MaxDot(size_t entries, const Entry& entry, Scratch& scratch) const {
+  // State-major rows, so that each entry adds one contiguous row to every
+  // vector's sum: the loop the compiler turns into vector instructions.
+  const size_t count = static_cast<size_t>(num_vectors());
+  std::vector<double>& dots = scratch.dots;
+  dots.assign(count, 0.0);
+  double* __restrict sums = dots.data();
+  for (size_t j = 0; j < entries; ++j) {
+    const auto [state, mass] = entry(j);
+    const double* __restrict row = by_state_.data() + static_cast<size_t>(state) * count;
+    for (size_t k = 0; k < count; ++k) sums[k] += mass * row[k];
   }
+  double best = -std::numeric_limits<double>::infinity();
+  for (size_t k = 0; k < count; ++k) best = std::max(best, sums[k]);
   return best;
 }
 

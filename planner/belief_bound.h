@@ -91,6 +91,8 @@ class BeliefBound {
     // Successors: per observation, next states and their mass.
     std::vector<std::vector<std::pair<int32_t, double>>> per_obs;
     std::vector<int32_t> seen_obs;
+    std::vector<int32_t> slot;
+    std::vector<double> dots;  // one per alpha vector
   };
 
   // `gamma` in (0, 1): a discount of 1 has no finite blind values.
@@ -109,8 +111,9 @@ class BeliefBound {
   // observation has probability 0 there.
   bool Update(const Belief& b, int action, int observation, Scratch& scratch,
               Belief* out) const;
-  // V(b), the bound.
+  // V(b), the bound; the first form allocates its working memory.
   double Value(const Belief& b) const;
+  double Value(const Belief& b, Scratch& scratch) const;
   // The bound one step ahead of b with `action`:
   //   r(b, a) + gamma sum_o P(o | b, a) V(b^{a,o}),
   // a lower bound on the optimal Q(b, a).
@@ -141,6 +144,10 @@ class BeliefBound {
   // (scratch.seen_obs), the unnormalised mass over next states, each state
   // once (scratch.per_obs).
   void Successors(const Belief& b, int a, Scratch& scratch) const;
+  // max over alpha of sum_j mass_j alpha(state_j), where entry(j) returns
+  // the pair (state_j, mass_j) for j < entries.
+  template <typename Entry>
+  double MaxDot(size_t entries, const Entry& entry, Scratch& scratch) const;
   // Normalises scratch.mass over scratch.touched into out and clears both.
   bool Collect(Scratch& scratch, Belief* out) const;
 
@@ -152,7 +159,8 @@ class BeliefBound {
   absl::flat_hash_map<State, int32_t> index_;
   std::vector<size_t> offsets_;  // num_states * num_actions + 1
   std::vector<Outcome> outcomes_;
-  std::vector<double> alphas_;   // num_vectors x num_states, row-major
+  std::vector<double> alphas_;    // num_vectors x num_states, row-major
+  std::vector<double> by_state_;  // the same, num_states x num_vectors
   double initial_value_ = 0.0;
   int num_beliefs_ = 0;
   int64_t backups_ = 0;

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "planner/belief_bound_cache.h"
 #include "planner/root_parallel.h"
 #include "planner/shared_tree.h"
 #include "planner/tree_search.h"
@@ -97,7 +98,7 @@ absl::StatusOr<std::unique_ptr<Planner>> Planner::Create(
   std::shared_ptr<const BeliefBound> bound;
   if (o.leaf_value == LeafValue::kBeliefBound) {
     absl::StatusOr<std::shared_ptr<const BeliefBound>> built =
-        BeliefBound::Build(*model, o.gamma, BeliefBound::Limits(), interrupted);
+        SharedBeliefBound(model, o.gamma, interrupted);
     if (!built.ok()) {
       return absl::Status(built.status().code(),
                           absl::StrCat("planner option leaf_value belief_bound: ",

@@ -122,8 +122,9 @@ class Planner {
   // NaN defaults, and samples the root's particles from the model's initial
   // distribution. `model` must outlive nothing: the planner shares it.
   // With LeafValue::kBeliefBound the bound is built here (up to about a
-  // second); `interrupted` (may be empty) is asked as it goes and its first
-  // non-OK status is returned.
+  // second; planner/belief_bound_cache.h: once per model and discount while
+  // the model lives); `interrupted` (may be empty) is asked as it goes and
+  // its first non-OK status is returned.
   static absl::StatusOr<std::unique_ptr<Planner>> Create(
       std::shared_ptr<const Model> model, const PlannerOptions& options,
       const std::function<absl::Status()>& interrupted = nullptr);

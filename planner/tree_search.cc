@@ -63,7 +63,7 @@ double TreeSearch::Rollout(State s, uint64_t memory, int depth, double gamma_pow
 
 double TreeSearch::LeafValue(PathBeliefs& path, int depth, State s, uint64_t memory,
                              double gamma_pow, Rng& rng, int64_t& steps) const {
-  if (const BeliefBound::Belief* at = BeliefAt(path, depth)) return bound_->Value(*at);
+  if (const BeliefBound::Belief* at = BeliefAt(path, depth)) return bound_->Value(*at, path.scratch);
   return Rollout(s, memory, depth, gamma_pow, rng, steps);
 }
 
@@ -133,7 +133,6 @@ TreeSearch::SimResult TreeSearch::Simulate(State s, int32_t b, int depth, double
   max_depth_seen_ = std::max(max_depth_seen_, depth);
   if (tree_.belief(b).first_action < 0) {  // expansion, then the rollout
     tree_.Expand(b);
-    SeedFromBound(b, path_, depth);
     ++tree_.belief(b).visits;
     return {LeafValue(path_, depth, s, tree_.belief(b).memory, gamma_pow, rng_, steps_), 0.0};
   }
@@ -141,6 +140,7 @@ TreeSearch::SimResult TreeSearch::Simulate(State s, int32_t b, int depth, double
   // Selection. H(b) is fixed while this simulation is below b (its particle
   // went in before): read once for the selection and the backup.
   const double hb = entropy_ ? tree_.belief(b).particles.entropy() : 0.0;
+  if (tree_.belief(b).visits == 1) SeedFromBound(b, path_, depth);
   const int a = selection_.Select(tree_, b, hb, SelectionScale(), rng_);
   const int32_t an = tree_.belief(b).first_action + a;
   const ModelStepResult stepped = ModelStep(s, tree_.belief(b).memory, a, rng_, steps_);

@@ -139,10 +139,12 @@ class TreeSearch {
   // the rollout when there is no bound or the filter lost the path.
   double LeafValue(PathBeliefs& path, int depth, State s, uint64_t memory, double gamma_pow,
                    Rng& rng, int64_t& steps) const;
-  // Just expanded b at `depth`: with a bound, each action starts at the
-  // bound's one-step lookahead (BeliefBound::Lookahead) as one visit whose
-  // particle went nowhere, so that selection starts from what the bound
-  // knows instead of trying every action once.
+  // The first selection at b (at `depth`, visited once, when it was
+  // expanded): with a bound, each action starts at the bound's one-step
+  // lookahead (BeliefBound::Lookahead) as one visit whose particle went
+  // nowhere, so that selection starts from what the bound knows instead of
+  // trying every action once. Not at the expansion: most leaves are never
+  // visited again, and the lookaheads are most of the bound's cost.
   void SeedFromBound(int32_t b, PathBeliefs& path, int depth);
   // Filters the path's belief at `depth` through (action, observation) into
   // level depth + 1. Nothing without a bound.

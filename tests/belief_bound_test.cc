@@ -19,6 +19,7 @@
 #include "domains/tiger.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "planner/belief_bound_cache.h"
 #include "planner/planner.h"
 #include "tests/corridor_optima.h"
 
@@ -256,6 +257,43 @@ double PlayCorridor(const std::shared_ptr<const Model>& model, const PlannerOpti
     s = r.next;
   }
   return total;
+}
+
+TEST(BeliefBound, IsBuiltOncePerModelAndDiscountWhileTheModelLives) {
+  const std::shared_ptr<const Model> tiger = std::make_shared<Tiger>();
+  absl::StatusOr<std::shared_ptr<const BeliefBound>> first = SharedBeliefBound(tiger, 0.95);
+  absl::StatusOr<std::shared_ptr<const BeliefBound>> again = SharedBeliefBound(tiger, 0.95);
+  ASSERT_TRUE(first.ok() && again.ok());
+  EXPECT_EQ(first->get(), again->get());
+  // Another discount is another bound, worth less at the start.
+  absl::StatusOr<std::shared_ptr<const BeliefBound>> shorter = SharedBeliefBound(tiger, 0.75);
+  ASSERT_TRUE(shorter.ok());
+  EXPECT_NE(shorter->get(), first->get());
+  EXPECT_LT((*shorter)->initial_value(), (*first)->initial_value());
+  // An equal model is another model: its own bound, equal in value.
+  const std::shared_ptr<const Model> twin = std::make_shared<Tiger>();
+  absl::StatusOr<std::shared_ptr<const BeliefBound>> twins = SharedBeliefBound(twin, 0.95);
+  ASSERT_TRUE(twins.ok());
+  EXPECT_NE(twins->get(), first->get());
+  EXPECT_DOUBLE_EQ((*twins)->initial_value(), (*first)->initial_value());
+  // Planners of the model share it: the bound outlives none of them.
+  PlannerOptions options;
+  options.leaf_value = LeafValue::kBeliefBound;
+  ASSERT_TRUE(Planner::Create(tiger, options).ok());
+  EXPECT_EQ(SharedBeliefBound(tiger, 0.95)->get(), first->get());
+}
+
+TEST(BeliefBound, AnInterruptedBuildIsNotRememberedAsTheModelsBound) {
+  const std::shared_ptr<const Model> model = File("milos-aaai97.pomdp");
+  ASSERT_NE(model, nullptr);
+  auto stop = [] { return absl::DeadlineExceededError("out of time"); };
+  absl::StatusOr<std::shared_ptr<const BeliefBound>> cut =
+      SharedBeliefBound(model, model->discount(), stop);
+  EXPECT_EQ(cut.status().code(), absl::StatusCode::kDeadlineExceeded);
+  absl::StatusOr<std::shared_ptr<const BeliefBound>> whole =
+      SharedBeliefBound(model, model->discount());
+  ASSERT_TRUE(whole.ok()) << whole.status();
+  EXPECT_GT((*whole)->initial_value(), 40.0);  // milos: SARSOP's lower bound is 49.61
 }
 
 TEST(BeliefBound, WithItTheSearchWalksToTheSensorAndBackWhereRolloutsDoNot) {
