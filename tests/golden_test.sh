@@ -30,6 +30,9 @@ configs=(
   "rocksample_pomcpe_threads|--domain=rocksample --params=n=7,k=8 --sims_per_step=1000 --episodes=3 --search_threads=2"
   "file_tiger95|--domain=pomdp_file --params=path=$models/tiger.95.pomdp --max_steps=90 --sims_per_step=1000 --episodes=4"
   "file_4x3_random|--domain=pomdp_file --params=path=$models/4x3.95.pomdp,rollout=random --max_steps=90 --sims_per_step=1000 --episodes=3"
+  "file_4x3_bound|--domain=pomdp_file --params=path=$models/4x3.95.pomdp --leaf_value=belief_bound --algorithm=pomcp --max_steps=30 --sims_per_step=1000 --episodes=2"
+  "corridor_bound_pomcpe|--domain=pomdp_file --params=path=$models/corridors/corridor-L6-p0.9.pomdp --leaf_value=belief_bound --max_steps=40 --sims_per_step=1000 --episodes=2"
+  "tiger_bound_threads|--domain=tiger --leaf_value=belief_bound --algorithm=pomcp --max_steps=30 --sims_per_step=1000 --episodes=2 --search_threads=2"
   "tag_plugin|--domain_plugins=$plugins/tag/tag.so --domain=tag --max_steps=60 --sims_per_step=2000 --episodes=4"
   "laser_tag_plugin|--domain_plugins=$plugins/laser_tag/laser_tag.so --domain=laser_tag --max_steps=30 --sims_per_step=500 --episodes=2"
 )

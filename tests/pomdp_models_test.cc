@@ -4,6 +4,7 @@
 // models/SOURCES.md (and reference-values.tsv), and a handful of entries per
 // file, read off the file by hand, come out as written.
 
+#include <algorithm>
 #include <cctype>
 #include <chrono>
 #include <fstream>
@@ -121,6 +122,36 @@ TEST(PomdpModels, NoisyOneDRowsAreRenormalisedToExactDistributions) {
       total += p->transition.value[k];
     }
     EXPECT_NEAR(total, 1.0, 1e-15) << "row " << r;
+  }
+}
+
+TEST(PomdpModels, ARowIsDividedByItsSumTakenInColumnOrderSoEveryProcessReadsTheSameNumbers) {
+  // Summed in another order these rows come to 0.9999999999999998 ..
+  // 1.0000000000000002; a sum in the order of a hash map's iteration, which
+  // changes with the process's hash seed, made the probabilities (and the
+  // belief bound built from them) differ in the last bit between runs.
+  const std::vector<std::vector<double>> rows = {
+      {0.03, 0.07, 0.11, 0.13, 0.17, 0.19, 0.06, 0.09, 0.08, 0.07},
+      {0.19, 0.08, 0.03, 0.17, 0.07, 0.13, 0.11, 0.07, 0.06, 0.09},
+      {0.07, 0.13, 0.09, 0.19, 0.03, 0.06, 0.17, 0.08, 0.11, 0.07}};
+  std::string text =
+      "discount: 0.9\nvalues: reward\nstates: 10\nactions: go\nobservations: o\n"
+      "T: go identity\nO: go uniform\n";
+  for (size_t r = 0; r < rows.size(); ++r) {
+    absl::StrAppend(&text, "T: go : ", r, "\n");
+    for (double v : rows[r]) absl::StrAppend(&text, v, " ");
+    text += "\n";
+  }
+  absl::StatusOr<Pomdp> p = ParsePomdp(text, "sums.pomdp");
+  ASSERT_TRUE(p.ok()) << p.status();
+  for (size_t r = 0; r < rows.size(); ++r) {
+    double total = 0;
+    for (double v : rows[r]) total += v;
+    for (size_t next = 0; next < rows[r].size(); ++next) {
+      EXPECT_EQ(p->T(0, static_cast<int>(r), static_cast<int>(next)),
+                std::min(1.0, rows[r][next] / total))
+          << "row " << r << ", next state " << next;
+    }
   }
 }
 

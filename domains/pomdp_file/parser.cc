@@ -708,6 +708,7 @@ absl::Status Parser::Finish() {
     const char* matrix = which == 0 ? "T" : "O";
     const char* state_role = which == 0 ? "state" : "next state";
     std::vector<double> scale(rows, 1.0);  // each row's sum
+    std::vector<std::pair<int32_t, double>> by_column;
     for (int64_t r = 0; r < rows; ++r) {
       POMCPE_RETURN_IF_ERROR(Work(end, 1));
       const int a = static_cast<int>(r / n);
@@ -715,7 +716,12 @@ absl::Status Parser::Finish() {
       const RowStore::Row* row = store.Find(r);
       double total = 0;
       if (row != nullptr) {
-        for (const auto& [c, v] : row->entries) total += v;
+        // Summed in column order: the hash map's order changes from one
+        // process to the next, and with it the sum's last bit, which every
+        // probability of the row is divided by.
+        by_column.assign(row->entries.begin(), row->entries.end());
+        std::sort(by_column.begin(), by_column.end());
+        for (const auto& [c, v] : by_column) total += v;
       }
       if (std::abs(total - 1) <= limits_.sum_tolerance) {
         scale[r] = total;
