@@ -52,8 +52,8 @@ class BeliefBound::Builder {
     return set.data() + k * static_cast<size_t>(n());
   }
   size_t Count(const std::vector<double>& set) const { return set.size() / n(); }
-  // The best value over `set` at b, and which vector gives it.
-  double Best(const std::vector<double>& set, const Belief& b, size_t* which) const;
+  // The best value over the current vectors at b, and which vector gives it.
+  double Best(const Belief& b, size_t* which);
   void Successors(const Belief& b, int a) { bound_.Successors(b, a, scratch_); }
   // The successor for observation o after Successors(), normalised, without
   // terminal states, its states in increasing order (beliefs are told apart
@@ -156,6 +156,7 @@ void BeliefBound::Builder::BlindVectors() {
     }
     alphas.insert(alphas.end(), v.begin(), v.end());
   }
+  bound_.IndexByState();
 }
 
 bool BeliefBound::Builder::Successor(int32_t o, Belief* out) {
@@ -288,18 +289,10 @@ void BeliefBound::Builder::ReachableBeliefs(const Belief& start, int max_beliefs
   }
 }
 
-double BeliefBound::Builder::Best(const std::vector<double>& set, const Belief& b,
-                                  size_t* which) const {
-  double best = -std::numeric_limits<double>::infinity();
-  *which = 0;
-  for (size_t k = 0; k < Count(set); ++k) {
-    const double v = Dot(Alpha(set, k), b);
-    if (v > best) {
-      best = v;
-      *which = k;
-    }
-  }
-  return best;
+double BeliefBound::Builder::Best(const Belief& b, size_t* which) {
+  return bound_.MaxDot(
+      b.states.size(), [&](size_t j) { return std::make_pair(b.states[j], b.probabilities[j]); },
+      scratch_, which);
 }
 
 void BeliefBound::Builder::Backup(const Belief& b, std::vector<double>* out) {
@@ -308,7 +301,7 @@ void BeliefBound::Builder::Backup(const Belief& b, std::vector<double>* out) {
   int best_action = 0;
   std::vector<size_t> best_choice, choice;
   size_t fallback = 0;
-  Best(alphas, b, &fallback);
+  Best(b, &fallback);
   for (int a = 0; a < actions(); ++a) {
     Successors(b, a);
     choice.assign(per_obs_.size(), fallback);
@@ -317,18 +310,10 @@ void BeliefBound::Builder::Backup(const Belief& b, std::vector<double>* out) {
       value += b.probabilities[k] * bound_.rewards_[static_cast<size_t>(b.states[k]) * actions() + a];
     }
     for (int32_t o : seen_obs_) {
-      double best = -std::numeric_limits<double>::infinity();
-      bound_.work_ += static_cast<int64_t>(Count(alphas) * per_obs_[o].size());
-      for (size_t j = 0; j < Count(alphas); ++j) {
-        const double* alpha = Alpha(alphas, j);
-        double v = 0.0;
-        for (const auto& [s, m] : per_obs_[o]) v += m * alpha[s];
-        if (v > best) {
-          best = v;
-          choice[o] = j;
-        }
-      }
-      value += gamma_ * best;
+      const std::vector<std::pair<int32_t, double>>& mass = per_obs_[o];
+      bound_.work_ += static_cast<int64_t>(Count(alphas) * mass.size());
+      value += gamma_ * bound_.MaxDot(mass.size(), [&](size_t j) { return mass[j]; }, scratch_,
+                                      &choice[o]);
     }
     if (value > best_value) {
       best_value = value;
@@ -358,7 +343,7 @@ void BeliefBound::Builder::Perseus(int64_t max_work) {
   const size_t m = beliefs_.size();
   std::vector<double> value(m);
   size_t unused;
-  for (size_t k = 0; k < m; ++k) value[k] = Best(alphas, beliefs_[k], &unused);
+  for (size_t k = 0; k < m; ++k) value[k] = Best(beliefs_[k], &unused);
   // The order of the backups within a sweep comes from a fixed generator:
   // the bound is the same on every run.
   Rng rng(0x9e3779b97f4a7c15ULL);
@@ -383,7 +368,7 @@ void BeliefBound::Builder::Perseus(int64_t max_work) {
         // Keep the old vector that is best here, so no belief loses value.
         next.resize(base);
         size_t which;
-        Best(alphas, b, &which);
+        Best(b, &which);
         next.insert(next.end(), Alpha(alphas, which), Alpha(alphas, which) + n());
       }
       const double* added = next.data() + base;
@@ -402,6 +387,7 @@ void BeliefBound::Builder::Perseus(int64_t max_work) {
       value[k] = std::max(value[k], improved[k]);
     }
     alphas.swap(next);
+    bound_.IndexByState();
     if (rise > tolerance) continue;
     // A sweep closes a belief as soon as some new vector keeps its value,
     // without backing it up; a sweep without a rise is therefore no proof
@@ -420,6 +406,7 @@ void BeliefBound::Builder::Perseus(int64_t max_work) {
     }
     if (added.empty()) break;
     alphas.insert(alphas.end(), added.begin(), added.end());
+    bound_.IndexByState();
   }
 }
 
@@ -455,12 +442,6 @@ absl::StatusOr<std::shared_ptr<const BeliefBound>> BeliefBound::Build(
   builder.Perseus(limits.max_work);
   if (!builder.stop().ok()) return builder.stop();
   bound->num_beliefs_ = builder.belief_count();
-  const size_t n = static_cast<size_t>(bound->num_states_);
-  const size_t count = bound->alphas_.size() / n;
-  bound->by_state_.resize(bound->alphas_.size());
-  for (size_t k = 0; k < count; ++k) {
-    for (size_t i = 0; i < n; ++i) bound->by_state_[i * count + k] = bound->alphas_[k * n + i];
-  }
   bound->initial_value_ = bound->Value(start, scratch);
   return std::shared_ptr<const BeliefBound>(std::move(bound));
 }
@@ -570,8 +551,18 @@ double BeliefBound::Value(const Belief& b) const {
   return Value(b, scratch);
 }
 
+void BeliefBound::IndexByState() {
+  const size_t n = static_cast<size_t>(num_states_);
+  const size_t count = alphas_.size() / n;
+  by_state_.resize(alphas_.size());
+  for (size_t k = 0; k < count; ++k) {
+    for (size_t i = 0; i < n; ++i) by_state_[i * count + k] = alphas_[k * n + i];
+  }
+}
+
 template <typename Entry>
-double BeliefBound::MaxDot(size_t entries, const Entry& entry, Scratch& scratch) const {
+double BeliefBound::MaxDot(size_t entries, const Entry& entry, Scratch& scratch,
+                           size_t* which) const {
   // State-major rows, so that each entry adds one contiguous row to every
   // vector's sum: the loop the compiler turns into vector instructions.
   const size_t count = static_cast<size_t>(num_vectors());
@@ -584,7 +575,16 @@ double BeliefBound::MaxDot(size_t entries, const Entry& entry, Scratch& scratch)
     for (size_t k = 0; k < count; ++k) sums[k] += mass * row[k];
   }
   double best = -std::numeric_limits<double>::infinity();
-  for (size_t k = 0; k < count; ++k) best = std::max(best, sums[k]);
+  if (which == nullptr) {
+    for (size_t k = 0; k < count; ++k) best = std::max(best, sums[k]);
+    return best;
+  }
+  for (size_t k = 0; k < count; ++k) {
+    if (sums[k] > best) {  // the first of equal values, as the builder always chose
+      best = sums[k];
+      *which = k;
+    }
+  }
   return best;
 }
 

@@ -145,9 +145,13 @@ class BeliefBound {
   // once (scratch.per_obs).
   void Successors(const Belief& b, int a, Scratch& scratch) const;
   // max over alpha of sum_j mass_j alpha(state_j), where entry(j) returns
-  // the pair (state_j, mass_j) for j < entries.
+  // the pair (state_j, mass_j) for j < entries; *which (if not null) is set
+  // to the first vector that attains it.
   template <typename Entry>
-  double MaxDot(size_t entries, const Entry& entry, Scratch& scratch) const;
+  double MaxDot(size_t entries, const Entry& entry, Scratch& scratch,
+                size_t* which = nullptr) const;
+  // Rebuilds by_state_ from alphas_; after every change of alphas_.
+  void IndexByState();
   // Normalises scratch.mass over scratch.touched into out and clears both.
   bool Collect(Scratch& scratch, Belief* out) const;
 
