@@ -329,16 +329,19 @@ absl::StatusOr<pomcpe::v1::ExperimentSummary> RunExperiment(
   absl::StatusOr<std::unique_ptr<Model>> made = MakeModel(config.domain, config.params);
   if (!made.ok()) return made.status();
   std::shared_ptr<const Model> model = *std::move(made);
-  // Fail early on bad options rather than in every worker.
-  if (absl::StatusOr<std::unique_ptr<Planner>> probe = Planner::Create(model, config.planner);
-      !probe.ok()) {
-    return probe.status();
+  // Fail early on bad options rather than in every worker; the episodes
+  // and the summary use the leaf value the probe chose (LeafValue::kAuto).
+  ExperimentConfig resolved = config;
+  {
+    absl::StatusOr<std::unique_ptr<Planner>> probe = Planner::Create(model, config.planner);
+    if (!probe.ok()) return probe.status();
+    resolved.planner.leaf_value = (*probe)->options().leaf_value;
   }
   const auto start = std::chrono::steady_clock::now();
   auto results = RunEpisodesInParallel(
       config.episodes, config.threads,
       [&](int i) {
-        PlannerOptions options = config.planner;
+        PlannerOptions options = resolved.planner;
         options.seed = PlannerSeed(config.seed, i);
         return RunEpisode(model, options, config.sims_per_step, config.time_per_step,
                           config.max_steps, WorldSeed(config.seed, i));
@@ -347,7 +350,7 @@ absl::StatusOr<pomcpe::v1::ExperimentSummary> RunExperiment(
   if (!results.ok()) return results.status();
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return Summarize(config, *model, *results, wall);
+  return Summarize(resolved, *model, *results, wall);
 }
 
 absl::StatusOr<EpisodeResult> TraceEpisode(const ExperimentConfig& config, int episode,

@@ -79,6 +79,11 @@ class BeliefBound::Builder {
 };
 
 absl::Status BeliefBound::Builder::Tables(const Model& model, const Limits& limits) {
+  if (model.num_states() > limits.max_states) {  // before listing millions of states
+    return absl::FailedPreconditionError(absl::StrCat(
+        "the belief bound needs at most ", limits.max_states, " states; ", model.name(),
+        " has ", model.num_states()));
+  }
   const std::vector<State> states = model.States();
   if (static_cast<int64_t>(states.size()) > limits.max_states) {
     return absl::FailedPreconditionError(absl::StrCat(
@@ -438,6 +443,7 @@ absl::StatusOr<std::shared_ptr<const BeliefBound>> BeliefBound::Build(
     start.probabilities.push_back(p);
   }
   builder.BlindVectors();
+  bound->blind_initial_value_ = bound->Value(start, scratch);
   builder.ReachableBeliefs(start, std::max(1, limits.max_beliefs));
   builder.Perseus(limits.max_work);
   if (!builder.stop().ok()) return builder.stop();

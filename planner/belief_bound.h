@@ -119,8 +119,11 @@ class BeliefBound {
   // a lower bound on the optimal Q(b, a).
   double Lookahead(const Belief& b, int action, Scratch& scratch) const;
 
-  // The bound at the model's initial distribution.
+  // The bound at the model's initial distribution, and the best value
+  // there of repeating one action forever, where the backups started: the
+  // two are equal when the backups raised nothing at the start.
   double initial_value() const { return initial_value_; }
+  double blind_initial_value() const { return blind_initial_value_; }
   int num_vectors() const { return static_cast<int>(alphas_.size() / num_states_); }
   int num_beliefs() const { return num_beliefs_; }
   int64_t backups() const { return backups_; }
@@ -166,6 +169,7 @@ class BeliefBound {
   std::vector<double> alphas_;    // num_vectors x num_states, row-major
   std::vector<double> by_state_;  // the same, num_states x num_vectors
   double initial_value_ = 0.0;
+  double blind_initial_value_ = 0.0;
   int num_beliefs_ = 0;
   int64_t backups_ = 0;
   int64_t work_ = 0;

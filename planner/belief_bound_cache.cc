@@ -70,4 +70,23 @@ absl::StatusOr<std::shared_ptr<const BeliefBound>> SharedBeliefBound(
   return TheCache().Keep(model, gamma, *std::move(built));
 }
 
+absl::StatusOr<std::shared_ptr<const BeliefBound>> AutomaticBeliefBound(
+    const std::shared_ptr<const Model>& model, double gamma,
+    const std::function<absl::Status()>& interrupted) {
+  if (!model->enumerable() || !(gamma > 0 && gamma < 1)) return nullptr;
+  const int64_t states = model->num_states();
+  if (states <= 0 || states > kAutomaticBoundMaxStates) return nullptr;
+  absl::StatusOr<std::shared_ptr<const BeliefBound>> bound =
+      SharedBeliefBound(model, gamma, interrupted);
+  if (!bound.ok()) {
+    if (interrupted != nullptr && !interrupted().ok()) return bound.status();
+    return nullptr;
+  }
+  // Raised by more than the blind values' own error (they are iterated to
+  // 1e-10 of their scale): 1e-6 of the range of discounted returns.
+  const double tolerance = 1e-6 * (model->max_reward() - model->min_reward()) / (1.0 - gamma);
+  if (!((*bound)->initial_value() > (*bound)->blind_initial_value() + tolerance)) return nullptr;
+  return bound;
+}
+
 }  // namespace pomcpe

@@ -15,6 +15,7 @@
 #ifndef POMCPE_PLANNER_BELIEF_BOUND_CACHE_H_
 #define POMCPE_PLANNER_BELIEF_BOUND_CACHE_H_
 
+#include <cstdint>
 #include <functional>
 #include <memory>
 
@@ -30,6 +31,23 @@ namespace pomcpe {
 // interrupted build may succeed with more time). Thread-safe; two callers
 // that miss at once may both build, and the first to finish is kept.
 absl::StatusOr<std::shared_ptr<const BeliefBound>> SharedBeliefBound(
+    const std::shared_ptr<const Model>& model, double gamma,
+    const std::function<absl::Status()>& interrupted = nullptr);
+
+// LeafValue::kAuto's choice: the shared bound of `model` at `gamma` where it
+// is worth reading at the leaves, else null (rollouts). Worth it when
+//  - the model lists its distributions, gamma is in (0, 1) and the model
+//    has at most kAutomaticBoundMaxStates states: the search filters the
+//    exact belief along every simulation and reads every vector at each
+//    new node, a cost that grows with the states (RockSample(7,8), 12 544
+//    states: about 25 times a rollout's);
+//  - the build succeeds (a refusal means rollouts; an interruption is
+//    returned, as the caller's deadline has passed);
+//  - the backups raised the bound at the start above the best blind
+//    policy's value there (by more than 1e-6 of the range of discounted
+//    returns): otherwise the leaves would carry nothing a rollout does not.
+inline constexpr int64_t kAutomaticBoundMaxStates = 1000;
+absl::StatusOr<std::shared_ptr<const BeliefBound>> AutomaticBeliefBound(
     const std::shared_ptr<const Model>& model, double gamma,
     const std::function<absl::Status()>& interrupted = nullptr);
 

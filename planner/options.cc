@@ -20,6 +20,7 @@ absl::Status ApplyVariant(absl::string_view variant, PlannerOptions* o) {
     o->entropy_gamma_discount = false;
     o->recommendation = Recommendation::kQ;
     o->shaping = 0;
+    o->leaf_value = LeafValue::kRollout;
     return absl::OkStatus();
   }
   if (variant == "default") {
@@ -33,6 +34,7 @@ absl::Status ApplyVariant(absl::string_view variant, PlannerOptions* o) {
     o->entropy_gamma_discount = defaults.entropy_gamma_discount;
     o->recommendation = defaults.recommendation;
     o->shaping = defaults.shaping;
+    o->leaf_value = defaults.leaf_value;
     return absl::OkStatus();
   }
   if (variant == "custom") return absl::OkStatus();
@@ -54,7 +56,9 @@ constexpr std::pair<Recommendation, const char*> kRecommendations[] = {
 constexpr std::pair<ValueScale, const char*> kValueScales[] = {
     {ValueScale::kAbsolute, "absolute"}, {ValueScale::kTreeRange, "tree_range"}};
 constexpr std::pair<LeafValue, const char*> kLeafValues[] = {
-    {LeafValue::kRollout, "rollout"}, {LeafValue::kBeliefBound, "belief_bound"}};
+    {LeafValue::kAuto, "auto"},
+    {LeafValue::kRollout, "rollout"},
+    {LeafValue::kBeliefBound, "belief_bound"}};
 constexpr std::pair<ParallelSearch, const char*> kParallelSearches[] = {
     {ParallelSearch::kRootTrees, "root_trees"}, {ParallelSearch::kSharedTree, "shared_tree"}};
 

@@ -66,6 +66,12 @@ enum class ValueScale {
 
 // How the search values a belief node it has just added to the tree.
 enum class LeafValue {
+  // kBeliefBound where planner/belief_bound_cache.h's AutomaticBeliefBound
+  // finds the bound worth it (it can be built, the model is small enough
+  // for the exact filter, and the bound says more at the start than a blind
+  // policy), else kRollout. Planner::Create resolves it: a planner's
+  // options() hold the choice made.
+  kAuto,
   // A rollout from the simulated state to the horizon: random actions, or
   // the model's rollout policy.
   kRollout,

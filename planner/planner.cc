@@ -91,12 +91,19 @@ absl::StatusOr<std::unique_ptr<Planner>> Planner::Create(
   }
   if (std::isnan(o.gamma)) o.gamma = model->discount();
   if (o.min_particles == -1) o.min_particles = o.particles;
-  if (o.recommendation == Recommendation::kAuto) {
-    o.recommendation = DefaultRecommendation(o.algorithm, o.leaf_value);
-  }
   if (absl::Status s = Validate(*model, o); !s.ok()) return s;
   std::shared_ptr<const BeliefBound> bound;
-  if (o.leaf_value == LeafValue::kBeliefBound) {
+  if (o.leaf_value == LeafValue::kAuto) {
+    absl::StatusOr<std::shared_ptr<const BeliefBound>> chosen =
+        AutomaticBeliefBound(model, o.gamma, interrupted);
+    if (!chosen.ok()) {
+      return absl::Status(chosen.status().code(),
+                          absl::StrCat("planner option leaf_value auto: ",
+                                       chosen.status().message()));
+    }
+    bound = *std::move(chosen);
+    o.leaf_value = bound != nullptr ? LeafValue::kBeliefBound : LeafValue::kRollout;
+  } else if (o.leaf_value == LeafValue::kBeliefBound) {
     absl::StatusOr<std::shared_ptr<const BeliefBound>> built =
         SharedBeliefBound(model, o.gamma, interrupted);
     if (!built.ok()) {
@@ -105,6 +112,10 @@ absl::StatusOr<std::unique_ptr<Planner>> Planner::Create(
                                        built.status().message()));
     }
     bound = *std::move(built);
+  }
+  // After the leaf value: the recommendation depends on it.
+  if (o.recommendation == Recommendation::kAuto) {
+    o.recommendation = DefaultRecommendation(o.algorithm, o.leaf_value);
   }
   if (o.search_threads > 1 && o.parallel_search == ParallelSearch::kSharedTree) {
     // planner/shared_tree.cc: one tree, search_threads generators.

@@ -113,7 +113,8 @@ double DefaultEntropyWeight(const Model& model, ValueScale scale = ValueScale::k
 
 // What Recommendation::kAuto resolves to: argmax Q for POMCP, and for
 // POMCPe with leaves valued by the belief bound; argmax visits for POMCPe
-// with rollouts (decisions/0008 and 0013 say why).
+// with rollouts (decisions/0008 and 0013 say why). `leaf` is the resolved
+// choice, never LeafValue::kAuto (Planner::options() holds it).
 Recommendation DefaultRecommendation(Algorithm algorithm, LeafValue leaf);
 
 class Planner {

@@ -296,6 +296,62 @@ TEST(BeliefBound, AnInterruptedBuildIsNotRememberedAsTheModelsBound) {
   EXPECT_GT((*whole)->initial_value(), 40.0);  // milos: SARSOP's lower bound is 49.61
 }
 
+TEST(BeliefBound, LeafValueAutoTakesTheBoundWhereItSaysSomethingAndRolloutsElsewhere) {
+  auto chosen = [](const std::shared_ptr<const Model>& model, absl::string_view variant) {
+    PlannerOptions options;  // POMCPe
+    options.leaf_value = LeafValue::kAuto;
+    if (variant == "thesis") EXPECT_TRUE(ApplyVariant(variant, &options).ok());
+    absl::StatusOr<std::unique_ptr<Planner>> planner = Planner::Create(model, options);
+    EXPECT_TRUE(planner.ok()) << planner.status();
+    return planner.ok() ? std::make_pair((*planner)->options().leaf_value,
+                                         (*planner)->options().recommendation)
+                        : std::make_pair(LeafValue::kAuto, Recommendation::kAuto);
+  };
+  const std::shared_ptr<const Model> tiger = std::make_shared<Tiger>();
+  EXPECT_EQ(chosen(tiger, "default"), std::make_pair(LeafValue::kBeliefBound, Recommendation::kQ));
+  // The thesis's form keeps its rollouts.
+  EXPECT_EQ(chosen(tiger, "thesis").first, LeafValue::kRollout);
+  // Discount 1: no bound.
+  const std::shared_ptr<const Model> concert = File("concert.pomdp");
+  ASSERT_NE(concert, nullptr);
+  EXPECT_EQ(chosen(concert, "default"),
+            std::make_pair(LeafValue::kRollout, Recommendation::kVisits));
+  // 12 544 states: over kAutomaticBoundMaxStates, refused before any build.
+  absl::StatusOr<std::unique_ptr<Model>> rocksample = MakeModel("rocksample", "n=7,k=8");
+  ASSERT_TRUE(rocksample.ok());
+  EXPECT_EQ(chosen(std::shared_ptr<const Model>(*std::move(rocksample)), "default").first,
+            LeafValue::kRollout);
+  // A model whose best plan is blind (one state; "stay" pays 1, "leave"
+  // pays 0): the backups raise nothing at the start, so the leaves would
+  // carry nothing a rollout does not.
+  const std::string path = ::testing::TempDir() + "/blind.pomdp";
+  {
+    std::ofstream out(path);
+    out << "discount: 0.9\nvalues: reward\nstates: 1\nactions: stay leave\n"
+           "observations: o\nT: * identity\nO: * uniform\nR: stay : * : * : * 1\n";
+  }
+  absl::StatusOr<std::unique_ptr<Model>> blind = MakeModel("pomdp_file", "path=" + path);
+  ASSERT_TRUE(blind.ok()) << blind.status();
+  const std::shared_ptr<const Model> blind_model(*std::move(blind));
+  absl::StatusOr<std::shared_ptr<const BeliefBound>> bound =
+      SharedBeliefBound(blind_model, blind_model->discount());
+  ASSERT_TRUE(bound.ok());
+  EXPECT_NEAR((*bound)->initial_value(), 10.0, 1e-6);  // 1 / (1 - 0.9)
+  EXPECT_NEAR((*bound)->initial_value(), (*bound)->blind_initial_value(), 1e-9);
+  EXPECT_EQ(chosen(blind_model, "default").first, LeafValue::kRollout);
+}
+
+TEST(BeliefBound, LeafValueAutoReturnsAnInterruptionAsTheCallersDeadline) {
+  const std::shared_ptr<const Model> model = File("milos-aaai97.pomdp");
+  ASSERT_NE(model, nullptr);
+  PlannerOptions options;
+  options.leaf_value = LeafValue::kAuto;
+  absl::StatusOr<std::unique_ptr<Planner>> planner = Planner::Create(
+      model, options, [] { return absl::DeadlineExceededError("out of time"); });
+  EXPECT_EQ(planner.status().code(), absl::StatusCode::kDeadlineExceeded);
+  EXPECT_THAT(std::string(planner.status().message()), HasSubstr("leaf_value auto"));
+}
+
 TEST(BeliefBound, WithItTheSearchWalksToTheSensorAndBackWhereRolloutsDoNot) {
   // corridor-L10-p1: the sensor nine cells from the doors; optimum 25.28.
   // The file's default MDP rollout never opens a door (-19.67 over 80

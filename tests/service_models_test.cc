@@ -143,7 +143,24 @@ TEST_F(ServiceModelsTest, ASessionValuesLeavesByTheBeliefBoundWhenAskedAndSaysWh
   request.mutable_planner()->set_leaf_value("exact");
   s = stub_->CreateSession(Context().get(), request, &session);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
-  EXPECT_THAT(s.error_message(), HasSubstr("unknown leaf_value 'exact'; allowed: rollout, belief_bound"));
+  EXPECT_THAT(s.error_message(),
+              HasSubstr("unknown leaf_value 'exact'; allowed: auto, rollout, belief_bound"));
+
+  // "auto" takes the bound where it can be built and rollouts where not, and
+  // the echo says which (with the recommendation that goes with it).
+  request.mutable_planner()->set_leaf_value("auto");
+  s = stub_->CreateSession(Context().get(), request, &session);
+  ASSERT_TRUE(s.ok()) << s.error_message();
+  Remember(session);
+  EXPECT_EQ(session.planner().leaf_value(), "rollout");
+  EXPECT_EQ(session.planner().recommendation(), "visits");
+  request.set_model_text("");
+  request.set_params("path=sub/tiger.pomdp");
+  s = stub_->CreateSession(Context().get(), request, &session);
+  ASSERT_TRUE(s.ok()) << s.error_message();
+  Remember(session);
+  EXPECT_EQ(session.planner().leaf_value(), "belief_bound");
+  EXPECT_EQ(session.planner().recommendation(), "q");
 }
 
 TEST_F(ServiceModelsTest, PathsOutsideModelsDirAreRefused) {
