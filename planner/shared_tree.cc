@@ -154,7 +154,7 @@ void SharedTreeSearch::Simulate(State s, SearchThread& thread, TreeLock& tree_lo
     }
     // Selection, with the model's step outside the lock.
     const double hb = p.entropy_ ? tree.belief(b).particles.entropy() : 0.0;
-    if (tree.belief(b).visits == 1) p.SeedFromBound(b, thread.beliefs, depth);
+    if (p.Unseeded(b)) p.SeedFromBound(b, thread.beliefs, depth);
     const int a = p.selection_.Select(tree, b, hb, p.SelectionScale(), thread.rng);
     const int32_t an = tree.belief(b).first_action + a;
     const uint64_t memory = tree.belief(b).memory;

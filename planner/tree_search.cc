@@ -140,7 +140,7 @@ TreeSearch::SimResult TreeSearch::Simulate(State s, int32_t b, int depth, double
   // Selection. H(b) is fixed while this simulation is below b (its particle
   // went in before): read once for the selection and the backup.
   const double hb = entropy_ ? tree_.belief(b).particles.entropy() : 0.0;
-  if (tree_.belief(b).visits == 1) SeedFromBound(b, path_, depth);
+  if (Unseeded(b)) SeedFromBound(b, path_, depth);
   const int a = selection_.Select(tree_, b, hb, SelectionScale(), rng_);
   const int32_t an = tree_.belief(b).first_action + a;
   const ModelStepResult stepped = ModelStep(s, tree_.belief(b).memory, a, rng_, steps_);

@@ -139,13 +139,21 @@ class TreeSearch {
   // the rollout when there is no bound or the filter lost the path.
   double LeafValue(PathBeliefs& path, int depth, State s, uint64_t memory, double gamma_pow,
                    Rng& rng, int64_t& steps) const;
-  // The first selection at b (at `depth`, visited once, when it was
-  // expanded): with a bound, each action starts at the bound's one-step
+  // The first selection at b (at `depth`; visited once, when it was
+  // expanded, or not at all for a root SetRoot expanded): with a bound, each action starts at the bound's one-step
   // lookahead (BeliefBound::Lookahead) as one visit whose particle went
   // nowhere, so that selection starts from what the bound knows instead of
   // trying every action once. Not at the expansion: most leaves are never
   // visited again, and the lookaheads are most of the bound's cost.
   void SeedFromBound(int32_t b, PathBeliefs& path, int depth);
+  // Whether b's actions are as Expand left them, to be seeded before the
+  // first selection: at most one visit (its expansion; the root is expanded
+  // by SetRoot, unvisited) and none of its first action. Cheap: the second
+  // test runs only on a node visited at most once.
+  bool Unseeded(int32_t b) const {
+    const SearchTree::BeliefNode& node = tree_.belief(b);
+    return bound_ != nullptr && node.visits <= 1 && tree_.action(node.first_action).visits == 0;
+  }
   // Filters the path's belief at `depth` through (action, observation) into
   // level depth + 1. Nothing without a bound.
   void FollowPath(PathBeliefs& path, int depth, int action, int observation) const;

@@ -17,24 +17,25 @@ golden=$source_dir/tests/golden/planner.tsv
 plugins=$(dirname "$bin")/examples/plugins
 models=$source_dir/models
 
-# name | pomcpe-experiment arguments (each configuration a few seconds).
+# name | pomcpe-experiment arguments (each configuration a few seconds). Each
+# names its leaf value, so that a change of the default changes none of them.
 configs=(
-  "hallway_pomcpe|--params=k1=1,k2=1 --sims_per_step=2000 --episodes=6"
-  "hallway_pomcp|--params=k1=1,k2=1 --algorithm=pomcp --sims_per_step=2000 --episodes=6"
-  "hallway_thesis|--params=k1=2,k2=2 --variant=thesis --c=100 --e=500 --sims_per_step=2000 --episodes=4"
-  "hallway_shaping|--params=k1=1,k2=1,start=E --shaping=5 --entropy_decay=ucb --recommendation=q_visited --sims_per_step=1500 --episodes=4"
-  "hallway_few_particles|--params=k1=1,k2=1 --particles=100 --sims_per_step=3000 --episodes=4"
-  "tiger_pomcpe|--domain=tiger --params=rollout=random --max_steps=30 --sims_per_step=2000 --episodes=6"
-  "tiger_pomcp_threads|--domain=tiger --params=rollout=random --algorithm=pomcp --max_steps=30 --sims_per_step=2000 --episodes=4 --search_threads=2"
-  "rocksample_pomcp|--domain=rocksample --params=n=7,k=8 --algorithm=pomcp --sims_per_step=1000 --episodes=3"
-  "rocksample_pomcpe_threads|--domain=rocksample --params=n=7,k=8 --sims_per_step=1000 --episodes=3 --search_threads=2"
-  "file_tiger95|--domain=pomdp_file --params=path=$models/tiger.95.pomdp --max_steps=90 --sims_per_step=1000 --episodes=4"
-  "file_4x3_random|--domain=pomdp_file --params=path=$models/4x3.95.pomdp,rollout=random --max_steps=90 --sims_per_step=1000 --episodes=3"
+  "hallway_pomcpe|--params=k1=1,k2=1 --sims_per_step=2000 --episodes=6 --leaf_value=rollout"
+  "hallway_pomcp|--params=k1=1,k2=1 --algorithm=pomcp --sims_per_step=2000 --episodes=6 --leaf_value=rollout"
+  "hallway_thesis|--params=k1=2,k2=2 --variant=thesis --c=100 --e=500 --sims_per_step=2000 --episodes=4 --leaf_value=rollout"
+  "hallway_shaping|--params=k1=1,k2=1,start=E --shaping=5 --entropy_decay=ucb --recommendation=q_visited --sims_per_step=1500 --episodes=4 --leaf_value=rollout"
+  "hallway_few_particles|--params=k1=1,k2=1 --particles=100 --sims_per_step=3000 --episodes=4 --leaf_value=rollout"
+  "tiger_pomcpe|--domain=tiger --params=rollout=random --max_steps=30 --sims_per_step=2000 --episodes=6 --leaf_value=rollout"
+  "tiger_pomcp_threads|--domain=tiger --params=rollout=random --algorithm=pomcp --max_steps=30 --sims_per_step=2000 --episodes=4 --search_threads=2 --leaf_value=rollout"
+  "rocksample_pomcp|--domain=rocksample --params=n=7,k=8 --algorithm=pomcp --sims_per_step=1000 --episodes=3 --leaf_value=rollout"
+  "rocksample_pomcpe_threads|--domain=rocksample --params=n=7,k=8 --sims_per_step=1000 --episodes=3 --search_threads=2 --leaf_value=rollout"
+  "file_tiger95|--domain=pomdp_file --params=path=$models/tiger.95.pomdp --max_steps=90 --sims_per_step=1000 --episodes=4 --leaf_value=rollout"
+  "file_4x3_random|--domain=pomdp_file --params=path=$models/4x3.95.pomdp,rollout=random --max_steps=90 --sims_per_step=1000 --episodes=3 --leaf_value=rollout"
   "file_4x3_bound|--domain=pomdp_file --params=path=$models/4x3.95.pomdp --leaf_value=belief_bound --algorithm=pomcp --max_steps=30 --sims_per_step=1000 --episodes=2"
   "corridor_bound_pomcpe|--domain=pomdp_file --params=path=$models/corridors/corridor-L6-p0.9.pomdp --leaf_value=belief_bound --max_steps=40 --sims_per_step=1000 --episodes=2"
   "tiger_bound_threads|--domain=tiger --leaf_value=belief_bound --algorithm=pomcp --max_steps=30 --sims_per_step=1000 --episodes=2 --search_threads=2"
-  "tag_plugin|--domain_plugins=$plugins/tag/tag.so --domain=tag --max_steps=60 --sims_per_step=2000 --episodes=4"
-  "laser_tag_plugin|--domain_plugins=$plugins/laser_tag/laser_tag.so --domain=laser_tag --max_steps=30 --sims_per_step=500 --episodes=2"
+  "tag_plugin|--domain_plugins=$plugins/tag/tag.so --domain=tag --max_steps=60 --sims_per_step=2000 --episodes=4 --leaf_value=rollout"
+  "laser_tag_plugin|--domain_plugins=$plugins/laser_tag/laser_tag.so --domain=laser_tag --max_steps=30 --sims_per_step=500 --episodes=2 --leaf_value=rollout"
 )
 
 out=$(mktemp)

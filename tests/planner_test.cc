@@ -119,6 +119,42 @@ TEST(Planner, ReductionStaysExactWhenTheNodeLimitLeavesParticlesUnplaced) {
   EXPECT_TRUE(some_unplaced);  // or the test shows nothing
 }
 
+TEST(Planner, ReductionStaysExactWithTheBoundsPriorVisits) {
+  // Under leaf_value=belief_bound each action of a node starts with one
+  // visit that placed no particle; n_a must not count it, at the root
+  // (expanded before its first visit) as anywhere else.
+  for (const int max_nodes : {0, 12}) {
+    SCOPED_TRACE(max_nodes);
+    PlannerOptions o;
+    o.entropy_gate = 0;
+    o.max_nodes = max_nodes;
+    o.leaf_value = LeafValue::kBeliefBound;
+    auto p = MakePlanner(std::make_shared<Tiger>(), o);
+    auto plan = p->Plan(Sims(3000));
+    ASSERT_TRUE(plan.ok());
+    for (const ActionStats& a : plan->actions) {
+      EXPECT_NEAR(a.dh, p->TEST_RootReductionByDefinition(a.action), 1e-9) << "action " << a.action;
+    }
+  }
+}
+
+TEST(Planner, UnderTheBoundTheRootStartsFromItsLookaheads) {
+  // One simulation: every action of the root holds the bound's prior visit,
+  // and the one simulated holds its return as well.
+  PlannerOptions o;
+  o.algorithm = Algorithm::kPomcp;
+  o.leaf_value = LeafValue::kBeliefBound;
+  auto p = MakePlanner(std::make_shared<Tiger>(), o);
+  auto plan = p->Plan(Sims(1));
+  ASSERT_TRUE(plan.ok());
+  int64_t visits = 0;
+  for (const ActionStats& a : plan->actions) {
+    EXPECT_GE(a.visits, 1) << "action " << a.action;
+    visits += a.visits;
+  }
+  EXPECT_EQ(visits, static_cast<int64_t>(plan->actions.size()) + 1);
+}
+
 TEST(Planner, AdvanceMakesTheChildTheRootWithItsCountsIntact) {
   auto p = MakePlanner(Hallway(), PlannerOptions{});
   ASSERT_TRUE(p->Plan(Sims(5000)).ok());
