@@ -41,10 +41,10 @@ ABSL_FLAG(std::optional<std::string>, value_scale, std::nullopt,
           "what c and e are measured in: absolute (units of return) or tree_range (multiples "
           "of the spread of Q in the tree)");
 ABSL_FLAG(std::optional<std::string>, leaf_value, std::nullopt,
-          "how a new leaf is valued: rollout (from the simulated state), belief_bound (a "
-          "point-based lower bound at the exact belief; enumerable models, discount < 1) or "
-          "auto (belief_bound where it is built for at most 1000 states and raises the start "
-          "above a blind policy, else rollout)");
+          "how a new leaf is valued: auto (the default: belief_bound where it is built for at "
+          "most 200 states and raises the start above a blind policy, else rollout), rollout "
+          "(from the simulated state) or belief_bound (a point-based lower bound at the exact "
+          "belief; enumerable models, discount < 1)");
 ABSL_FLAG(int, particles, 1000, "root particles");
 ABSL_FLAG(int, search_threads, 1,
           "threads per Plan (1: one tree, one thread)");

@@ -107,7 +107,7 @@ struct PlannerOptions {
   // makes POMCPe select exactly as POMCP.
   double e = std::numeric_limits<double>::quiet_NaN();
   ValueScale value_scale = ValueScale::kAbsolute;
-  LeafValue leaf_value = LeafValue::kRollout;
+  LeafValue leaf_value = LeafValue::kAuto;
   // A one-step reduction is offered upward (to maxDH) only once its action
   // node's children hold at least this many particles. The thesis uses 10.
   int k_threshold = 20;

@@ -300,7 +300,9 @@ TEST(BeliefBound, LeafValueAutoTakesTheBoundWhereItSaysSomethingAndRolloutsElsew
   auto chosen = [](const std::shared_ptr<const Model>& model, absl::string_view variant) {
     PlannerOptions options;  // POMCPe
     options.leaf_value = LeafValue::kAuto;
-    if (variant == "thesis") EXPECT_TRUE(ApplyVariant(variant, &options).ok());
+    if (variant == "thesis") {
+      EXPECT_TRUE(ApplyVariant(variant, &options).ok());
+    }
     absl::StatusOr<std::unique_ptr<Planner>> planner = Planner::Create(model, options);
     EXPECT_TRUE(planner.ok()) << planner.status();
     return planner.ok() ? std::make_pair((*planner)->options().leaf_value,
@@ -363,6 +365,7 @@ TEST(BeliefBound, WithItTheSearchWalksToTheSensorAndBackWhereRolloutsDoNot) {
     PlannerOptions bounded, rolled;
     bounded.algorithm = rolled.algorithm = algorithm;
     bounded.leaf_value = LeafValue::kBeliefBound;
+    rolled.leaf_value = LeafValue::kRollout;
     double with_bound = 0, with_rollout = 0;
     const int episodes = 4;
     for (int i = 0; i < episodes; ++i) {

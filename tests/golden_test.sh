@@ -18,7 +18,8 @@ plugins=$(dirname "$bin")/examples/plugins
 models=$source_dir/models
 
 # name | pomcpe-experiment arguments (each configuration a few seconds). Each
-# names its leaf value, so that a change of the default changes none of them.
+# but the *_default ones names its leaf value, so that a change of the
+# default changes none of them; those follow the defaults.
 configs=(
   "hallway_pomcpe|--params=k1=1,k2=1 --sims_per_step=2000 --episodes=6 --leaf_value=rollout"
   "hallway_pomcp|--params=k1=1,k2=1 --algorithm=pomcp --sims_per_step=2000 --episodes=6 --leaf_value=rollout"
@@ -34,6 +35,8 @@ configs=(
   "file_4x3_bound|--domain=pomdp_file --params=path=$models/4x3.95.pomdp --leaf_value=belief_bound --algorithm=pomcp --max_steps=30 --sims_per_step=1000 --episodes=2"
   "corridor_bound_pomcpe|--domain=pomdp_file --params=path=$models/corridors/corridor-L6-p0.9.pomdp --leaf_value=belief_bound --max_steps=40 --sims_per_step=1000 --episodes=2"
   "tiger_bound_threads|--domain=tiger --leaf_value=belief_bound --algorithm=pomcp --max_steps=30 --sims_per_step=1000 --episodes=2 --search_threads=2"
+  "hallway_default|--params=k1=2,k2=2 --sims_per_step=2000 --episodes=3"
+  "file_paint_default|--domain=pomdp_file --params=path=$models/paint.95.pomdp --max_steps=30 --sims_per_step=1000 --episodes=2"
   "tag_plugin|--domain_plugins=$plugins/tag/tag.so --domain=tag --max_steps=60 --sims_per_step=2000 --episodes=4 --leaf_value=rollout"
   "laser_tag_plugin|--domain_plugins=$plugins/laser_tag/laser_tag.so --domain=laser_tag --max_steps=30 --sims_per_step=500 --episodes=2 --leaf_value=rollout"
 )

@@ -76,11 +76,16 @@ TEST(Planner, SameSeedSameResultsBitForBit) {
       EXPECT_EQ(a->actions[k].max_dh, b->actions[k].max_dh);
     }
   }
+  // The seed matters (with rollouts: under the belief bound, the default
+  // here, the deterministic hallway's search hardly depends on it).
   o.seed = 100;
+  o.leaf_value = LeafValue::kRollout;
   auto other = MakePlanner(Hallway(), o);
   auto c = other->Plan(Sims(3000));
-  auto d = MakePlanner(Hallway(), PlannerOptions{})->Plan(Sims(3000));
-  EXPECT_NE(c->model_steps, d->model_steps);  // the seed matters
+  PlannerOptions first_seed;
+  first_seed.leaf_value = LeafValue::kRollout;
+  auto d = MakePlanner(Hallway(), first_seed)->Plan(Sims(3000));
+  EXPECT_NE(c->model_steps, d->model_steps);
 }
 
 TEST(Planner, MaintainedReductionEqualsTheDefinition) {
@@ -178,10 +183,18 @@ TEST(Planner, AdvanceKeepsEveryBranchOfTheReusedSubtree) {
   // children to carry over. Each visit of an action node put one particle in
   // one of its children, so after the step the children still hold exactly
   // the action's visits between them. (SetRoot once kept only the first
-  // child of each action and orphaned the others: 732 of 955.)
-  for (Algorithm algorithm : {Algorithm::kPomcp, Algorithm::kPomcpe}) {
+  // child of each action and orphaned the others: 732 of 955.) Under the
+  // belief bound an action's first visit is the bound's prior, which placed
+  // no particle.
+  for (const auto& [algorithm, leaf] :
+       {std::pair{Algorithm::kPomcp, LeafValue::kRollout},
+        std::pair{Algorithm::kPomcpe, LeafValue::kRollout},
+        std::pair{Algorithm::kPomcp, LeafValue::kBeliefBound},
+        std::pair{Algorithm::kPomcpe, LeafValue::kBeliefBound}}) {
+    SCOPED_TRACE(LeafValueName(leaf));
     PlannerOptions o;
     o.algorithm = algorithm;
+    o.leaf_value = leaf;
     auto p = MakePlanner(std::make_shared<Tiger>(), o);
     for (int step = 0; step < 3; ++step) {
       ASSERT_TRUE(p->Plan(Sims(3000)).ok());
@@ -193,7 +206,8 @@ TEST(Planner, AdvanceKeepsEveryBranchOfTheReusedSubtree) {
         for (const Planner::ChildView& c : p->TEST_RootChildren(a.action)) {
           particles += c.particles->total();
         }
-        EXPECT_EQ(particles, a.visits) << "step " << step << " action " << a.action;
+        const int64_t prior = leaf == LeafValue::kBeliefBound && a.visits > 0 ? 1 : 0;
+        EXPECT_EQ(particles, a.visits - prior) << "step " << step << " action " << a.action;
       }
       if (kept.actions[Tiger::kListen].visits >= 40) {
         EXPECT_EQ(p->TEST_RootChildren(Tiger::kListen).size(), 2u) << "step " << step;
@@ -387,7 +401,14 @@ TEST(Planner, DefaultsComeFromTheModelsRewardRange) {
   EXPECT_DOUBLE_EQ(p->options().c, 110);   // the reward range
   EXPECT_DOUBLE_EQ(p->options().e, 27.5);  // reward range / 4
   EXPECT_DOUBLE_EQ(p->options().gamma, 0.95);
-  EXPECT_EQ(p->options().recommendation, Recommendation::kVisits);
+  // Tiger is small and enumerable: leaf_value=auto takes the bound, and
+  // with it argmax Q.
+  EXPECT_EQ(p->options().leaf_value, LeafValue::kBeliefBound);
+  EXPECT_EQ(p->options().recommendation, Recommendation::kQ);
+  PlannerOptions rollouts;
+  rollouts.leaf_value = LeafValue::kRollout;
+  EXPECT_EQ(MakePlanner(std::make_shared<Tiger>(), rollouts)->options().recommendation,
+            Recommendation::kVisits);
   PlannerOptions pomcp;
   pomcp.algorithm = Algorithm::kPomcp;
   auto q = MakePlanner(std::make_shared<Tiger>(), pomcp);

@@ -49,7 +49,10 @@ TEST(RootParallel, SplitsASimulationBudgetAndMergesTheRootStatistics) {
   EXPECT_EQ(r->simulations, 10000);
   int64_t visits = 0;
   for (const ActionStats& a : r->actions) visits += a.visits;
-  EXPECT_EQ(visits, 10000);  // every simulation of both trees, merged
+  // Every simulation of both trees, merged, and under the belief bound (the
+  // default here) each tree's prior visit of each root action.
+  ASSERT_EQ(p->options().leaf_value, LeafValue::kBeliefBound);
+  EXPECT_EQ(visits, 10000 + 2 * p->model().num_actions());
   ASSERT_GE(r->best_action, 0);
   EXPECT_LT(r->best_action, p->model().num_actions());
   EXPECT_EQ(r->nodes, p->node_count());

@@ -55,7 +55,10 @@ TEST(SharedTree, RunsASimulationBudgetExactlyOnOneTree) {
   EXPECT_EQ(p->root_visits(), 10000);
   int64_t visits = 0;
   for (const ActionStats& a : r->actions) visits += a.visits;
-  EXPECT_EQ(visits, 10000);  // no virtual visit left behind
+  // No virtual visit left behind; under the belief bound (the default here)
+  // each root action holds one prior visit.
+  ASSERT_EQ(p->options().leaf_value, LeafValue::kBeliefBound);
+  EXPECT_EQ(visits, 10000 + p->model().num_actions());
   ASSERT_GE(r->best_action, 0);
   EXPECT_LT(r->best_action, p->model().num_actions());
   EXPECT_EQ(r->nodes, p->Memory().belief_nodes);  // one tree holds them all

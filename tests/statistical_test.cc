@@ -32,13 +32,14 @@ TEST(Statistical, PomcpOnTigerBeatsListeningForeverAndOpeningAtRandom) {
   EXPECT_GT(s->success_rate(), 0.8) << ToJson(*s);
 }
 
-TEST(Statistical, PomcpeWithTigersDefaultsOpensTheRightDoorWhereRandomRolloutsDoNot) {
+TEST(Statistical, PomcpeWithTigersDefaultRolloutOpensTheRightDoorWhereRandomRolloutsDoNot) {
   // Tiger's default rollout is the MDP's (open the door without the tiger):
   // no noise from random door openings in the leaf values, so the default
   // c = 110 serves. With rollout=random the same search scores about -20
   // here, below the bound.
   ExperimentConfig c;
   c.domain = "tiger";
+  c.planner.leaf_value = LeafValue::kRollout;
   c.episodes = 20;
   c.max_steps = 30;
   c.sims_per_step = 2000;
@@ -49,13 +50,15 @@ TEST(Statistical, PomcpeWithTigersDefaultsOpensTheRightDoorWhereRandomRolloutsDo
   EXPECT_GT(s->success_rate(), 0.95) << ToJson(*s);
 }
 
-TEST(Statistical, PomcpeReachesTheStarWherePomcpDoesNot) {
+TEST(Statistical, WithRolloutsPomcpeReachesTheStarWherePomcpDoesNot) {
+  // The thesis's claim, on the leaf value it was made with.
   ExperimentConfig c;
   c.domain = "long_hallway";
   c.params = "k1=1,k2=1";
   c.episodes = 30;
   c.max_steps = 60;
   c.sims_per_step = 3000;
+  c.planner.leaf_value = LeafValue::kRollout;
   auto pomcpe = RunExperiment(c);
   ASSERT_TRUE(pomcpe.ok()) << pomcpe.status();
   c.planner.algorithm = Algorithm::kPomcp;
@@ -64,6 +67,26 @@ TEST(Statistical, PomcpeReachesTheStarWherePomcpDoesNot) {
   EXPECT_GE(pomcpe->success_rate(), 0.9) << ToJson(*pomcpe);
   EXPECT_LE(pomcp->success_rate(), 0.75) << ToJson(*pomcp);
   EXPECT_GT(pomcpe->mean_discounted(), pomcp->mean_discounted() + 20);
+}
+
+TEST(Statistical, WithDefaultsBothPlannersPlayLongHallwayOptimally) {
+  // The default leaf value (auto: the belief bound on this small model)
+  // makes the information visible to both: 44.8432 is the optimum from A
+  // (go back through F, then to the star).
+  for (const Algorithm algorithm : {Algorithm::kPomcp, Algorithm::kPomcpe}) {
+    ExperimentConfig c;
+    c.domain = "long_hallway";
+    c.params = "k1=1,k2=1";
+    c.episodes = 20;
+    c.max_steps = 60;
+    c.sims_per_step = 3000;
+    c.planner.algorithm = algorithm;
+    auto s = RunExperiment(c);
+    ASSERT_TRUE(s.ok()) << s.status();
+    EXPECT_EQ(s->leaf_value(), "belief_bound");
+    EXPECT_EQ(s->success_rate(), 1.0) << ToJson(*s);
+    EXPECT_GE(s->mean_discounted(), 0.97 * 44.8432) << ToJson(*s);
+  }
 }
 
 TEST(Statistical, PomcpOnTheTiger95FileComesWithinTwelveOfItsReferenceValue) {

@@ -68,6 +68,9 @@ TEST(ValueScale, OnTheTreesRangeOneCIsTheSameSearchAtAnyRewardScale) {
       o.value_scale = ValueScale::kTreeRange;
       o.c = 1;
       o.e = 0.25;
+      // ScaledRewards lists no distributions, so no belief bound: rollouts
+      // on both sides.
+      o.leaf_value = LeafValue::kRollout;
       const std::vector<int64_t> base = RootVisits(model, o);
       EXPECT_EQ(RootVisits(std::make_shared<ScaledRewards>(model, 1024.0), o), base)
           << model->name();
