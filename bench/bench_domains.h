@@ -53,6 +53,10 @@ inline std::shared_ptr<const Model> Load(const Domain& d) {
 inline PlannerOptions Options(Algorithm algorithm) {
   PlannerOptions o;
   o.algorithm = algorithm;
+  // The search with rollouts, whose speed the tables of docs/performance.md
+  // follow across changes; the default (auto) takes the belief bound on
+  // the small domains, a different search.
+  o.leaf_value = LeafValue::kRollout;
   o.particles = 1000;
   o.seed = 1;
   return o;

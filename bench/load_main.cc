@@ -62,6 +62,9 @@ ABSL_FLAG(std::string, domain, "long_hallway", "domain of every session");
 ABSL_FLAG(std::string, params, "", "domain parameters");
 ABSL_FLAG(std::string, algorithm, "pomcpe", "pomcp or pomcpe");
 ABSL_FLAG(int, particles, 1000, "root particles per session");
+ABSL_FLAG(std::string, leaf_value, "rollout",
+          "every session's leaf value (PlannerConfig.leaf_value); the load tables in "
+          "docs/performance.md were measured with rollouts, empty for the server's default");
 ABSL_FLAG(int, overhead_samples, 500,
           "1-simulation Plans timed over gRPC and in process (0: skip)");
 ABSL_FLAG(int, server_pid, 0, "the server's process id, to report its RSS (0: not reported)");
@@ -121,6 +124,7 @@ v1::CreateSessionRequest SessionRequest(uint64_t seed) {
                                                : v1::POMCPE);
   request.mutable_planner()->set_particles(absl::GetFlag(FLAGS_particles));
   request.mutable_planner()->set_seed(seed);
+  request.mutable_planner()->set_leaf_value(absl::GetFlag(FLAGS_leaf_value));
   return request;
 }
 
