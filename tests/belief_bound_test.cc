@@ -284,7 +284,8 @@ TEST(BeliefBound, IsBuiltOncePerModelAndDiscountWhileTheModelLives) {
 }
 
 TEST(BeliefBound, AnInterruptedBuildIsNotRememberedAsTheModelsBound) {
-  const std::shared_ptr<const Model> model = File("milos-aaai97.pomdp");
+  // 4x3.95's build does about 1.7e8 multiply-adds: it is asked 17 times.
+  const std::shared_ptr<const Model> model = File("4x3.95.pomdp");
   ASSERT_NE(model, nullptr);
   auto stop = [] { return absl::DeadlineExceededError("out of time"); };
   absl::StatusOr<std::shared_ptr<const BeliefBound>> cut =
@@ -293,7 +294,7 @@ TEST(BeliefBound, AnInterruptedBuildIsNotRememberedAsTheModelsBound) {
   absl::StatusOr<std::shared_ptr<const BeliefBound>> whole =
       SharedBeliefBound(model, model->discount());
   ASSERT_TRUE(whole.ok()) << whole.status();
-  EXPECT_GT((*whole)->initial_value(), 40.0);  // milos: SARSOP's lower bound is 49.61
+  EXPECT_NEAR((*whole)->initial_value(), 1.88988, 1e-3);  // SARSOP: 1.88988 / 1.89085
 }
 
 TEST(BeliefBound, LeafValueAutoTakesTheBoundWhereItSaysSomethingAndRolloutsElsewhere) {
