@@ -2,10 +2,10 @@
 
 #include "planner/belief_bound_cache.h"
 
+#include <mutex>
 #include <utility>
 #include <vector>
 
-#include "absl/synchronization/mutex.h"
 
 namespace pomcpe {
 namespace {
@@ -20,7 +20,7 @@ class Cache {
  public:
   std::shared_ptr<const BeliefBound> Find(const std::shared_ptr<const Model>& model,
                                           double gamma) {
-    absl::MutexLock lock(&mu_);
+    std::lock_guard<std::mutex> lock(mu_);
     Prune();
     for (const Entry& e : entries_) {
       if (Same(e, model, gamma)) return e.bound;
@@ -32,7 +32,7 @@ class Cache {
   // kept first.
   std::shared_ptr<const BeliefBound> Keep(const std::shared_ptr<const Model>& model, double gamma,
                                           std::shared_ptr<const BeliefBound> bound) {
-    absl::MutexLock lock(&mu_);
+    std::lock_guard<std::mutex> lock(mu_);
     for (const Entry& e : entries_) {
       if (Same(e, model, gamma)) return e.bound;
     }
@@ -44,13 +44,15 @@ class Cache {
   static bool Same(const Entry& e, const std::shared_ptr<const Model>& model, double gamma) {
     return e.gamma == gamma && !e.model.owner_before(model) && !model.owner_before(e.model);
   }
-  void Prune() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
+  void Prune() {  // with mu_ held
     std::erase_if(entries_, [](const Entry& e) { return e.model.expired(); });
   }
 
-  absl::Mutex mu_;
-  // A handful of models per process: a list is enough.
-  std::vector<Entry> entries_ ABSL_GUARDED_BY(mu_);
+  // std::mutex, not absl::Mutex: the thread sanitizer sees through the
+  // standard library's locks but not through the uninstrumented Abseil's.
+  std::mutex mu_;
+  // A handful of models per process: a list is enough. Guarded by mu_.
+  std::vector<Entry> entries_;
 };
 
 Cache& TheCache() {
