@@ -74,7 +74,11 @@ void CheckInvariants(const pomcpe::Planner& p) {
     Check(std::isfinite(a.q), "Q finite");
     action_visits += a.visits;
   }
-  Check(action_visits <= p.root_visits(), "root action visits within the root's");
+  // Under the belief bound each root action also holds one prior visit.
+  const int64_t priors = p.options().leaf_value == pomcpe::LeafValue::kBeliefBound
+                             ? static_cast<int64_t>(stats.actions.size())
+                             : 0;
+  Check(action_visits <= p.root_visits() + priors, "root action visits within the root's");
 }
 
 }  // namespace
