@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <vector>
 
 #include "domains/registry.h"
 #include "planner/planner.h"
@@ -81,23 +82,50 @@ void CheckInvariants(const pomcpe::Planner& p) {
   Check(action_visits <= p.root_visits() + priors, "root action visits within the root's");
 }
 
-}  // namespace
+// The domains every input chooses from, each built once: the process-wide
+// cache (planner/belief_bound_cache.h) then holds each model's belief bound,
+// so an input pays for its search, not for a build that never changes.
+using Models = std::vector<std::shared_ptr<const pomcpe::Model>>;
 
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  Input in(data, size);
-  static const char* kDomains[][2] = {{"tiger", ""},
+const Models& Domains() {
+  static const Models* const domains = [] {
+    static const char* kSpecs[][2] = {{"tiger", ""},
                                       {"long_hallway", "k1=1,k2=1"},
                                       {"long_hallway", "k1=0,k2=0,start=E"},
                                       {"rocksample", "n=4,k=3"}};
-  const auto& d = kDomains[in.Byte() % 4];
-  absl::StatusOr<std::unique_ptr<pomcpe::Model>> made = pomcpe::MakeModel(d[0], d[1]);
-  Check(made.ok(), "built-in domain");
-  std::shared_ptr<const pomcpe::Model> model = *std::move(made);
+    auto* built = new Models();
+    for (const auto& spec : kSpecs) {
+      absl::StatusOr<std::unique_ptr<pomcpe::Model>> made = pomcpe::MakeModel(spec[0], spec[1]);
+      Check(made.ok(), "built-in domain");
+      built->push_back(*std::move(made));
+    }
+    return built;
+  }();
+  return *domains;
+}
+
+}  // namespace
+
+// Builds each domain's bound before the first input: under the fuzzer's
+// instrumentation RockSample's takes longer than libFuzzer's per-input limit.
+extern "C" int LLVMFuzzerInitialize(int* /*argc*/, char*** /*argv*/) {
+  for (const auto& model : Domains()) {
+    Check(pomcpe::Planner::Create(model, pomcpe::PlannerOptions()).ok(), "planner");
+  }
+  return 0;
+}
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  Input in(data, size);
+  const Models& domains = Domains();
+  const std::shared_ptr<const pomcpe::Model>& model = domains[in.Byte() % domains.size()];
   pomcpe::PlannerOptions options;
   options.algorithm = in.Byte() % 2 ? pomcpe::Algorithm::kPomcp : pomcpe::Algorithm::kPomcpe;
   options.particles = 1 + in.Byte() % 64;
   options.seed = in.Byte();
   options.max_nodes = 1 + in.Byte() * 8;
+  // The default (the bound where these models take it) or rollouts.
+  options.leaf_value = in.Byte() % 2 ? pomcpe::LeafValue::kAuto : pomcpe::LeafValue::kRollout;
   absl::StatusOr<std::unique_ptr<pomcpe::Planner>> created =
       pomcpe::Planner::Create(model, options);
   Check(created.ok(), "planner");
