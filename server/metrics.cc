@@ -94,6 +94,8 @@ class ServerMetrics::ScrapeTime : public prometheus::Collectable {
                 static_cast<double>(held.sessions)),
             One("pomcpe_tree_nodes", "Belief nodes in the search trees held.", MetricType::Gauge,
                 static_cast<double>(held.tree_nodes)),
+            One("pomcpe_models", "Distinct models in use; sessions of one model share it.",
+                MetricType::Gauge, static_cast<double>(held.models)),
             One("process_resident_memory_bytes", "Resident memory size in bytes.",
                 MetricType::Gauge, ResidentBytes()),
             One("process_cpu_seconds_total", "Total user and system CPU time in seconds.",

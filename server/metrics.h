@@ -60,10 +60,12 @@ class ServerMetrics {
   // (server/metered_store.h).
   void StoreOperation(const char* operation, absl::StatusCode code, double seconds);
 
-  // What the server holds, asked at each scrape: sessions, tree nodes.
+  // What the server holds, asked at each scrape: sessions, tree nodes, and
+  // the distinct models its sessions share (server/shared_models.h).
   struct Held {
     int64_t sessions = 0;
     int64_t tree_nodes = 0;
+    int64_t models = 0;
   };
   void SetHeld(std::function<Held()> held);
 

@@ -88,16 +88,11 @@ absl::StatusOr<std::string> ReadModelFile(const std::string& path, const std::st
 
 }  // namespace
 
-namespace {
-
-absl::StatusOr<std::unique_ptr<Model>> Load(absl::string_view domain, absl::string_view params,
-                                            absl::string_view model_text,
-                                            const ModelSourceOptions& options,
-                                            const std::function<absl::Status()>& interrupted,
-                                            std::string* file_sha256) {
-  if (file_sha256 != nullptr) file_sha256->clear();
-  PomdpLimits limits = PomdpLimits::ForModelBytes(options.max_model_bytes);
-  limits.interrupted = interrupted;
+absl::StatusOr<ModelRecipe> FindModel(absl::string_view domain, absl::string_view params,
+                                      absl::string_view model_text,
+                                      const ModelSourceOptions& options) {
+  ModelRecipe recipe;
+  recipe.domain = std::string(domain);
   if (!model_text.empty()) {
     if (domain != "pomdp_file") {
       return absl::InvalidArgumentError(absl::StrCat(
@@ -108,9 +103,13 @@ absl::StatusOr<std::unique_ptr<Model>> Load(absl::string_view domain, absl::stri
           "model_text is ", model_text.size(), " bytes; this server takes at most ",
           options.max_model_bytes, " (--max_model_bytes)"));
     }
-    return MakePomdpModelFromText(params, model_text, "<model_text>", limits);
+    recipe.params = std::string(params);
+    recipe.text = std::string(model_text);
+    recipe.name = "<model_text>";
+    return recipe;
   }
-  if (domain != "pomdp_file") return MakeModel(domain, params);
+  recipe.params = std::string(params);
+  if (domain != "pomdp_file") return recipe;
   absl::StatusOr<std::map<std::string, std::string>> given = ParseDomainParams(params);
   if (!given.ok()) return given.status();
   if (options.models_dir.empty()) {
@@ -126,17 +125,29 @@ absl::StatusOr<std::unique_ptr<Model>> Load(absl::string_view domain, absl::stri
   given->erase("path");
   std::vector<std::string> items;
   for (const auto& [key, value] : *given) items.push_back(absl::StrCat(key, "=", value));
+  recipe.params = absl::StrJoin(items, ",");
+  recipe.text = *std::move(text);
   // Parse errors start with the name: the client's path, quoted when it is
   // long or unusual, never the server's directory.
   const std::string quoted = Quote(relative);
-  const bool plain = quoted == absl::StrCat("'", relative, "'");
-  absl::StatusOr<std::unique_ptr<Model>> model = MakePomdpModelFromText(
-      absl::StrJoin(items, ","), *text, plain ? relative : quoted, limits);
-  if (model.ok() && file_sha256 != nullptr) *file_sha256 = Sha256(*text);
-  return model;
+  recipe.name = quoted == absl::StrCat("'", relative, "'") ? relative : quoted;
+  recipe.file_sha256 = Sha256(recipe.text);
+  return recipe;
 }
 
-}  // namespace
+absl::StatusOr<std::unique_ptr<Model>> BuildModel(
+    const ModelRecipe& recipe, const ModelSourceOptions& options,
+    const std::function<absl::Status()>& interrupted) {
+  if (recipe.domain != "pomdp_file") return MakeModel(recipe.domain, recipe.params);
+  PomdpLimits limits = PomdpLimits::ForModelBytes(options.max_model_bytes);
+  limits.interrupted = interrupted;
+  absl::StatusOr<std::unique_ptr<Model>> model =
+      MakePomdpModelFromText(recipe.params, recipe.text, recipe.name, limits);
+  // Parsing a file builds its matrices in scratch structures and frees them:
+  // from a big file, hundreds of MB that glibc would keep from the system.
+  malloc_trim(0);
+  return model;
+}
 
 absl::StatusOr<std::unique_ptr<Model>> LoadModel(absl::string_view domain,
                                                  absl::string_view params,
@@ -144,12 +155,11 @@ absl::StatusOr<std::unique_ptr<Model>> LoadModel(absl::string_view domain,
                                                  const ModelSourceOptions& options,
                                                  const std::function<absl::Status()>& interrupted,
                                                  std::string* file_sha256) {
-  absl::StatusOr<std::unique_ptr<Model>> model =
-      Load(domain, params, model_text, options, interrupted, file_sha256);
-  // Parsing a file builds its matrices in scratch structures and frees them:
-  // from a big file, hundreds of MB that glibc would keep from the system.
-  if (domain == "pomdp_file") malloc_trim(0);
-  return model;
+  if (file_sha256 != nullptr) file_sha256->clear();
+  absl::StatusOr<ModelRecipe> recipe = FindModel(domain, params, model_text, options);
+  if (!recipe.ok()) return recipe.status();
+  if (file_sha256 != nullptr) *file_sha256 = recipe->file_sha256;
+  return BuildModel(*recipe, options, interrupted);
 }
 
 }  // namespace pomcpe

@@ -27,15 +27,38 @@ struct ModelSourceOptions {
   int64_t max_model_bytes = int64_t{8} << 20;
 };
 
-// INVALID_ARGUMENT / NOT_FOUND as MakeModel; for files also FAILED_PRECONDITION
-// (no --models_dir), PERMISSION_DENIED (outside it) and RESOURCE_EXHAUSTED
-// (over max_model_bytes, refused before the text is parsed). Errors name a
-// file by the path the client gave, never by where it is on the server.
-// `interrupted` (may be empty) is asked as the load goes; its non-OK status
-// ends the load. `file_sha256` (may be null) receives the SHA-256 of the
-// .pomdp file's contents under --models_dir, or "" when the model is built
-// in or inline: what a restored session checks, so that it never continues
-// on a file that changed under it.
+// What builds a model, found before it is built: a built-in domain and its
+// parameters, or a .pomdp text (read from --models_dir or sent inline) and
+// the parameters left for its parser.
+struct ModelRecipe {
+  std::string domain;
+  std::string params;  // for a file: without path=
+  std::string text;    // a .pomdp file's contents; empty for a built-in domain
+  std::string name;    // how errors name the text: the client's path or <model_text>
+  // The SHA-256 of a file under --models_dir, else empty: what a restored
+  // session checks, so that it never continues on a file that changed under
+  // it.
+  std::string file_sha256;
+};
+
+// INVALID_ARGUMENT when model_text comes with a domain other than pomdp_file;
+// for files also FAILED_PRECONDITION (no --models_dir), PERMISSION_DENIED
+// (outside it), NOT_FOUND and RESOURCE_EXHAUSTED (over max_model_bytes,
+// refused before the text is read). Errors name a file by the path the
+// client gave, never by where it is on the server.
+absl::StatusOr<ModelRecipe> FindModel(absl::string_view domain, absl::string_view params,
+                                      absl::string_view model_text,
+                                      const ModelSourceOptions& options);
+
+// Builds `recipe`'s model: INVALID_ARGUMENT / NOT_FOUND as MakeModel and the
+// .pomdp parser. `interrupted` (may be empty) is asked as the load goes; its
+// non-OK status ends the load.
+absl::StatusOr<std::unique_ptr<Model>> BuildModel(
+    const ModelRecipe& recipe, const ModelSourceOptions& options,
+    const std::function<absl::Status()>& interrupted = nullptr);
+
+// FindModel, then BuildModel; `file_sha256` (may be null) receives the
+// recipe's.
 absl::StatusOr<std::unique_ptr<Model>> LoadModel(
     absl::string_view domain, absl::string_view params, absl::string_view model_text,
     const ModelSourceOptions& options,

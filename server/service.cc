@@ -317,6 +317,7 @@ void AddTurn(const PlanResult& turn, PlanResult* search) {
 
 PlannerService::PlannerService(ServiceLimits limits)
     : limits_(limits),
+      models_(limits.models),
       sessions_(limits.sessions, limits.store,
                 [this](const v1::CreateSessionRequest& request,
                        const DurableSessions::Interrupted& interrupted) {
@@ -333,6 +334,7 @@ PlannerService::PlannerService(ServiceLimits limits)
         ++held.sessions;
         held.tree_nodes += s->nodes.load(std::memory_order_relaxed);
       }
+      held.models = models_.live();
       return held;
     });
   }
@@ -463,9 +465,8 @@ grpc::Status PlannerService::DescribeDomain(grpc::ServerContext* context,
                                             v1::DomainDescription* response) {
   return Serve(*context, "DescribeDomain", "", [&]() -> grpc::Status {
     LoadGuard guard(*context, search_slots_.get(), limits_.max_model_load_time);
-    absl::StatusOr<std::unique_ptr<Model>> model =
-        LoadModel(request->domain(), request->params(), request->model_text(), limits_.models,
-                  guard.Function());
+    absl::StatusOr<std::shared_ptr<const Model>> model = models_.Load(
+        request->domain(), request->params(), request->model_text(), guard.Function());
     if (!model.ok()) return ToGrpc(model.status());
     Describe(**model, request->domain(), request->params(), response);
     return grpc::Status::OK;
@@ -475,11 +476,11 @@ grpc::Status PlannerService::DescribeDomain(grpc::ServerContext* context,
 absl::StatusOr<DurableSessions::Built> PlannerService::Build(
     const v1::CreateSessionRequest& request, const DurableSessions::Interrupted& interrupted) {
   DurableSessions::Built built;
-  absl::StatusOr<std::unique_ptr<Model>> made =
-      LoadModel(request.domain(), request.params(), request.model_text(), limits_.models,
-                interrupted, &built.model_file_sha256);
-  if (!made.ok()) return made.status();
-  built.model = *std::move(made);
+  absl::StatusOr<std::shared_ptr<const Model>> model =
+      models_.Load(request.domain(), request.params(), request.model_text(), interrupted,
+                   &built.model_file_sha256);
+  if (!model.ok()) return model.status();
+  built.model = *std::move(model);
   absl::StatusOr<PlannerOptions> options =
       OptionsFromConfig(request.planner(), limits_.max_particles);
   if (!options.ok()) return options.status();

@@ -14,6 +14,7 @@
 #include "absl/time/time.h"
 #include "pomcpe/v1/planner_service.grpc.pb.h"
 #include "server/model_source.h"
+#include "server/shared_models.h"
 #include "server/call_alarms.h"
 #include "server/cpu_slots.h"
 #include "server/search_workers.h"
@@ -153,6 +154,7 @@ class PlannerService final : public pomcpe::v1::Planner::Service {
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(session.mu);
 
   const ServiceLimits limits_;
+  SharedModels models_;
   DurableSessions sessions_;
   std::unique_ptr<CpuSlots> search_slots_;  // null: no admission control
   std::unique_ptr<SearchWorkers> search_workers_;  // null: searches on RPC threads

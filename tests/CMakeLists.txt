@@ -42,7 +42,7 @@ add_executable(service_faults_test service_faults_test.cc)
 target_link_libraries(service_faults_test PRIVATE pomcpe_service GTest::gtest_main GTest::gmock)
 gtest_discover_tests(service_faults_test DISCOVERY_TIMEOUT 60)
 
-add_executable(service_models_test service_models_test.cc)
+add_executable(service_models_test service_models_test.cc shared_models_test.cc)
 target_link_libraries(service_models_test PRIVATE pomcpe_service GTest::gtest_main GTest::gmock)
 target_compile_definitions(service_models_test PRIVATE POMCPE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 gtest_discover_tests(service_models_test DISCOVERY_TIMEOUT 60)

@@ -87,6 +87,7 @@ class MetricsTest(unittest.TestCase):
         self.assertEqual(moved("pomcpe_search_slot_wait_seconds_count"), 4)
         self.assertEqual(value(after, "pomcpe_sessions"), 1)
         self.assertGreater(value(after, "pomcpe_tree_nodes"), 0)
+        self.assertEqual(value(after, "pomcpe_models"), 1)
         self.assertGreater(value(after, "process_resident_memory_bytes"), 1e6)
         self.assertGreater(value(after, "process_cpu_seconds_total"), 0)
         self.assertEqual(moved("pomcpe_store_operations_total", operation="insert", code="OK"), 1)
@@ -99,6 +100,7 @@ class MetricsTest(unittest.TestCase):
         gone, _ = scrape(self.url)
         self.assertEqual(value(gone, "pomcpe_sessions"), 0)
         self.assertEqual(value(gone, "pomcpe_tree_nodes"), 0)
+        self.assertEqual(value(gone, "pomcpe_models"), 0)
         self.assertEqual(value(gone, "pomcpe_store_operations_total", operation="delete", code="OK")
                          - value(after, "pomcpe_store_operations_total", operation="delete",
                                  code="OK"), 1)

@@ -163,6 +163,34 @@ TEST_F(ServiceModelsTest, ASessionValuesLeavesByTheBeliefBoundWhenAskedAndSaysWh
   EXPECT_EQ(session.planner().recommendation(), "q");
 }
 
+TEST_F(ServiceModelsTest, AFileThatChangesIsANewModelForNewSessionsOnly) {
+  // Sessions of one file share its model (server/shared_models.h); a session
+  // created after the file changed gets the new text, and the one created
+  // before keeps planning on the old.
+  v1::Session before, twin;
+  ASSERT_TRUE(Create("path=sub/tiger.pomdp", "", &before).ok());
+  ASSERT_TRUE(Create("path=sub/tiger.pomdp", "", &twin).ok());
+  EXPECT_DOUBLE_EQ(twin.domain().discount(), 0.95);
+  std::string changed = ReadText((dir_ / "sub" / "tiger.pomdp").string());
+  const size_t at = changed.find("discount: 0.95");
+  ASSERT_NE(at, std::string::npos);
+  changed.replace(at, 14, "discount: 0.75");
+  std::ofstream(dir_ / "sub" / "tiger.pomdp", std::ios::trunc) << changed;
+  v1::Session after;
+  grpc::Status s = Create("path=sub/tiger.pomdp", "", &after);
+  ASSERT_TRUE(s.ok()) << s.error_message();
+  EXPECT_DOUBLE_EQ(after.domain().discount(), 0.75);
+  for (const v1::Session* session : {&before, &after}) {
+    v1::PlanRequest plan;
+    plan.set_session_id(session->session_id());
+    plan.set_max_simulations(500);
+    v1::PlanResponse planned;
+    s = stub_->Plan(Context().get(), plan, &planned);
+    EXPECT_TRUE(s.ok()) << s.error_message();
+    EXPECT_EQ(planned.simulations(), 500);
+  }
+}
+
 TEST_F(ServiceModelsTest, PathsOutsideModelsDirAreRefused) {
   v1::Session session;
   for (const std::string& params :
