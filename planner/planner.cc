@@ -93,25 +93,20 @@ absl::StatusOr<std::unique_ptr<Planner>> Planner::Create(
   if (o.min_particles == -1) o.min_particles = o.particles;
   if (absl::Status s = Validate(*model, o); !s.ok()) return s;
   std::shared_ptr<const BeliefBound> bound;
-  if (o.leaf_value == LeafValue::kAuto) {
-    absl::StatusOr<std::shared_ptr<const BeliefBound>> chosen =
-        AutomaticBeliefBound(model, o.gamma, interrupted);
-    if (!chosen.ok()) {
-      return absl::Status(chosen.status().code(),
-                          absl::StrCat("planner option leaf_value auto: ",
-                                       chosen.status().message()));
+  if (o.leaf_value == LeafValue::kAuto || o.leaf_value == LeafValue::kBeliefBound) {
+    const bool automatic = o.leaf_value == LeafValue::kAuto;
+    absl::StatusOr<std::shared_ptr<const BeliefBound>> found =
+        automatic ? AutomaticBeliefBound(model, o.gamma, interrupted)
+                  : SharedBeliefBound(model, o.gamma, interrupted);
+    if (!found.ok()) {
+      return absl::Status(found.status().code(),
+                          absl::StrCat("planner option leaf_value ",
+                                       LeafValueName(o.leaf_value), ": ",
+                                       found.status().message()));
     }
-    bound = *std::move(chosen);
+    bound = *std::move(found);
+    // auto's choice, so that options() says what was taken.
     o.leaf_value = bound != nullptr ? LeafValue::kBeliefBound : LeafValue::kRollout;
-  } else if (o.leaf_value == LeafValue::kBeliefBound) {
-    absl::StatusOr<std::shared_ptr<const BeliefBound>> built =
-        SharedBeliefBound(model, o.gamma, interrupted);
-    if (!built.ok()) {
-      return absl::Status(built.status().code(),
-                          absl::StrCat("planner option leaf_value belief_bound: ",
-                                       built.status().message()));
-    }
-    bound = *std::move(built);
   }
   // After the leaf value: the recommendation depends on it.
   if (o.recommendation == Recommendation::kAuto) {
