@@ -7,6 +7,7 @@
 
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <regex>
@@ -189,14 +190,18 @@ TEST(HostileDeadlines, DeletingASessionStopsItsSearchAndFreesItsMemory) {
   v1::CreateSessionRequest rocksample;
   rocksample.set_domain("rocksample");
   rocksample.set_params("n=11,k=11");
-  // A first round warms the allocator; memory is compared after it.
-  long rss_after_first = 0;
+  // A first round warms the allocator; memory is compared after it, against
+  // the size of that round's search (a tree the deletion must give back).
+  const long rss_before = server.memory().rss_kib;
+  long rss_searching = 0;
+  std::vector<long> rss_after;  // after each round's deletion
   for (int round = 0; round < 6; ++round) {
     SCOPED_TRACE(round);
     const v1::Session session = server.Create(rocksample);
     grpc::Status planned;
     std::thread plan = PlanInBackground(server, session.session_id(), 1500, &planned);
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    if (round == 0) rss_searching = server.memory().rss_kib;
     v1::DeleteSessionRequest request;
     request.set_session_id(session.session_id());
     v1::DeleteSessionResponse deleted;
@@ -205,15 +210,22 @@ TEST(HostileDeadlines, DeletingASessionStopsItsSearchAndFreesItsMemory) {
     plan.join();
     EXPECT_LT(std::chrono::steady_clock::now() - began, std::chrono::milliseconds(700));
     EXPECT_EQ(planned.error_code(), grpc::StatusCode::NOT_FOUND) << planned.error_message();
-    if (round == 0) rss_after_first = server.memory().rss_kib;
+    rss_after.push_back(server.memory().rss_kib);
   }
   v1::ListSessionsResponse listed;
   ASSERT_TRUE(server.stub().ListSessions(server.Context().get(), {}, &listed).ok());
   EXPECT_EQ(listed.sessions_size(), 0);
-  // Five more searches' trees did not stay. (A sanitizer's allocator keeps
-  // freed memory in quarantine.)
+  // Five more searches' trees did not stay: the least memory held after any
+  // of the last three rounds is within two of the first round's searches
+  // (and 40 MiB) of what was held after the first. A tree that stayed each
+  // round would raise every later round's; the allocator's per-thread arenas
+  // raise single rounds (by up to a search's size, more on a loaded machine).
+  // (A sanitizer's allocator keeps freed memory in quarantine.)
   if (!kSanitized) {
-    EXPECT_LT(server.memory().rss_kib - rss_after_first, 40 * 1024);
+    const long search = rss_searching - rss_before;
+    const long added = *std::min_element(rss_after.end() - 3, rss_after.end()) - rss_after[0];
+    EXPECT_LT(added, std::max(40L * 1024, 2 * search))
+        << "KiB; one search took " << search << " KiB";
   }
 }
 
