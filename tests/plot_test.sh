@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # scripts/plot draws every figure from results made here by the real tools:
-# tiny pomcpe-experiment grids for the return curves and the search_threads
-# bars, and pomcpe-load against a pomcpe-server on loopback for the
+# tiny pomcpe-experiment grids for the return curves, the search_threads
+# bars and the before-after bars, and pomcpe-load against a pomcpe-server
+# on loopback for the
 # overshoot distribution. Each PNG must be written and be a PNG. Bounded:
 # a few seconds of episodes, 3 rounds of load.
 #   tests/plot_test.sh BUILD/bin SOURCE_DIR
@@ -10,7 +11,7 @@ bin=$1
 source_dir=$2
 . "$(dirname "$0")/server_lib.sh"
 results=$tmp/results
-mkdir -p "$results/curves" "$results/bench"
+mkdir -p "$results/curves" "$results/bench" "$results/files"
 exp=("$bin/pomcpe-experiment" --episodes=2 --threads=2 --json)
 for a in pomcp pomcpe; do
   for p in k1=1,k2=1 k1=1,k2=1,start=E k1=2,k2=2; do
@@ -23,6 +24,13 @@ for a in pomcp pomcpe; do
     "${exp[@]}" --domain=pomdp_file --params="path=$source_dir/models/$f.pomdp" --algorithm=$a \
       --max_steps=5 --grid='sims_per_step=20,60' >>"$results/curves/files-sims.jsonl"
   done
+done
+# scripts/before-after's rows: the simulations of its table, a few steps;
+# relative paths, which its references are keyed by.
+for a in pomcp pomcpe; do
+  (cd "$source_dir" && "${exp[@]}" --domain=pomdp_file --params=path=models/tiger.95.pomdp \
+    --algorithm=$a --max_steps=3 --sims_per_step=10000 --leaf_value=belief_bound) \
+    >>"$results/files/classic-belief-bound.jsonl"
 done
 for run in "1 root_trees" "2 root_trees" "2 shared_tree"; do
   set -- $run
@@ -42,9 +50,9 @@ grep -q '"overshoot_ms": \[' "$results/bench/load.jsonl" || fail "pomcpe-load li
   fail "scripts/plot: $(cat "$tmp/plot.err")"
 grep -q skipped "$tmp/plot.err" && fail "scripts/plot skipped a figure: $(cat "$tmp/plot.err")"
 for png in hallway-return-vs-sims hallway-return-vs-time files-return-vs-sims plan-overshoot \
-           search-threads; do
+           search-threads before-after; do
   f=$tmp/images/$png.png
   [ -s "$f" ] || fail "$png.png not written"
   [ "$(head -c 8 "$f" | od -An -tx1 | tr -d ' \n')" = 89504e470d0a1a0a ] || fail "$png.png is not a PNG"
 done
-echo "PASS: scripts/plot drew 5 figures"
+echo "PASS: scripts/plot drew 6 figures"
