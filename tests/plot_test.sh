@@ -2,8 +2,8 @@
 # scripts/plot draws every figure from results made here by the real tools:
 # tiny pomcpe-experiment grids for the return curves, the search_threads
 # bars and the before-after bars, and pomcpe-load against a pomcpe-server
-# on loopback for the
-# overshoot distribution. Each PNG must be written and be a PNG. Bounded:
+# on loopback for the overshoot distribution. Each PNG must be written and
+# be a PNG. Bounded:
 # a few seconds of episodes, 3 rounds of load.
 #   tests/plot_test.sh BUILD/bin SOURCE_DIR
 set -euo pipefail
