@@ -149,17 +149,4 @@ absl::StatusOr<std::unique_ptr<Model>> BuildModel(
   return model;
 }
 
-absl::StatusOr<std::unique_ptr<Model>> LoadModel(absl::string_view domain,
-                                                 absl::string_view params,
-                                                 absl::string_view model_text,
-                                                 const ModelSourceOptions& options,
-                                                 const std::function<absl::Status()>& interrupted,
-                                                 std::string* file_sha256) {
-  if (file_sha256 != nullptr) file_sha256->clear();
-  absl::StatusOr<ModelRecipe> recipe = FindModel(domain, params, model_text, options);
-  if (!recipe.ok()) return recipe.status();
-  if (file_sha256 != nullptr) *file_sha256 = recipe->file_sha256;
-  return BuildModel(*recipe, options, interrupted);
-}
-
 }  // namespace pomcpe

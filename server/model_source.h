@@ -57,14 +57,6 @@ absl::StatusOr<std::unique_ptr<Model>> BuildModel(
     const ModelRecipe& recipe, const ModelSourceOptions& options,
     const std::function<absl::Status()>& interrupted = nullptr);
 
-// FindModel, then BuildModel; `file_sha256` (may be null) receives the
-// recipe's.
-absl::StatusOr<std::unique_ptr<Model>> LoadModel(
-    absl::string_view domain, absl::string_view params, absl::string_view model_text,
-    const ModelSourceOptions& options,
-    const std::function<absl::Status()>& interrupted = nullptr,
-    std::string* file_sha256 = nullptr);
-
 }  // namespace pomcpe
 
 #endif  // POMCPE_SERVER_MODEL_SOURCE_H_

@@ -16,11 +16,13 @@ absl::StatusOr<std::shared_ptr<const Model>> SharedModels::Load(
   absl::StatusOr<ModelRecipe> recipe = FindModel(domain, params, model_text, options_);
   if (!recipe.ok()) return recipe.status();
   if (file_sha256 != nullptr) *file_sha256 = recipe->file_sha256;
+  // A file's digest is the recipe's; inline text has none yet.
+  std::string digest = recipe->file_sha256;
+  if (digest.empty() && !recipe->text.empty()) digest = Sha256(recipe->text);
   // Length-prefixed parts: no domain or parameter text can imitate another
   // key.
-  const std::string key =
-      absl::StrCat(recipe->domain.size(), ":", recipe->domain, recipe->params.size(), ":",
-                   recipe->params, recipe->text.empty() ? "" : Sha256(recipe->text));
+  const std::string key = absl::StrCat(recipe->domain.size(), ":", recipe->domain,
+                                       recipe->params.size(), ":", recipe->params, digest);
   {
     std::lock_guard<std::mutex> lock(mu_);
     auto found = models_.find(key);

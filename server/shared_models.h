@@ -34,8 +34,8 @@ class SharedModels {
  public:
   explicit SharedModels(ModelSourceOptions options) : options_(std::move(options)) {}
 
-  // The model `domain` / `params` / `model_text` name, as LoadModel
-  // (server/model_source.h) finds and builds it, errors included; the
+  // The model `domain` / `params` / `model_text` name, as FindModel and
+  // BuildModel (server/model_source.h) find and build it, errors included; the
   // instance another caller holds when there is one. Two callers that both
   // find none build it both and get the first one kept. `file_sha256` (may
   // be null) receives the recipe's. Thread-safe.
