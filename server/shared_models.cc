@@ -46,6 +46,11 @@ absl::StatusOr<std::shared_ptr<const Model>> SharedModels::Load(
   return model;
 }
 
+SharedModels::~SharedModels() {
+  std::lock_guard<std::mutex> lock(mu_);
+  models_.clear();
+}
+
 int SharedModels::live() const {
   std::lock_guard<std::mutex> lock(mu_);
   int n = 0;

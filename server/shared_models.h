@@ -33,6 +33,10 @@ namespace pomcpe {
 class SharedModels {
  public:
   explicit SharedModels(ModelSourceOptions options) : options_(std::move(options)) {}
+  // Empties the map under mu_: the callers' threads (a server's) wrote it
+  // under mu_, and the thread sanitizer sees that order only through the
+  // lock, not through the server's shutdown.
+  ~SharedModels();
 
   // The model `domain` / `params` / `model_text` name, as FindModel and
   // BuildModel (server/model_source.h) find and build it, errors included; the
