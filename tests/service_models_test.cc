@@ -6,12 +6,12 @@
 
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "tests/service_fixture.h"
+#include "tests/tiger_file.h"
 
 namespace pomcpe {
 namespace {
@@ -20,12 +20,8 @@ namespace v1 = ::pomcpe::v1;
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using testing_files::ReadText;
+using testing_files::TigerWithDiscount;
 
 class ServiceModelsTest : public ServerFixture {
  protected:
@@ -130,10 +126,8 @@ TEST_F(ServiceModelsTest, ASessionValuesLeavesByTheBeliefBoundWhenAskedAndSaysWh
   ASSERT_TRUE(stub_->Plan(Context().get(), plan, &planned).ok());
   EXPECT_EQ(planned.best_action_name(), "listen");
 
-  std::string undiscounted = ReadText(std::string(POMCPE_MODELS_DIR) + "/tiger.95.pomdp");
-  const size_t at = undiscounted.find("discount: 0.95");
-  ASSERT_NE(at, std::string::npos);
-  undiscounted.replace(at, 14, "discount: 1.0");
+  const std::string undiscounted = TigerWithDiscount("1.0");
+  ASSERT_FALSE(undiscounted.empty());
   request.set_params("");
   request.set_model_text(undiscounted);
   s = stub_->CreateSession(Context().get(), request, &session);
@@ -171,10 +165,8 @@ TEST_F(ServiceModelsTest, AFileThatChangesIsANewModelForNewSessionsOnly) {
   ASSERT_TRUE(Create("path=sub/tiger.pomdp", "", &before).ok());
   ASSERT_TRUE(Create("path=sub/tiger.pomdp", "", &twin).ok());
   EXPECT_DOUBLE_EQ(twin.domain().discount(), 0.95);
-  std::string changed = ReadText((dir_ / "sub" / "tiger.pomdp").string());
-  const size_t at = changed.find("discount: 0.95");
-  ASSERT_NE(at, std::string::npos);
-  changed.replace(at, 14, "discount: 0.75");
+  const std::string changed = TigerWithDiscount("0.75");
+  ASSERT_FALSE(changed.empty());
   std::ofstream(dir_ / "sub" / "tiger.pomdp", std::ios::trunc) << changed;
   v1::Session after;
   grpc::Status s = Create("path=sub/tiger.pomdp", "", &after);

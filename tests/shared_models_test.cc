@@ -16,16 +16,15 @@
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "tests/tiger_file.h"
 
 namespace pomcpe {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string ReadText(const fs::path& path) {
-  std::ifstream in(path);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
+using testing_files::ReadText;
+using testing_files::TigerWithDiscount;
 
 void WriteText(const fs::path& path, const std::string& text) {
   std::ofstream(path, std::ios::trunc) << text;
@@ -37,7 +36,7 @@ class SharedModelsTest : public ::testing::Test {
     dir_ = fs::temp_directory_path() / ("pomcpe-shared-models-" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
-    tiger_text_ = ReadText(fs::path(POMCPE_MODELS_DIR) / "tiger.95.pomdp");
+    tiger_text_ = ReadText(std::string(POMCPE_MODELS_DIR) + "/tiger.95.pomdp");
     WriteText(dir_ / "tiger.pomdp", tiger_text_);
     ModelSourceOptions options;
     options.models_dir = dir_.string();
@@ -82,10 +81,8 @@ TEST_F(SharedModelsTest, AFileThatChangedIsANewModelAndTheOldOneStaysWithItsHold
   std::string before_sha, after_sha;
   std::shared_ptr<const Model> before = Load("pomdp_file", "path=tiger.pomdp", "", &before_sha);
   ASSERT_NE(before, nullptr);
-  std::string changed = tiger_text_;
-  const size_t at = changed.find("discount: 0.95");
-  ASSERT_NE(at, std::string::npos);
-  changed.replace(at, 14, "discount: 0.75");
+  const std::string changed = TigerWithDiscount("0.75");
+  ASSERT_FALSE(changed.empty());
   WriteText(dir_ / "tiger.pomdp", changed);
   std::shared_ptr<const Model> after = Load("pomdp_file", "path=tiger.pomdp", "", &after_sha);
   ASSERT_NE(after, nullptr);
