@@ -263,7 +263,9 @@ pomcpe::v1::ExperimentSummary Summarize(const ExperimentConfig& config, const Mo
   s.set_algorithm(entropy ? "pomcpe" : "pomcp");
   s.set_variant(entropy ? config.variant : "");
   s.set_c(std::isnan(o.c) ? DefaultExploration(model, o.value_scale) : o.c);
-  s.set_e(!entropy ? 0 : std::isnan(o.e) ? DefaultEntropyWeight(model, o.value_scale) : o.e);
+  s.set_e(!entropy                ? 0
+          : std::isnan(o.e) ? DefaultEntropyWeight(model, o.value_scale, o.leaf_value)
+                            : o.e);
   s.set_value_scale(ValueScaleName(o.value_scale));
   s.set_leaf_value(LeafValueName(o.leaf_value));
   s.set_k_threshold(o.k_threshold);

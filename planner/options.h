@@ -103,8 +103,8 @@ struct PlannerOptions {
   // the tree's range.
   double c = std::numeric_limits<double>::quiet_NaN();
   // Weight of the entropy term, in units of value_scale per nat. NaN:
-  // DefaultEntropyWeight() (planner.h), or 0.25 on the tree's range. e = 0
-  // makes POMCPe select exactly as POMCP.
+  // DefaultEntropyWeight() (planner.h): 0 under the belief bound, else R / 4
+  // (0.25 on the tree's range). e = 0 makes POMCPe select exactly as POMCP.
   double e = std::numeric_limits<double>::quiet_NaN();
   ValueScale value_scale = ValueScale::kAbsolute;
   LeafValue leaf_value = LeafValue::kAuto;

@@ -28,7 +28,8 @@ bool Weight(double w) { return w >= 0 && w <= kMaxWeight; }
 
 absl::Status Validate(const Model& model, const PlannerOptions& o) {
   if (!Weight(o.c)) return Invalid("c", "in [0, 1e102]", o.c);
-  if (!Weight(o.e)) return Invalid("e", "in [0, 1e102]", o.e);
+  // NaN: resolved after the leaf value, on which e's default depends.
+  if (!std::isnan(o.e) && !Weight(o.e)) return Invalid("e", "in [0, 1e102]", o.e);
   if (o.k_threshold < 0) return Invalid("k_threshold", ">= 0", o.k_threshold);
   if (!(o.entropy_discount > 0 && o.entropy_discount <= 1)) {
     return Invalid("entropy_discount", "in (0, 1]", o.entropy_discount);
@@ -67,7 +68,11 @@ double DefaultExploration(const Model& model, ValueScale scale) {
   return scale == ValueScale::kTreeRange ? 1.0 : model.max_reward() - model.min_reward();
 }
 
-double DefaultEntropyWeight(const Model& model, ValueScale scale) {
+double DefaultEntropyWeight(const Model& model, ValueScale scale, LeafValue leaf) {
+  // The bound's leaves and priors value information already (what a belief
+  // that knows more can earn); a bonus on top only pulls the search from
+  // the actions they rank first.
+  if (leaf == LeafValue::kBeliefBound) return 0;
   return scale == ValueScale::kTreeRange ? 0.25 : (model.max_reward() - model.min_reward()) / 4;
 }
 
@@ -86,9 +91,6 @@ absl::StatusOr<std::unique_ptr<Planner>> Planner::Create(
   if (model == nullptr) return absl::InvalidArgumentError("no model");
   PlannerOptions o = options;
   if (std::isnan(o.c)) o.c = DefaultExploration(*model, o.value_scale);
-  if (std::isnan(o.e)) {
-    o.e = o.algorithm == Algorithm::kPomcpe ? DefaultEntropyWeight(*model, o.value_scale) : 0;
-  }
   if (std::isnan(o.gamma)) o.gamma = model->discount();
   if (o.min_particles == -1) o.min_particles = o.particles;
   if (absl::Status s = Validate(*model, o); !s.ok()) return s;
@@ -108,7 +110,11 @@ absl::StatusOr<std::unique_ptr<Planner>> Planner::Create(
     // auto's choice, so that options() says what was taken.
     o.leaf_value = bound != nullptr ? LeafValue::kBeliefBound : LeafValue::kRollout;
   }
-  // After the leaf value: the recommendation depends on it.
+  // After the leaf value: e's default and the recommendation depend on it.
+  if (std::isnan(o.e)) {
+    o.e = o.algorithm == Algorithm::kPomcpe ? DefaultEntropyWeight(*model, o.value_scale, o.leaf_value)
+                                            : 0;
+  }
   if (o.recommendation == Recommendation::kAuto) {
     o.recommendation = DefaultRecommendation(o.algorithm, o.leaf_value);
   }

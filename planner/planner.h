@@ -107,9 +107,13 @@ struct PendingAdvance {
 // or 1 on ValueScale::kTreeRange. The grid behind this and the next rule is
 // in docs/pomcpe.md.
 double DefaultExploration(const Model& model, ValueScale scale = ValueScale::kAbsolute);
-// e when PlannerOptions::e is NaN: R / 4 (docs/pomcpe.md), or 0.25 on
-// ValueScale::kTreeRange.
-double DefaultEntropyWeight(const Model& model, ValueScale scale = ValueScale::kAbsolute);
+// e when PlannerOptions::e is NaN, for the resolved leaf value `leaf`
+// (never LeafValue::kAuto): 0 with the belief bound's leaves, whose values
+// already say what information is worth (POMCPe then searches as POMCP;
+// docs/decisions/0014 has the measurements); with rollouts R / 4
+// (docs/pomcpe.md), or 0.25 on ValueScale::kTreeRange.
+double DefaultEntropyWeight(const Model& model, ValueScale scale = ValueScale::kAbsolute,
+                            LeafValue leaf = LeafValue::kRollout);
 
 // What Recommendation::kAuto resolves to: argmax Q for POMCP, and for
 // POMCPe with leaves valued by the belief bound; argmax visits for POMCPe

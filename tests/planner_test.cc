@@ -64,6 +64,32 @@ TEST(Planner, PomcpeWithZeroEntropyWeightBuildsTheSameTreeAsPomcp) {
   }
 }
 
+// What DefaultEntropyWeight promises: where auto takes the bound, POMCPe's
+// defaults search as POMCP's do, step after step.
+TEST(Planner, UnderTheBoundPomcpeDefaultsSearchAsPomcp) {
+  for (auto model : {Hallway(), std::shared_ptr<const Model>(std::make_shared<Tiger>())}) {
+    PlannerOptions pomcp;
+    pomcp.algorithm = Algorithm::kPomcp;
+    pomcp.seed = 5;
+    PlannerOptions pomcpe = pomcp;
+    pomcpe.algorithm = Algorithm::kPomcpe;
+    auto p = MakePlanner(model, pomcp), q = MakePlanner(model, pomcpe);
+    ASSERT_EQ(q->options().leaf_value, LeafValue::kBeliefBound) << model->name();
+    Rng world(11);
+    State s = model->SampleInitialState(world);
+    for (int step = 0; step < 4; ++step) {
+      auto a = p->Plan(Sims(1500)), b = q->Plan(Sims(1500));
+      ASSERT_TRUE(a.ok() && b.ok());
+      ExpectSameStats(*a, *b);
+      const StepResult r = model->Step(s, a->best_action, world);
+      if (r.terminal) break;
+      ASSERT_TRUE(p->Advance(a->best_action, r.observation).ok());
+      ASSERT_TRUE(q->Advance(a->best_action, r.observation).ok());
+      s = r.next;
+    }
+  }
+}
+
 TEST(Planner, SameSeedSameResultsBitForBit) {
   PlannerOptions o;
   o.seed = 99;
@@ -398,17 +424,22 @@ TEST(Planner, InvalidOptionsNameTheField) {
 
 TEST(Planner, DefaultsComeFromTheModelsRewardRange) {
   auto p = MakePlanner(std::make_shared<Tiger>(), PlannerOptions{});
-  EXPECT_DOUBLE_EQ(p->options().c, 110);   // the reward range
-  EXPECT_DOUBLE_EQ(p->options().e, 27.5);  // reward range / 4
+  EXPECT_DOUBLE_EQ(p->options().c, 110);  // the reward range
   EXPECT_DOUBLE_EQ(p->options().gamma, 0.95);
   // Tiger is small and enumerable: leaf_value=auto takes the bound, and
-  // with it argmax Q.
+  // with it argmax Q and no entropy bonus.
   EXPECT_EQ(p->options().leaf_value, LeafValue::kBeliefBound);
   EXPECT_EQ(p->options().recommendation, Recommendation::kQ);
+  EXPECT_EQ(p->options().e, 0);
   PlannerOptions rollouts;
   rollouts.leaf_value = LeafValue::kRollout;
-  EXPECT_EQ(MakePlanner(std::make_shared<Tiger>(), rollouts)->options().recommendation,
-            Recommendation::kVisits);
+  auto r = MakePlanner(std::make_shared<Tiger>(), rollouts);
+  EXPECT_EQ(r->options().recommendation, Recommendation::kVisits);
+  EXPECT_DOUBLE_EQ(r->options().e, 27.5);  // reward range / 4
+  // An e the caller chose is kept under the bound.
+  PlannerOptions chosen;
+  chosen.e = 3;
+  EXPECT_EQ(MakePlanner(std::make_shared<Tiger>(), chosen)->options().e, 3);
   PlannerOptions pomcp;
   pomcp.algorithm = Algorithm::kPomcp;
   auto q = MakePlanner(std::make_shared<Tiger>(), pomcp);

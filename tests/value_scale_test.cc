@@ -125,8 +125,12 @@ TEST(ValueScale, DefaultsAreUnitlessOnTheTreesRangeAndTheRewardRangeOtherwise) {
   EXPECT_EQ(DefaultEntropyWeight(tiger), 27.5);
   EXPECT_EQ(DefaultExploration(tiger, ValueScale::kTreeRange), 1);
   EXPECT_EQ(DefaultEntropyWeight(tiger, ValueScale::kTreeRange), 0.25);
+  // Under the bound no bonus, on either scale.
+  EXPECT_EQ(DefaultEntropyWeight(tiger, ValueScale::kAbsolute, LeafValue::kBeliefBound), 0);
+  EXPECT_EQ(DefaultEntropyWeight(tiger, ValueScale::kTreeRange, LeafValue::kBeliefBound), 0);
   PlannerOptions o;
   o.value_scale = ValueScale::kTreeRange;
+  o.leaf_value = LeafValue::kRollout;
   auto p = MakePlanner(std::make_shared<Tiger>(), o);
   ASSERT_NE(p, nullptr);
   EXPECT_EQ(p->options().c, 1);
