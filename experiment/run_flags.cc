@@ -42,7 +42,7 @@ ABSL_FLAG(std::optional<std::string>, value_scale, std::nullopt,
           "of the spread of Q in the tree)");
 ABSL_FLAG(std::optional<std::string>, leaf_value, std::nullopt,
           "how a new leaf is valued: auto (the default: belief_bound where it is built for at "
-          "most 200 states and raises the start above a blind policy, else rollout), rollout "
+          "most 1000 states and raises the start above a blind policy, else rollout), rollout "
           "(from the simulated state) or belief_bound (a point-based lower bound at the exact "
           "belief; enumerable models, discount < 1)");
 ABSL_FLAG(int, particles, 1000, "root particles");

@@ -40,14 +40,15 @@ absl::StatusOr<std::shared_ptr<const BeliefBound>> SharedBeliefBound(
 //    has at most kAutomaticBoundMaxStates states: the search filters the
 //    exact belief along every simulation and reads every vector at each
 //    new node, a cost that grows with the states (RockSample(7,8), 12 544
-//    states: about 25 times a rollout's), and the classic files measured
-//    with it (docs/decisions/0013) have at most 92;
+//    states: about 25 times a rollout's); the models measured with it
+//    (docs/decisions/0013 and 0015) have up to 870 (tagavoid), where it
+//    still beats rollouts at a simulation budget and at a time budget;
 //  - the build succeeds (a refusal means rollouts; an interruption is
 //    returned, as the caller's deadline has passed);
 //  - the backups raised the bound at the start above the best blind
 //    policy's value there (by more than 1e-6 of the range of discounted
 //    returns): otherwise the leaves would carry nothing a rollout does not.
-inline constexpr int64_t kAutomaticBoundMaxStates = 200;
+inline constexpr int64_t kAutomaticBoundMaxStates = 1000;
 absl::StatusOr<std::shared_ptr<const BeliefBound>> AutomaticBeliefBound(
     const std::shared_ptr<const Model>& model, double gamma,
     const std::function<absl::Status()>& interrupted = nullptr);

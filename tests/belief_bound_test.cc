@@ -319,6 +319,10 @@ TEST(BeliefBound, LeafValueAutoTakesTheBoundWhereItSaysSomethingAndRolloutsElsew
   ASSERT_NE(concert, nullptr);
   EXPECT_EQ(chosen(concert, "default"),
             std::make_pair(LeafValue::kRollout, Recommendation::kVisits));
+  // 870 states, under kAutomaticBoundMaxStates: the bound.
+  const std::shared_ptr<const Model> tagavoid = File("tagavoid.pomdp");
+  ASSERT_NE(tagavoid, nullptr);
+  EXPECT_EQ(chosen(tagavoid, "default").first, LeafValue::kBeliefBound);
   // 12 544 states: over kAutomaticBoundMaxStates, refused before any build.
   absl::StatusOr<std::unique_ptr<Model>> rocksample = MakeModel("rocksample", "n=7,k=8");
   ASSERT_TRUE(rocksample.ok());
