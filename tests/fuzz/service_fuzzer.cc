@@ -229,8 +229,12 @@ void Append(std::string* input, uint8_t op, const google::protobuf::Message& req
 // A few sequences that reach every handler with valid requests.
 void WriteSeeds(const std::string& dir) {
   std::vector<std::string> seeds;
+  // RockSample(5,6) has 1 601 states, over leaf_value=auto's limit: its
+  // sessions roll out, so its inputs do not build a belief bound per
+  // session under the sanitizers (tiger, long_hallway and the file fuzz
+  // the bound's paths).
   const char* domains[][2] = {{"tiger", ""},
-                              {"rocksample", "n=5,k=3"},
+                              {"rocksample", "n=5,k=6"},
                               {"long_hallway", "k1=1,k2=1"},
                               {"pomdp_file", ""}};
   for (const auto& [domain, params] : domains) {
