@@ -36,6 +36,26 @@ void ExpectSameStats(const PlanResult& a, const PlanResult& b) {
   }
 }
 
+// Plays `steps` real steps in one world (seeded `world_seed`), both planners
+// advanced by p's action, and expects each Plan of `simulations` to give q
+// the same statistics as p.
+void ExpectSameSearches(const std::shared_ptr<const Model>& model, std::unique_ptr<Planner> p,
+                        std::unique_ptr<Planner> q, int steps, int64_t simulations,
+                        uint64_t world_seed) {
+  Rng world(world_seed);
+  State s = model->SampleInitialState(world);
+  for (int step = 0; step < steps; ++step) {
+    auto a = p->Plan(Sims(simulations)), b = q->Plan(Sims(simulations));
+    ASSERT_TRUE(a.ok() && b.ok());
+    ExpectSameStats(*a, *b);
+    const StepResult r = model->Step(s, a->best_action, world);
+    if (r.terminal) break;
+    ASSERT_TRUE(p->Advance(a->best_action, r.observation).ok());
+    ASSERT_TRUE(q->Advance(a->best_action, r.observation).ok());
+    s = r.next;
+  }
+}
+
 TEST(Planner, PomcpeWithZeroEntropyWeightBuildsTheSameTreeAsPomcp) {
   for (auto model : {Hallway(), std::shared_ptr<const Model>(std::make_shared<Tiger>()),
                      std::shared_ptr<const Model>(
@@ -48,19 +68,8 @@ TEST(Planner, PomcpeWithZeroEntropyWeightBuildsTheSameTreeAsPomcp) {
     pomcpe.algorithm = Algorithm::kPomcpe;
     pomcpe.e = 0;
     pomcpe.recommendation = Recommendation::kQ;
-    auto p = MakePlanner(model, pomcp), q = MakePlanner(model, pomcpe);
-    Rng world(3);
-    State s = model->SampleInitialState(world);
-    for (int step = 0; step < 5; ++step) {
-      auto a = p->Plan(Sims(2000)), b = q->Plan(Sims(2000));
-      ASSERT_TRUE(a.ok() && b.ok());
-      ExpectSameStats(*a, *b);
-      const StepResult r = model->Step(s, a->best_action, world);
-      if (r.terminal) break;
-      ASSERT_TRUE(p->Advance(a->best_action, r.observation).ok());
-      ASSERT_TRUE(q->Advance(a->best_action, r.observation).ok());
-      s = r.next;
-    }
+    ExpectSameSearches(model, MakePlanner(model, pomcp), MakePlanner(model, pomcpe),
+                       /*steps=*/5, /*simulations=*/2000, /*world_seed=*/3);
   }
 }
 
@@ -75,18 +84,8 @@ TEST(Planner, UnderTheBoundPomcpeDefaultsSearchAsPomcp) {
     pomcpe.algorithm = Algorithm::kPomcpe;
     auto p = MakePlanner(model, pomcp), q = MakePlanner(model, pomcpe);
     ASSERT_EQ(q->options().leaf_value, LeafValue::kBeliefBound) << model->name();
-    Rng world(11);
-    State s = model->SampleInitialState(world);
-    for (int step = 0; step < 4; ++step) {
-      auto a = p->Plan(Sims(1500)), b = q->Plan(Sims(1500));
-      ASSERT_TRUE(a.ok() && b.ok());
-      ExpectSameStats(*a, *b);
-      const StepResult r = model->Step(s, a->best_action, world);
-      if (r.terminal) break;
-      ASSERT_TRUE(p->Advance(a->best_action, r.observation).ok());
-      ASSERT_TRUE(q->Advance(a->best_action, r.observation).ok());
-      s = r.next;
-    }
+    ExpectSameSearches(model, std::move(p), std::move(q), /*steps=*/4, /*simulations=*/1500,
+                       /*world_seed=*/11);
   }
 }
 
