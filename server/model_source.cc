@@ -2,8 +2,6 @@
 
 #include "server/model_source.h"
 
-#include <malloc.h>
-
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -15,6 +13,7 @@
 #include "absl/strings/str_join.h"
 #include "domains/pomdp_file/pomdp.h"
 #include "domains/registry.h"
+#include "port/heap.h"
 #include "port/quote.h"
 #include "server/digest.h"
 
@@ -145,7 +144,7 @@ absl::StatusOr<std::unique_ptr<Model>> BuildModel(
       MakePomdpModelFromText(recipe.params, recipe.text, recipe.name, limits);
   // Parsing a file builds its matrices in scratch structures and frees them:
   // from a big file, hundreds of MB that glibc would keep from the system.
-  malloc_trim(0);
+  ReleaseFreeHeapMemory();
   return model;
 }
 

@@ -2,14 +2,11 @@
 
 #include "server/session_manager.h"
 
-#if defined(__GLIBC__)
-#include <malloc.h>
-#endif
-
 #include <algorithm>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "port/heap.h"
 #include "port/quote.h"
 
 namespace pomcpe {
@@ -48,13 +45,9 @@ void SessionManager::HousekeepingLoop() {
       next_expiry = now + std::chrono::seconds(1);
     }
     if (trim) {
-#if defined(__GLIBC__)
-      // glibc keeps freed heap memory for reuse rather than giving it back,
-      // and a tree can be hundreds of MB: trimming makes a deleted session's
-      // memory leave the server's RSS, which is what operators watch
-      // (scripts/soak measures it).
-      malloc_trim(0);
-#endif
+      // A tree can be hundreds of MB: this makes a deleted session's memory
+      // leave the server's RSS (scripts/soak measures it).
+      ReleaseFreeHeapMemory();
       memory_trims_.fetch_add(1, std::memory_order_relaxed);
       next_trim_allowed = Clock::now() + interval;
     }
