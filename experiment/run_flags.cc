@@ -8,6 +8,7 @@
 #include "absl/flags/flag.h"
 #include "absl/strings/str_cat.h"
 #include "domains/plugins.h"
+#include "planner/belief_bound_cache.h"
 
 ABSL_FLAG(std::string, domain_plugins, "", pomcpe::kDomainPluginsHelp);
 ABSL_FLAG(std::string, domain, "long_hallway",
@@ -40,6 +41,9 @@ ABSL_FLAG(std::optional<double>, shaping, std::nullopt,
 ABSL_FLAG(std::optional<std::string>, value_scale, std::nullopt,
           "what c and e are measured in: absolute (units of return) or tree_range (multiples "
           "of the spread of Q in the tree)");
+// The help text below states the limit (a flag's help must be a literal).
+static_assert(pomcpe::kAutomaticBoundMaxStates == 1000,
+              "--leaf_value's help text states the automatic bound's state limit");
 ABSL_FLAG(std::optional<std::string>, leaf_value, std::nullopt,
           "how a new leaf is valued: auto (the default: belief_bound where it is built for at "
           "most 1000 states and raises the start above a blind policy, else rollout), rollout "

@@ -262,10 +262,8 @@ pomcpe::v1::ExperimentSummary Summarize(const ExperimentConfig& config, const Mo
   const bool entropy = o.algorithm == Algorithm::kPomcpe;
   s.set_algorithm(entropy ? "pomcpe" : "pomcp");
   s.set_variant(entropy ? config.variant : "");
-  s.set_c(std::isnan(o.c) ? DefaultExploration(model, o.value_scale) : o.c);
-  s.set_e(!entropy                ? 0
-          : std::isnan(o.e) ? DefaultEntropyWeight(model, o.value_scale, o.leaf_value)
-                            : o.e);
+  s.set_c(o.c);
+  s.set_e(entropy ? o.e : 0);
   s.set_value_scale(ValueScaleName(o.value_scale));
   s.set_leaf_value(LeafValueName(o.leaf_value));
   s.set_k_threshold(o.k_threshold);
@@ -274,9 +272,7 @@ pomcpe::v1::ExperimentSummary Summarize(const ExperimentConfig& config, const Mo
   s.set_entropy_decay(EntropyDecayName(o.entropy_decay));
   s.set_entropy_gamma_discount(o.entropy_gamma_discount);
   s.set_entropy_gate_hard(o.entropy_gate_hard);
-  Recommendation r = o.recommendation;
-  if (r == Recommendation::kAuto) r = DefaultRecommendation(o.algorithm, o.leaf_value);
-  s.set_recommendation(RecommendationName(r));
+  s.set_recommendation(RecommendationName(o.recommendation));
   s.set_particles(o.particles);
   s.set_shaping(entropy ? o.shaping : 0);
   s.set_sims_per_step(static_cast<int32_t>(config.sims_per_step));
@@ -331,13 +327,15 @@ absl::StatusOr<pomcpe::v1::ExperimentSummary> RunExperiment(
   absl::StatusOr<std::unique_ptr<Model>> made = MakeModel(config.domain, config.params);
   if (!made.ok()) return made.status();
   std::shared_ptr<const Model> model = *std::move(made);
-  // Fail early on bad options rather than in every worker; the episodes
-  // and the summary use the leaf value the probe chose (LeafValue::kAuto).
+  // Fail early on bad options rather than in every worker. The episodes
+  // and the summary take the probe's options, with every default resolved
+  // (c, e, the leaf value, the recommendation), so the summary reports the
+  // rule Planner::Create applied rather than a copy of it.
   ExperimentConfig resolved = config;
   {
     absl::StatusOr<std::unique_ptr<Planner>> probe = Planner::Create(model, config.planner);
     if (!probe.ok()) return probe.status();
-    resolved.planner.leaf_value = (*probe)->options().leaf_value;
+    resolved.planner = (*probe)->options();
   }
   const auto start = std::chrono::steady_clock::now();
   auto results = RunEpisodesInParallel(

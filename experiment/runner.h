@@ -131,8 +131,9 @@ absl::StatusOr<pomcpe::v1::ExperimentSummary> RunExperiment(
     const std::function<void(int done, const EpisodeResult& last)>& progress = nullptr);
 
 // Summary statistics of finished episodes, with the configuration echoed;
-// `config.planner.leaf_value` must be resolved (RunExperiment's probe does
-// it), since e's and the recommendation's defaults depend on it.
+// `config.planner` must be a Planner's options() (every default resolved,
+// as RunExperiment's probe does), since the summary reports them as they
+// are.
 pomcpe::v1::ExperimentSummary Summarize(const ExperimentConfig& config, const Model& model,
                                         const std::vector<EpisodeResult>& episodes,
                                         double wall_seconds);

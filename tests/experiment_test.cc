@@ -53,6 +53,32 @@ TEST(Experiment, JsonHasTheDocumentedKeys) {
   EXPECT_EQ(s->mean_sims_per_step(), 300);
 }
 
+// The summary echoes what the episodes ran with, defaults resolved as the
+// planner resolves them: Long Hallway's reward range is 200, and its 88
+// states take the bound under `auto`, where POMCPe's e is 0 and the
+// recommendation argmax Q; with rollouts e is R / 4 and the visits decide.
+TEST(Experiment, SummaryReportsTheDefaultsThePlannerResolved) {
+  ExperimentConfig config = Small();
+  config.episodes = 1;
+  auto automatic = RunExperiment(config);
+  ASSERT_TRUE(automatic.ok()) << automatic.status();
+  EXPECT_EQ(automatic->leaf_value(), "belief_bound");
+  EXPECT_EQ(automatic->c(), 200);
+  EXPECT_EQ(automatic->e(), 0);
+  EXPECT_EQ(automatic->recommendation(), "q");
+  config.planner.leaf_value = LeafValue::kRollout;
+  auto rollout = RunExperiment(config);
+  ASSERT_TRUE(rollout.ok()) << rollout.status();
+  EXPECT_EQ(rollout->leaf_value(), "rollout");
+  EXPECT_EQ(rollout->e(), 50);
+  EXPECT_EQ(rollout->recommendation(), "visits");
+  config.planner.algorithm = Algorithm::kPomcp;
+  auto pomcp = RunExperiment(config);
+  ASSERT_TRUE(pomcp.ok()) << pomcp.status();
+  EXPECT_EQ(pomcp->e(), 0);
+  EXPECT_EQ(pomcp->recommendation(), "q");
+}
+
 TEST(Experiment, EveryResultLineSaysWhichBuildAndMachineMadeIt) {
   auto s = RunExperiment(Small());
   ASSERT_TRUE(s.ok());
