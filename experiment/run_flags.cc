@@ -33,6 +33,8 @@ ABSL_FLAG(std::optional<std::string>, entropy_decay, std::nullopt,
           "decay of the entropy term: log, ucb or linear");
 ABSL_FLAG(std::optional<bool>, entropy_gate_hard, std::nullopt,
           "apply the gate as a hard threshold instead of subtracting it");
+ABSL_FLAG(std::optional<bool>, entropy_cap, std::nullopt,
+          "cap the entropy term's DH + maxDH at the node's entropy H(b)");
 ABSL_FLAG(std::optional<bool>, entropy_gamma_discount, std::nullopt,
           "also discount a reduction by gamma^d");
 ABSL_FLAG(std::optional<std::string>, recommendation, std::nullopt, "q, visits, q_visited, visits_then_q or value_plus_information");
@@ -99,6 +101,9 @@ absl::StatusOr<ExperimentConfig> ExperimentConfigFromFlags() {
   if (auto v = absl::GetFlag(FLAGS_leaf_value)) settings.emplace_back("leaf_value", *v);
   if (auto v = absl::GetFlag(FLAGS_entropy_gate_hard)) {
     settings.emplace_back("entropy_gate_hard", *v ? "true" : "false");
+  }
+  if (auto v = absl::GetFlag(FLAGS_entropy_cap)) {
+    settings.emplace_back("entropy_cap", *v ? "true" : "false");
   }
   if (auto v = absl::GetFlag(FLAGS_entropy_gamma_discount)) {
     settings.emplace_back("entropy_gamma_discount", *v ? "true" : "false");

@@ -194,7 +194,8 @@ absl::Status SetOption(const std::string& key, const std::string& value,
     absl::StatusOr<Recommendation> r = ParseRecommendation(value);
     if (!r.ok()) return r.status();
     o.recommendation = *r;
-  } else if (key == "entropy_gamma_discount" || key == "entropy_gate_hard") {
+  } else if (key == "entropy_gamma_discount" || key == "entropy_gate_hard" ||
+             key == "entropy_cap") {
     bool flag;
     if (value == "true" || value == "1") {
       flag = true;
@@ -203,7 +204,9 @@ absl::Status SetOption(const std::string& key, const std::string& value,
     } else {
       return BadValue(key, value, "true or false");
     }
-    (key == "entropy_gamma_discount" ? o.entropy_gamma_discount : o.entropy_gate_hard) = flag;
+    (key == "entropy_gamma_discount" ? o.entropy_gamma_discount
+     : key == "entropy_cap"          ? o.entropy_cap
+                                     : o.entropy_gate_hard) = flag;
   } else if (key == "c" || key == "e" || key == "entropy_discount" ||
              key == "entropy_gate" || key == "shaping") {
     if (!numeric || std::isnan(number)) return BadValue(key, value, "a number");
@@ -245,7 +248,7 @@ absl::Status SetOption(const std::string& key, const std::string& value,
     return absl::InvalidArgumentError(absl::StrCat(
         "unknown option '", key,
         "'; allowed: algorithm, variant, c, e, k_threshold, entropy_discount, "
-        "entropy_gate, entropy_gate_hard, entropy_decay, entropy_gamma_discount, "
+        "entropy_gate, entropy_gate_hard, entropy_cap, entropy_decay, entropy_gamma_discount, "
         "recommendation, shaping, value_scale, leaf_value, particles, search_threads, parallel_search, "
         "sims_per_step, time_per_step_ms"));
   }
@@ -272,6 +275,7 @@ pomcpe::v1::ExperimentSummary Summarize(const ExperimentConfig& config, const Mo
   s.set_entropy_decay(EntropyDecayName(o.entropy_decay));
   s.set_entropy_gamma_discount(o.entropy_gamma_discount);
   s.set_entropy_gate_hard(o.entropy_gate_hard);
+  s.set_entropy_cap(entropy && o.entropy_cap);
   s.set_recommendation(RecommendationName(o.recommendation));
   s.set_particles(o.particles);
   s.set_shaping(entropy ? o.shaping : 0);

@@ -16,6 +16,7 @@ absl::Status ApplyVariant(absl::string_view variant, PlannerOptions* o) {
     o->entropy_decay = EntropyDecay::kLog;
     o->entropy_gate = 0;
     o->entropy_gate_hard = false;
+    o->entropy_cap = false;
     o->entropy_discount = 1.0;
     o->entropy_gamma_discount = false;
     o->recommendation = Recommendation::kQ;
@@ -30,6 +31,7 @@ absl::Status ApplyVariant(absl::string_view variant, PlannerOptions* o) {
     o->entropy_decay = defaults.entropy_decay;
     o->entropy_gate = defaults.entropy_gate;
     o->entropy_gate_hard = defaults.entropy_gate_hard;
+    o->entropy_cap = defaults.entropy_cap;
     o->entropy_discount = defaults.entropy_discount;
     o->entropy_gamma_discount = defaults.entropy_gamma_discount;
     o->recommendation = defaults.recommendation;

@@ -128,6 +128,12 @@ struct PlannerOptions {
   // margin, else 0 (hard threshold: a reduction found once is worth the same
   // however many particles confirm it, so only distance tells paths apart).
   bool entropy_gate_hard = false;
+  // Cap the entropy term's information DH + maxDH at a node b at H(b): a
+  // belief cannot learn more about the state than it is uncertain of. The
+  // reductions found below b also count entropy that the path's own noisy
+  // transitions created (a robot that moves blindly and then relocalises),
+  // which without the cap earns a bonus even where b is certain.
+  bool entropy_cap = true;
   Recommendation recommendation = Recommendation::kAuto;
   // Weight w of potential-based entropy shaping (Ng, Harada & Russell 1999,
   // potential -w H(b)): each tree step's return gains w (H(b) - gamma H(b')),

@@ -33,6 +33,11 @@
 //             once their children hold K_threshold particles, each
 //             multiplied by lambda^d at d levels below (entropy_discount).
 //
+// By default (PlannerOptions::entropy_cap) DH + maxDH counts at most H(b):
+// the reductions found below b also count entropy that the path's own noisy
+// steps created, and without the cap a belief that is certain earns a bonus
+// for losing and regaining certainty (docs/decisions/0016).
+//
 // c and e are in units of return (PlannerOptions::value_scale absolute, the
 // default: c the one-step reward range, as Silver & Veness set it), or
 // multiples of the spread of Q over the tree's action nodes (tree_range, as

@@ -45,7 +45,7 @@ int ActionSelection::Recommend(const std::vector<ActionStats>& stats,
       (options_.recommendation == Recommendation::kVisitsThenQ && root_entropy > 0);
   // For POMCP dh and max_dh are 0, so value plus information is Q.
   auto information = [&](const ActionStats& x) {
-    return x.q + options_.e * (x.dh + x.max_dh);
+    return x.q + options_.e * Information(x.dh, x.max_dh, root_entropy);
   };
   int best = -1;
   for (int i = 0; i < static_cast<int>(stats.size()); ++i) {

@@ -5,13 +5,14 @@
 //
 //   Select     the action a simulation tries next at a belief node b:
 //              argmax_a Q(b,a) + c sqrt(log N(b) / N(b,a))
-//                              + e (DH(b,a) + maxDH(b,a)) decay(N(b,a)),
+//                              + e min(DH(b,a) + maxDH(b,a), H(b)) decay(N(b,a)),
 //              untried actions first, ties broken uniformly at random;
 //   Recommend  the action to execute at the root, by
 //              PlannerOptions::recommendation.
 //
 // decay is 1 / sqrt(log(n + 1)) (the default), sqrt(log N(b) / n) (ucb) or
-// 1 / n (linear). DH passes through the noise gate here exactly as
+// 1 / n (linear); the min with H(b) is PlannerOptions::entropy_cap (on by
+// default). DH passes through the noise gate here exactly as
 // TreeSearch::Reduction computes it, with the gate's per-node part hoisted
 // out of the loop over actions. Internal to the planner; Select is inline
 // because it runs at every tree level of every simulation.
@@ -44,13 +45,20 @@ class ActionSelection {
   int Select(const SearchTree& tree, int32_t b, double h, double scale, Rng& rng) const;
 
   // The action to execute from root statistics `stats` (one tree's, or
-  // several trees' merged); `root_entropy` decides visits_then_q. -1 when no
-  // action was visited.
+  // several trees' merged); `root_entropy` decides visits_then_q and caps
+  // value_plus_information's information. -1 when no action was visited.
   int Recommend(const std::vector<ActionStats>& stats, double root_entropy) const;
 
   // The entropy term's decay at `visits` visits, without the UCB form's
   // sqrt(log N(b)) (the caller's).
   double EntropyDecayAt(int64_t visits) const;
+
+  // The information the entropy term weighs for an action of a node whose
+  // entropy is `h`: DH + maxDH, at most h with PlannerOptions::entropy_cap.
+  double Information(double dh, double max_dh, double h) const {
+    const double information = dh + max_dh;
+    return options_.entropy_cap ? std::min(information, h) : information;
+  }
 
  private:
   PlannerOptions options_;
@@ -102,7 +110,7 @@ inline int ActionSelection::Select(const SearchTree& tree, int32_t b, double h, 
         const double dh = n_dh > threshold ? (n_dh - subtract) * InverseOfCount(n) : 0.0;
         const double decay =
             a.visits < kVisitTableSize ? decay_table_[a.visits] : EntropyDecayAt(a.visits);
-        score += entropy_scale * (dh + x.max_dh) * decay;
+        score += entropy_scale * Information(dh, x.max_dh, h) * decay;
       }
     }
     if (score > best) {

@@ -68,7 +68,8 @@ Planner::TreeView TreeSearch::Tree(const Planner::TreeQuery& query) const {
         const ActionEntropy& x = tree_.entropy_of(node.first_action + i);
         out.dh = Reduction(node, a, x, h);
         out.max_dh = x.max_dh;
-        out.entropy_term = entropy_scale * (out.dh + out.max_dh) * selection_.EntropyDecayAt(a.visits);
+        out.entropy_term = entropy_scale * selection_.Information(out.dh, out.max_dh, h) *
+                           selection_.EntropyDecayAt(a.visits);
       }
       const int32_t action_at = add(out);
       if (action_at < 0) return view;

@@ -44,6 +44,7 @@ absl::StatusOr<PlannerOptions> OptionsFromConfig(const v1::PlannerConfig& config
   if (config.has_entropy_discount()) o.entropy_discount = config.entropy_discount();
   if (config.has_entropy_gate()) o.entropy_gate = config.entropy_gate();
   if (config.has_entropy_gate_hard()) o.entropy_gate_hard = config.entropy_gate_hard();
+  if (config.has_entropy_cap()) o.entropy_cap = config.entropy_cap();
   if (config.has_entropy_gamma_discount()) {
     o.entropy_gamma_discount = config.entropy_gamma_discount();
   }
@@ -99,6 +100,7 @@ v1::PlannerConfig ConfigFromOptions(const PlannerOptions& o, const std::string& 
   out.set_entropy_discount(o.entropy_discount);
   out.set_entropy_gate(o.entropy_gate);
   out.set_entropy_gate_hard(o.entropy_gate_hard);
+  out.set_entropy_cap(o.entropy_cap);
   out.set_entropy_gamma_discount(o.entropy_gamma_discount);
   out.set_entropy_decay(EntropyDecayName(o.entropy_decay));
   out.set_recommendation(RecommendationName(o.recommendation));

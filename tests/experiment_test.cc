@@ -72,11 +72,13 @@ TEST(Experiment, SummaryReportsTheDefaultsThePlannerResolved) {
   EXPECT_EQ(rollout->leaf_value(), "rollout");
   EXPECT_EQ(rollout->e(), 50);
   EXPECT_EQ(rollout->recommendation(), "visits");
+  EXPECT_TRUE(rollout->entropy_cap());
   config.planner.algorithm = Algorithm::kPomcp;
   auto pomcp = RunExperiment(config);
   ASSERT_TRUE(pomcp.ok()) << pomcp.status();
   EXPECT_EQ(pomcp->e(), 0);
   EXPECT_EQ(pomcp->recommendation(), "q");
+  EXPECT_FALSE(pomcp->entropy_cap());  // no entropy term to cap
 }
 
 TEST(Experiment, EveryResultLineSaysWhichBuildAndMachineMadeIt) {

@@ -456,9 +456,11 @@ TEST(Planner, ThesisVariantIsSpecSectionOne) {
   EXPECT_EQ(o.recommendation, Recommendation::kQ);
   EXPECT_EQ(o.k_threshold, 10);
   EXPECT_EQ(o.shaping, 0.0);
+  EXPECT_FALSE(o.entropy_cap);
   ASSERT_TRUE(ApplyVariant("default", &o).ok());
   EXPECT_EQ(o.k_threshold, PlannerOptions{}.k_threshold);
   EXPECT_EQ(o.entropy_gate, PlannerOptions{}.entropy_gate);
+  EXPECT_TRUE(o.entropy_cap);
   EXPECT_EQ(ApplyVariant("best", &o).code(), absl::StatusCode::kInvalidArgument);
 }
 

@@ -360,6 +360,17 @@ TEST(PlannerConfig, ParallelSearchSurvivesTheRoundTripTheCliMakes) {
   EXPECT_EQ(back->virtual_loss, 0.25);
 }
 
+TEST(PlannerConfig, EntropyCapSurvivesTheRoundTripEitherWay) {
+  for (bool cap : {false, true}) {
+    PlannerOptions o;
+    o.entropy_cap = cap;
+    absl::StatusOr<PlannerOptions> back =
+        OptionsFromConfig(ConfigFromOptions(o, "default"), 1000);
+    ASSERT_TRUE(back.ok()) << back.status();
+    EXPECT_EQ(back->entropy_cap, cap);
+  }
+}
+
 
 TEST_F(ServiceTest, OneSearchSlotStillAnswersEveryConcurrentPlanWithinItsBudget) {
   // Eight Plans of 100 ms, one slot: a queue that made Plans wait for the

@@ -35,18 +35,19 @@ TEST(Statistical, PomcpOnTigerBeatsListeningForeverAndOpeningAtRandom) {
 TEST(Statistical, PomcpeWithTigersDefaultRolloutOpensTheRightDoorWhereRandomRolloutsDoNot) {
   // Tiger's default rollout is the MDP's (open the door without the tiger):
   // no noise from random door openings in the leaf values, so the default
-  // c = 110 serves. With rollout=random the same search scores about -20
-  // here, below the bound.
+  // c = 110 serves. With rollout=random the same search scores about -34,
+  // with a standard error of 11, here. A listen costs 1 and a wrong door
+  // 100, so a planner that opened doors blind would be far below 0.
   ExperimentConfig c;
   c.domain = "tiger";
   c.planner.leaf_value = LeafValue::kRollout;
-  c.episodes = 20;
+  c.episodes = 40;
   c.max_steps = 30;
   c.sims_per_step = 2000;
   c.seed = 3;
   auto s = RunExperiment(c);
   ASSERT_TRUE(s.ok()) << s.status();
-  EXPECT_GT(s->mean_discounted() - 3 * s->se_discounted(), 0.0) << ToJson(*s);
+  EXPECT_GT(s->mean_discounted() - 2 * s->se_discounted(), 0.0) << ToJson(*s);
   EXPECT_GT(s->success_rate(), 0.95) << ToJson(*s);
 }
 

@@ -1,0 +1,81 @@
+// Copyright 2026 The pomcpe Authors.
+//
+// The entropy term of planner/selection.h on a hand-built belief node, where
+// every score can be worked out by hand: c = 0 and no gate, so an action
+// scores Q + e (DH + maxDH) / sqrt(log(n + 1)).
+
+#include "planner/selection.h"
+
+#include <cmath>
+
+#include "gtest/gtest.h"
+
+namespace pomcpe {
+namespace {
+
+struct Action {
+  double q;
+  double max_dh;
+};
+
+// A root holding `states` equally likely states (H = log states) whose two
+// actions have 100 visits each, children as uncertain as the root (DH = 0),
+// and the given Q and maxDH.
+SearchTree TwoActionRoot(int states, Action a0, Action a1) {
+  SearchTree tree(/*num_actions=*/2, /*entropy=*/true);
+  SearchTree::BeliefNode& root = tree.belief(tree.root());
+  for (int s = 0; s < states; ++s) root.particles.AddMany(static_cast<State>(s), 100);
+  root.particles.RecomputeEntropy();
+  tree.Expand(tree.root());
+  tree.belief(tree.root()).visits = 200;
+  const double h = tree.belief(tree.root()).particles.entropy();
+  const Action actions[] = {a0, a1};
+  for (int i = 0; i < 2; ++i) {
+    const int32_t an = tree.belief(tree.root()).first_action + i;
+    tree.action(an).q = actions[i].q;
+    tree.action(an).visits = 100;
+    tree.action(an).explore = 0.1;
+    tree.entropy_of(an).sum_nh = 100 * h;
+    tree.entropy_of(an).max_dh = actions[i].max_dh;
+  }
+  return tree;
+}
+
+int Selected(const SearchTree& tree, bool cap) {
+  PlannerOptions o;
+  o.c = 0;
+  o.e = 1;
+  o.entropy_gate = 0;
+  o.entropy_cap = cap;
+  Rng rng(1);
+  const int32_t root = tree.root();
+  return ActionSelection(o).Select(tree, root, tree.belief(root).particles.entropy(), 1.0, rng);
+}
+
+// Action 0 finds a reduction of 2 nats below; action 1 has the higher Q and
+// 0.5 nats. decay(100) = 1 / sqrt(log 101) = 0.466.
+constexpr Action kFarReduction = {0.0, 2.0};
+constexpr Action kBetterValue = {0.2, 0.5};
+
+TEST(ActionSelection, WithoutTheCapAReductionBelowOutweighsValue) {
+  // 2 * 0.466 = 0.93 against 0.2 + 0.5 * 0.466 = 0.43, certain root or not.
+  EXPECT_EQ(Selected(TwoActionRoot(1, kFarReduction, kBetterValue), false), 0);
+  EXPECT_EQ(Selected(TwoActionRoot(2, kFarReduction, kBetterValue), false), 0);
+}
+
+TEST(ActionSelection, CappedAtACertainBeliefTheEntropyTermIsSilent) {
+  // H = 0: both terms are capped to 0 and Q decides, as in POMCP.
+  const SearchTree certain = TwoActionRoot(1, kFarReduction, kBetterValue);
+  ASSERT_EQ(certain.belief(certain.root()).particles.entropy(), 0.0);
+  EXPECT_EQ(Selected(certain, true), 1);
+}
+
+TEST(ActionSelection, CappedTheInformationCountsAtMostTheBeliefsEntropy) {
+  // H = log 2 = 0.693: action 0 counts 0.693 * 0.466 = 0.323 against
+  // 0.43. Over 8 states (H = log 8 = 2.08) all 2 nats count again.
+  EXPECT_EQ(Selected(TwoActionRoot(2, kFarReduction, kBetterValue), true), 1);
+  EXPECT_EQ(Selected(TwoActionRoot(8, kFarReduction, kBetterValue), true), 0);
+}
+
+}  // namespace
+}  // namespace pomcpe
