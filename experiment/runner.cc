@@ -194,19 +194,17 @@ absl::Status SetOption(const std::string& key, const std::string& value,
     absl::StatusOr<Recommendation> r = ParseRecommendation(value);
     if (!r.ok()) return r.status();
     o.recommendation = *r;
-  } else if (key == "entropy_gamma_discount" || key == "entropy_gate_hard" ||
-             key == "entropy_cap") {
-    bool flag;
+  } else if (bool* flag = key == "entropy_gamma_discount" ? &o.entropy_gamma_discount
+                          : key == "entropy_gate_hard"    ? &o.entropy_gate_hard
+                          : key == "entropy_cap"          ? &o.entropy_cap
+                                                          : nullptr) {
     if (value == "true" || value == "1") {
-      flag = true;
+      *flag = true;
     } else if (value == "false" || value == "0") {
-      flag = false;
+      *flag = false;
     } else {
       return BadValue(key, value, "true or false");
     }
-    (key == "entropy_gamma_discount" ? o.entropy_gamma_discount
-     : key == "entropy_cap"          ? o.entropy_cap
-                                     : o.entropy_gate_hard) = flag;
   } else if (key == "c" || key == "e" || key == "entropy_discount" ||
              key == "entropy_gate" || key == "shaping") {
     if (!numeric || std::isnan(number)) return BadValue(key, value, "a number");
