@@ -3,9 +3,10 @@
 // How close the search is to the cost of its model: BM_ModelShare times a
 // search of 10 000 simulations from a fresh root and then the model alone
 // doing the same work, the same number of Step calls along random paths of
-// the search's mean length per simulation (the model's rollout policy picks
-// the actions where it has one, as in a rollout; uniform actions elsewhere),
-// from states of the initial distribution sampled before the clock starts.
+// the search's mean length per simulation, made by Model::Rollout as a
+// search's rollouts are (the model's rollout policy picks the actions where
+// it has one; uniform actions elsewhere), from states of the initial
+// distribution sampled before the clock starts.
 // The counters are medians over the pairs:
 //
 //   model/search   the model's time over the search's;
@@ -33,29 +34,22 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// `steps` Step calls on `model` along paths of `length` steps (a path also
-// ends at a terminal state), from `starts` in turn; returns the time taken.
+// `steps` Step calls on `model` as rollouts of at most `length` steps (a
+// rollout also ends at a terminal state), from `starts` in turn, through
+// Model::Rollout as the search calls it; returns the time taken.
 double TimeModelAlone(const Model& model, const std::vector<State>& starts, int64_t steps,
                       int64_t length, Rng& rng) {
-  const bool policy = model.has_rollout_policy();
-  const uint32_t num_actions = static_cast<uint32_t>(model.num_actions());
   double sink = 0;
   int64_t done = 0;
   size_t next_start = 0;
   const Clock::time_point start = Clock::now();
   while (done < steps) {
-    State s = starts[next_start++ % starts.size()];
-    uint64_t memory = model.InitialMemory();
-    for (int64_t k = 0; k < length && done < steps; ++k) {
-      const int a = policy ? model.RolloutAction(s, memory, rng)
-                           : static_cast<int>(rng.Uniform(num_actions));
-      const StepResult r = model.Step(s, a, rng);
-      ++done;
-      sink += r.reward;
-      if (r.terminal) break;
-      if (policy) memory = model.UpdateMemory(memory, a, r.observation);
-      s = r.next;
-    }
+    const State s = starts[next_start++ % starts.size()];
+    const int max_steps = static_cast<int>(std::min(length, steps - done));
+    const Model::RolloutReturn r =
+        model.Rollout(s, model.InitialMemory(), max_steps, model.discount(), rng);
+    done += r.steps;
+    sink += r.value;
   }
   const double ns = std::chrono::duration<double, std::nano>(Clock::now() - start).count();
   benchmark::DoNotOptimize(sink);

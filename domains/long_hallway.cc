@@ -179,4 +179,9 @@ StepResult LongHallway::Step(State s, int action, Rng& /*rng*/) const {
   return result;
 }
 
+Model::RolloutReturn LongHallway::Rollout(State s, uint64_t memory, int max_steps, double gamma,
+                               Rng& rng) const {
+  return RunRollout(*this, s, memory, max_steps, gamma, rng);
+}
+
 }  // namespace pomcpe

@@ -56,6 +56,9 @@ class LongHallway final : public Model {
   bool episodic() const override { return true; }
   State SampleInitialState(Rng& rng) const override;
   StepResult Step(State s, int action, Rng& rng) const override;
+  // Step bound statically (Model::Rollout).
+  RolloutReturn Rollout(State s, uint64_t memory, int max_steps, double gamma,
+                        Rng& rng) const override;
   bool IsTerminal(State s) const override;
 
   bool enumerable() const override { return true; }

@@ -2,6 +2,7 @@
 
 #include "domains/rocksample.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 
@@ -118,46 +119,30 @@ State RockSample::SampleInitialState(Rng& rng) const {
 }
 
 StepResult RockSample::Step(State s, int action, Rng& rng) const {
-  int x = X(s), y = Y(s);
+  const int x = X(s), y = Y(s);
   uint32_t good = GoodMask(s);
-  StepResult result{s, kNone, 0.0, false, Outcome::kNone};
-  switch (action) {
-    case kNorth:
-      if (y + 1 < n_) ++y;
-      break;
-    case kSouth:
-      if (y > 0) --y;
-      break;
-    case kWest:
-      if (x > 0) --x;
-      break;
-    case kEast:
-      ++x;
-      if (x == n_) {
-        result.reward = 10;
-        result.terminal = true;
-        result.outcome = Outcome::kSuccess;
-      }
-      break;
-    case kSample: {
-      const int rock = RockAt(x, y);
-      if (rock >= 0) {
-        const bool was_good = (good >> rock) & 1;
-        result.reward = was_good ? 10 : -10;
-        good &= ~(1u << rock);
-      }
-      break;
-    }
-    default: {
-      const int rock = action - kCheckFirst;
-      const bool is_good = (good >> rock) & 1;
-      const bool truthful = rng.Bernoulli(CheckAccuracy(x, y, rock));
-      result.observation = (is_good == truthful) ? kGood : kBad;
-      break;
-    }
+  if (action >= kCheckFirst) {
+    const int rock = action - kCheckFirst;
+    const bool is_good = (good >> rock) & 1;
+    const bool truthful = rng.Bernoulli(CheckAccuracy(x, y, rock));
+    return {s, (is_good == truthful) ? kGood : kBad, 0.0, false, Outcome::kNone};
   }
-  result.next = MakeState(x, y, good);
-  return result;
+  // Moves and sampling by table and selects rather than a switch: random
+  // rollouts pick the action uniformly, so a jump on it is mispredicted on
+  // most steps. North stops at n - 1, south and west at 0; east may reach
+  // x = n, the exit.
+  static constexpr int kDx[kCheckFirst] = {0, 1, 0, -1, 0};
+  static constexpr int kDy[kCheckFirst] = {1, 0, -1, 0, 0};
+  const int nx = std::max(x + kDx[action], 0);
+  const int ny = std::clamp(y + kDy[action], 0, n_ - 1);
+  const int rock = action == kSample ? RockAt(x, y) : -1;
+  const uint32_t sampled = rock >= 0 ? 1u << rock : 0u;
+  const bool exited = nx == n_;
+  double reward = exited ? 10.0 : 0.0;
+  if (sampled != 0) reward = (good & sampled) != 0 ? 10.0 : -10.0;
+  good &= ~sampled;
+  return {MakeState(nx, ny, good), kNone, reward, exited,
+          exited ? Outcome::kSuccess : Outcome::kNone};
 }
 
 std::vector<State> RockSample::States() const {
@@ -259,6 +244,11 @@ int RockSample::RolloutAction(State s, uint64_t m, Rng& rng) const {
     }
   }
   return candidates[rng.Uniform(n)];
+}
+
+[[gnu::flatten]] Model::RolloutReturn RockSample::Rollout(State s, uint64_t memory, int max_steps, double gamma,
+                               Rng& rng) const {
+  return RunRollout(*this, s, memory, max_steps, gamma, rng);
 }
 
 }  // namespace pomcpe

@@ -67,6 +67,9 @@ class RockSample final : public Model {
   bool episodic() const override { return true; }
   State SampleInitialState(Rng& rng) const override;
   StepResult Step(State s, int action, Rng& rng) const override;
+  // Step bound statically (Model::Rollout).
+  RolloutReturn Rollout(State s, uint64_t memory, int max_steps, double gamma,
+                        Rng& rng) const override;
   bool IsTerminal(State s) const override { return X(s) >= n_; }
   // The encoding is sparse (4 bits per coordinate), not 0 .. num_states() - 1.
   bool IsValidState(State s) const override {

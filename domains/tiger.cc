@@ -58,4 +58,9 @@ std::vector<Transition> Tiger::Transitions(State s, int action) const {
   return out;
 }
 
+Model::RolloutReturn Tiger::Rollout(State s, uint64_t memory, int max_steps, double gamma,
+                               Rng& rng) const {
+  return RunRollout(*this, s, memory, max_steps, gamma, rng);
+}
+
 }  // namespace pomcpe

@@ -48,6 +48,9 @@ class Tiger final : public Model {
   bool episodic() const override { return false; }
   State SampleInitialState(Rng& rng) const override;
   StepResult Step(State s, int action, Rng& rng) const override;
+  // Step bound statically (Model::Rollout).
+  RolloutReturn Rollout(State s, uint64_t memory, int max_steps, double gamma,
+                        Rng& rng) const override;
   bool IsTerminal(State) const override { return false; }
   bool has_rollout_policy() const override { return mdp_rollout_; }
   int RolloutAction(State s, uint64_t /*memory*/, Rng& /*rng*/) const override {

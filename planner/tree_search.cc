@@ -31,6 +31,7 @@ TreeSearch::TreeSearch(std::shared_ptr<const Model> model, const PlannerOptions&
   tree_range_ = options_.value_scale == ValueScale::kTreeRange;
   reward_range_ = model_->max_reward() - model_->min_reward();
   virtual_loss_ = options_.virtual_loss * options_.c * (tree_range_ ? reward_range_ : 1.0);
+  CountRolloutSteps();
   offer_per_level_ = options_.entropy_discount * (options_.entropy_gamma_discount ? gamma_ : 1.0);
   ParticleCounts initial;
   for (int i = 0; i < options_.particles; ++i) {
@@ -39,26 +40,49 @@ TreeSearch::TreeSearch(std::shared_ptr<const Model> model, const PlannerOptions&
   SetRoot(0, std::move(initial), model_->InitialMemory());
 }
 
-double TreeSearch::Rollout(State s, uint64_t memory, int depth, double gamma_pow, Rng& rng,
-                        int64_t& steps) const {
-  const Model& model = *model_;
-  const bool knowledge = rollout_knowledge_;
-  const uint32_t num_actions = static_cast<uint32_t>(model.num_actions());
-  double total = 0.0, discount = 1.0;
+void TreeSearch::CountRolloutSteps() {
+  const int levels = std::min(options_.max_depth, kRolloutStepsTableDepth);
+  depth_gamma_pow_.resize(static_cast<size_t>(levels) + 1);
+  rollout_steps_.assign(static_cast<size_t>(levels) + 1, 0);
+  double gamma_pow = 1.0;
+  for (int d = 0; d <= levels; ++d) {
+    depth_gamma_pow_[static_cast<size_t>(d)] = gamma_pow;
+    gamma_pow *= gamma_;
+  }
+  // From depth d a rollout goes on at d + 1 with gamma_pow * gamma, the next
+  // entry, so each count is one more than the next one's; the last is
+  // counted by the loop itself.
+  rollout_steps_[static_cast<size_t>(levels)] =
+      CountSteps(levels, depth_gamma_pow_[static_cast<size_t>(levels)]);
+  for (int d = levels - 1; d >= 0; --d) {
+    const size_t i = static_cast<size_t>(d);
+    if (depth_gamma_pow_[i] >= options_.epsilon) rollout_steps_[i] = 1 + rollout_steps_[i + 1];
+  }
+}
+
+int TreeSearch::CountSteps(int depth, double gamma_pow) const {
+  int steps = 0;
   while (gamma_pow >= options_.epsilon && depth < options_.max_depth) {
-    const int a = knowledge ? model.RolloutAction(s, memory, rng)
-                            : static_cast<int>(rng.Uniform(num_actions));
-    const StepResult r = model.Step(s, a, rng);
-    ++steps;
-    total += discount * r.reward;
-    if (r.terminal) break;
-    if (knowledge) memory = model.UpdateMemory(memory, a, r.observation);
-    s = r.next;
-    discount *= gamma_;
     gamma_pow *= gamma_;
     ++depth;
+    ++steps;
   }
-  return total;
+  return steps;
+}
+
+int TreeSearch::RolloutSteps(int depth, double gamma_pow) const {
+  const size_t i = static_cast<size_t>(depth);
+  if (i < rollout_steps_.size() && depth_gamma_pow_[i] == gamma_pow) return rollout_steps_[i];
+  return CountSteps(depth, gamma_pow);
+}
+
+double TreeSearch::Rollout(State s, uint64_t memory, int depth, double gamma_pow, Rng& rng,
+                           int64_t& steps) const {
+  const int max_steps = RolloutSteps(depth, gamma_pow);
+  if (max_steps == 0) return 0.0;
+  const Model::RolloutReturn r = model_->Rollout(s, memory, max_steps, gamma_, rng);
+  steps += r.steps;
+  return r.value;
 }
 
 double TreeSearch::LeafValue(PathBeliefs& path, int depth, State s, uint64_t memory,

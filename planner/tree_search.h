@@ -134,6 +134,13 @@ class TreeSearch {
   // `steps` counts the model calls.
   double Rollout(State s, uint64_t memory, int depth, double gamma_pow, Rng& rng,
                  int64_t& steps) const;
+  // How many steps a rollout from `depth` may take: while gamma^depth >=
+  // epsilon and depth < max_depth. gamma_pow is the same product of gamma
+  // at a depth on every path, so the counts are tabled once (CountRolloutSteps)
+  // and CountSteps runs the loop only for a gamma_pow the table lacks.
+  int RolloutSteps(int depth, double gamma_pow) const;
+  int CountSteps(int depth, double gamma_pow) const;
+  void CountRolloutSteps();
   // The value of the leaf at `depth`, where the simulation is in state s
   // with rollout memory `memory`: the bound at the path's belief there, or
   // the rollout when there is no bound or the filter lost the path.
@@ -199,6 +206,11 @@ class TreeSearch {
   ActionSelection selection_;
   bool entropy_ = false;            // POMCPe bookkeeping on
   bool rollout_knowledge_ = false;  // the model keeps rollout memory
+  // Per depth up to kRolloutStepsTableDepth: gamma^depth as the search
+  // multiplies it, and the rollout steps left from there.
+  static constexpr int kRolloutStepsTableDepth = 4096;
+  std::vector<double> depth_gamma_pow_;
+  std::vector<int> rollout_steps_;
   // What a reduction is worth one level up: entropy_discount, times gamma
   // with entropy_gamma_discount.
   double offer_per_level_ = 0.0;

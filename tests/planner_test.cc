@@ -354,6 +354,30 @@ TEST(Planner, ShouldStopHookEndsTheSearch) {
   EXPECT_LT(r->elapsed, absl::Seconds(5));
 }
 
+// Tiger never ends, so every simulation takes exactly as many model steps
+// as the horizon allows, tree and rollout together: gamma^d >= epsilon for
+// d = 0 .. 6 at gamma = 0.5 and epsilon = 0.01, and max_depth when
+// gamma = 1 (beyond the depths whose rollout lengths are tabled).
+TEST(Planner, EverySimulationRunsExactlyToTheHorizon) {
+  struct Horizon {
+    double gamma;
+    int max_depth;
+    int64_t steps;
+  };
+  for (const Horizon h : {Horizon{0.5, 100, 7}, Horizon{1.0, 37, 37}, Horizon{1.0, 5000, 5000},
+                          Horizon{0.95, 3, 3}}) {
+    PlannerOptions o;
+    o.gamma = h.gamma;
+    o.max_depth = h.max_depth;
+    o.epsilon = 0.01;
+    o.leaf_value = LeafValue::kRollout;  // not Tiger's belief bound, which ends a simulation
+    auto p = MakePlanner(std::make_shared<Tiger>(), o);
+    auto r = p->Plan(Sims(40));
+    ASSERT_TRUE(r.ok()) << r.status();
+    EXPECT_EQ(r->model_steps, 40 * h.steps) << "gamma " << h.gamma << " max_depth " << h.max_depth;
+  }
+}
+
 TEST(Planner, NodeLimitStopsTheTreeGrowingButPlanStillAnswers) {
   PlannerOptions o;
   o.max_nodes = 200;

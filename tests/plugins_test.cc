@@ -78,13 +78,17 @@ struct Refusal {
 TEST(Plugins, EachBadPluginIsRefusedAtLoadSayingWhichAndWhy) {
   const std::string junk = ::testing::TempDir() + "/not_a_library.so";
   std::ofstream(junk) << "this is text, not ELF\n";
+  // The test plugin claims the version after this program's.
+  const std::string wrong_abi =
+      absl::StrCat("built for plugin ABI version ", kDomainPluginAbiVersion + 1,
+                   "; this program has version ", kDomainPluginAbiVersion);
   const Refusal refusals[] = {
       {"/nonexistent/plugin.so", absl::StatusCode::kNotFound, "no such file"},
       {junk.c_str(), absl::StatusCode::kFailedPrecondition, "cannot be loaded"},
       {TEST_PLUGIN_no_entry, absl::StatusCode::kFailedPrecondition,
        "has no entry point pomcpe_domain_plugin"},
       {TEST_PLUGIN_wrong_abi, absl::StatusCode::kFailedPrecondition,
-       "built for plugin ABI version 3; this program has version 2"},
+       wrong_abi.c_str()},
       {TEST_PLUGIN_taken_name, absl::StatusCode::kAlreadyExists,
        "domain 'tiger' is already taken"},
       {TEST_PLUGIN_throwing_factory, absl::StatusCode::kFailedPrecondition,

@@ -83,6 +83,11 @@ class FileModel final : public Model {
     return StepResult{static_cast<State>(next), o, reward, false, Outcome::kNone};
   }
 
+  RolloutReturn Rollout(State s, uint64_t memory, int max_steps, double gamma,
+                        Rng& rng) const override {
+    return RunRollout(*this, s, memory, max_steps, gamma, rng);
+  }
+
   bool has_rollout_policy() const override { return !mdp_action_.empty(); }
   int RolloutAction(State s, uint64_t /*memory*/, Rng& /*rng*/) const override {
     return mdp_action_[s];

@@ -144,6 +144,21 @@ class Model {
     return static_cast<int>(rng.Uniform(num_actions()));
   }
 
+  // One rollout: at most `max_steps` steps from `s` (not terminal), each
+  // action from RolloutAction and `memory` when has_rollout_policy(), else
+  // uniform over the actions; stops after a terminal step. Returns the
+  // rewards discounted by `gamma` from this state and the Step calls made.
+  // The search spends most of its time here, so a model that is a `final`
+  // class overrides it with RunRollout(*this, ...): the same loop with Step
+  // bound statically and open to inlining. An override must draw from `rng`
+  // exactly as RunRollout does, or seeded searches change.
+  struct RolloutReturn {
+    double value;
+    int steps;
+  };
+  virtual RolloutReturn Rollout(State s, uint64_t memory, int max_steps, double gamma,
+                                Rng& rng) const;
+
   // The observation likelihood O(next, a, o), optional: the probability
   // that a Step taking action `a` and arriving in `next` yields observation
   // `o` (so a model whose observations depend on more than the action and
@@ -172,6 +187,38 @@ class Model {
     return {};
   }
 };
+
+// The rollout Model::Rollout describes, for any model type: with a `final`
+// FinalModel every call below binds statically.
+template <typename FinalModel>
+Model::RolloutReturn RunRollout(const FinalModel& model, State s, uint64_t memory,
+                                int max_steps, double gamma, Rng& rng) {
+  // A local generator can live in registers: stores to `rng` could alias
+  // the model's fields and force them to be reloaded on every step.
+  Rng local = rng;
+  const bool knowledge = model.has_rollout_policy();
+  const uint32_t num_actions = static_cast<uint32_t>(model.num_actions());
+  Model::RolloutReturn out{0.0, 0};
+  double discount = 1.0;
+  while (out.steps < max_steps) {
+    const int a = knowledge ? model.RolloutAction(s, memory, local)
+                            : static_cast<int>(local.Uniform(num_actions));
+    const StepResult r = model.Step(s, a, local);
+    ++out.steps;
+    out.value += discount * r.reward;
+    if (r.terminal) break;
+    if (knowledge) memory = model.UpdateMemory(memory, a, r.observation);
+    s = r.next;
+    discount *= gamma;
+  }
+  rng = local;
+  return out;
+}
+
+inline Model::RolloutReturn Model::Rollout(State s, uint64_t memory, int max_steps,
+                                           double gamma, Rng& rng) const {
+  return RunRollout(*this, s, memory, max_steps, gamma, rng);
+}
 
 }  // namespace pomcpe
 

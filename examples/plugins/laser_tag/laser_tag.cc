@@ -261,6 +261,11 @@ class LaserTag final : public pomcpe::Model {
     return Encode(robot, static_cast<int>(rng.Uniform(kCells)));
   }
 
+  // The search's rollouts with Step bound statically (this class is final).
+  RolloutReturn Rollout(State s, uint64_t memory, int max_steps, double gamma,
+                        pomcpe::Rng& rng) const override {
+    return pomcpe::RunRollout(*this, s, memory, max_steps, gamma, rng);
+  }
   pomcpe::StepResult Step(State s, int action, pomcpe::Rng& rng) const override {
     const int robot = Robot(s);
     const int opponent = Opponent(s);

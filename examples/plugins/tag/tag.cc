@@ -133,6 +133,11 @@ class Tag final : public pomcpe::Model {
     return Encode(robot, opponent);
   }
 
+  // The search's rollouts with Step bound statically (this class is final).
+  RolloutReturn Rollout(State s, uint64_t memory, int max_steps, double gamma,
+                        pomcpe::Rng& rng) const override {
+    return pomcpe::RunRollout(*this, s, memory, max_steps, gamma, rng);
+  }
   pomcpe::StepResult Step(State s, int action, pomcpe::Rng& rng) const override {
     const int robot = Robot(s);
     const int opponent = Opponent(s);
