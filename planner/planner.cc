@@ -21,12 +21,20 @@ absl::Status Invalid(absl::string_view field, absl::string_view rule, double got
 
 // Weights past this would overflow the sums the search forms with them
 // (c times a square root above 1 is inf at 1e308). Models' rewards are
-// within +-1e100, so a default c (the reward range) is within it.
+// within +-kMaxReward (checked), so a default c (the reward range) is
+// within it, and a return of at most 10^5 steps of them is finite.
 constexpr double kMaxWeight = 1e102;
+constexpr double kMaxReward = 1e100;
 
 bool Weight(double w) { return w >= 0 && w <= kMaxWeight; }
 
 absl::Status Validate(const Model& model, const PlannerOptions& o) {
+  // First: c's and e's defaults are made from the range.
+  const double low = model.min_reward(), high = model.max_reward();
+  if (!(low >= -kMaxReward && high <= kMaxReward && low <= high)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "model's reward range [", low, ", ", high, "] must be ordered and within +-1e100"));
+  }
   if (!Weight(o.c)) return Invalid("c", "in [0, 1e102]", o.c);
   // NaN: resolved after the leaf value, on which e's default depends.
   if (!std::isnan(o.e) && !Weight(o.e)) return Invalid("e", "in [0, 1e102]", o.e);

@@ -4,12 +4,14 @@
 // tree, so a search with one c is the same search whatever the scale of the
 // model's rewards, which a fixed c in units of return is not.
 
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "domains/long_hallway.h"
 #include "domains/tiger.h"
+#include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "planner/planner.h"
 #include "tests/planner_testing.h"
@@ -84,6 +86,26 @@ TEST(ValueScale, OnTheTreesRangeOneCIsTheSameSearchAtAnyRewardScale) {
           << model->name();
     }
   }
+}
+
+// Scores are sums of rewards and bonuses scaled by the reward range, which
+// must stay finite: a range past 1e100 (or not a range at all) is refused
+// by name; one just inside is searched, with finite Q.
+TEST(ValueScale, AModelWhoseRewardRangeIsBeyond1e100IsRefused) {
+  const auto tiger = std::make_shared<Tiger>();  // rewards in [-100, 10]
+  for (double factor : {1e99, -1e99, std::nan("")}) {
+    auto p = Planner::Create(std::make_shared<ScaledRewards>(tiger, factor), PlannerOptions{});
+    ASSERT_FALSE(p.ok()) << factor;
+    EXPECT_EQ(p.status().code(), absl::StatusCode::kInvalidArgument);
+    EXPECT_THAT(p.status().message(), ::testing::HasSubstr("reward range")) << factor;
+  }
+  PlannerOptions o;
+  o.leaf_value = LeafValue::kRollout;
+  auto p = MakePlanner(std::make_shared<ScaledRewards>(tiger, 1e97), o);
+  ASSERT_NE(p, nullptr);
+  auto r = p->Plan(Sims(200));
+  ASSERT_TRUE(r.ok()) << r.status();
+  for (const ActionStats& a : r->actions) EXPECT_TRUE(std::isfinite(a.q)) << a.action;
 }
 
 // The range is that of the tree being searched: an Advance that keeps a

@@ -27,7 +27,8 @@
 //    a session restored from a store checks its particles with it.
 //  - Terminal states: Step's `terminal` equals IsTerminal(next); the planner
 //    never steps from a terminal state; episodic() is true when any exist.
-//  - Rewards: every Step's reward lies in [min_reward(), max_reward()]; the
+//  - Rewards: every Step's reward lies in [min_reward(), max_reward()], a
+//    range within +-1e100 (the planner refuses a model declaring more); the
 //    planner scales its exploration constants by that range, so it should
 //    be tight (the range of one step, not of an episode).
 //  - Actions are 0 .. num_actions() - 1 and observations 0 ..
