@@ -27,10 +27,11 @@ namespace {
 using ::google::protobuf::util::TimeUtil;
 using ::testing::HasSubstr;
 
-// 145 bytes that take seconds to load: a million rows of T and O, and value
-// iteration at a discount of 0.9999 for the default MDP rollout.
-std::string SlowModel() {
-  return Preamble(100000, 10, 2, 0.9999) +
+// About 145 bytes that take a second or two to load per 100 000 states:
+// ten rows of T and O per state, and value iteration at a discount of
+// 0.9999 where the MDP rollout is asked for.
+std::string SlowModel(int states = 100000) {
+  return Preamble(states, 10, 2, 0.9999) +
          "T: * : * : 0 0.5\nT: * : * : 1 0.5\nO: * : * : 0 1.0\nR: * : 0 : * : * 1\n";
 }
 
@@ -170,7 +171,8 @@ TEST(HostileDeadlines, SigtermWhileAModelLoadsExitsWithinTheGrace) {
   std::thread create([&server, &status] {
     auto context = std::make_unique<grpc::ClientContext>();  // no deadline
     v1::Session session;
-    status = server.stub().CreateSession(context.get(), InlineModel(SlowModel()), &session);
+    // Five times the usual size: the load must outlast the 2 s grace.
+    status = server.stub().CreateSession(context.get(), InlineModel(SlowModel(500000)), &session);
   });
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const auto signalled = std::chrono::steady_clock::now();
