@@ -27,11 +27,17 @@ namespace {
 using ::google::protobuf::util::TimeUtil;
 using ::testing::HasSubstr;
 
-// About 145 bytes that take a second or two to load per 100 000 states:
-// ten rows of T and O per state, and value iteration at a discount of
-// 0.9999 where the MDP rollout is asked for.
-std::string SlowModel(int states = 100000) {
-  return Preamble(states, 10, 2, 0.9999) +
+// About 145 bytes that expand to ten rows of T and O per state, with
+// value iteration at a discount of 0.9999 where the MDP rollout is asked
+// for. The default limits stop a model at 1 048 576 rows of T, which loads
+// in under two seconds: every window these tests time is that short, so
+// their servers take kSlowModelLimit and the model five times the rows,
+// which loads for several seconds. Each test checks the code it gets,
+// so a model refused at once for its size cannot pass for one that was
+// stopped.
+constexpr char kSlowModelLimit[] = "--max_model_bytes=67108864";
+std::string SlowModel() {
+  return Preamble(500000, 10, 2, 0.9999) +
          "T: * : * : 0 0.5\nT: * : * : 1 0.5\nO: * : * : 0 1.0\nR: * : 0 : * : * 1\n";
 }
 
@@ -116,14 +122,14 @@ TEST(HostileDeadlines, CallsThatCannotGetTheirSessionInTimeGiveUpAtTheDeadlineAn
 
 TEST(HostileDeadlines, AModelLoadStopsAtItsCallersDeadlineAndUsesNoCpuAfter) {
   HostileServer server;
-  server.Start({"--v=1"});
+  server.Start({"--v=1", kSlowModelLimit});
   const double cpu_before = server.cpu_seconds();
   v1::Session session;
   const grpc::Status status = server.stub().CreateSession(
       server.Context(std::chrono::milliseconds(300)).get(), InlineModel(SlowModel()), &session);
   EXPECT_EQ(status.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-  // Loaded to the end it takes 4 s of CPU (longer under a sanitizer).
+  // Had the load gone on, it would have used 1.8 s of CPU by now.
   EXPECT_LT(server.cpu_seconds() - cpu_before, 1.2);
   const double ms = LoggedDuration(server.Log(), "CreateSession", kGaveUp);
   EXPECT_GT(ms, 250);
@@ -133,7 +139,7 @@ TEST(HostileDeadlines, AModelLoadStopsAtItsCallersDeadlineAndUsesNoCpuAfter) {
 
 TEST(HostileDeadlines, AModelLoadStopsWhenItsCallerCancels) {
   HostileServer server;
-  server.Start({"--v=1"});
+  server.Start({"--v=1", kSlowModelLimit});
   grpc::ClientContext context;
   std::thread cancel([&context] {
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
@@ -152,7 +158,7 @@ TEST(HostileDeadlines, AModelLoadStopsWhenItsCallerCancels) {
 
 TEST(HostileDeadlines, AModelLoadWithoutADeadlineStopsAtTheServersLoadTimeLimit) {
   HostileServer server;
-  server.Start({"--max_model_load_time=400ms"});
+  server.Start({"--max_model_load_time=400ms", kSlowModelLimit});
   v1::Session session;
   auto context = std::make_unique<grpc::ClientContext>();  // no deadline
   const auto began = std::chrono::steady_clock::now();
@@ -166,13 +172,12 @@ TEST(HostileDeadlines, AModelLoadWithoutADeadlineStopsAtTheServersLoadTimeLimit)
 
 TEST(HostileDeadlines, SigtermWhileAModelLoadsExitsWithinTheGrace) {
   HostileServer server;
-  server.Start({});
+  server.Start({kSlowModelLimit});
   grpc::Status status;
   std::thread create([&server, &status] {
     auto context = std::make_unique<grpc::ClientContext>();  // no deadline
     v1::Session session;
-    // Five times the usual size: the load must outlast the 2 s grace.
-    status = server.stub().CreateSession(context.get(), InlineModel(SlowModel(500000)), &session);
+    status = server.stub().CreateSession(context.get(), InlineModel(SlowModel()), &session);
   });
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const auto signalled = std::chrono::steady_clock::now();
@@ -181,9 +186,11 @@ TEST(HostileDeadlines, SigtermWhileAModelLoadsExitsWithinTheGrace) {
   const auto exited = std::chrono::steady_clock::now();
   create.join();
   EXPECT_EQ(code, 0);
-  // Two seconds of grace, then every call is cancelled.
+  // Two seconds of grace, then every call is cancelled: the load was still
+  // running at the end of the grace, and then it stopped.
+  EXPECT_GT(exited - signalled, std::chrono::milliseconds(1900));
   EXPECT_LT(exited - signalled, std::chrono::milliseconds(3000));
-  EXPECT_FALSE(status.ok());
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::UNAVAILABLE) << status.error_message();
 }
 
 TEST(HostileDeadlines, DeletingASessionStopsItsSearchAndFreesItsMemory) {
