@@ -27,17 +27,19 @@ namespace {
 using ::google::protobuf::util::TimeUtil;
 using ::testing::HasSubstr;
 
-// About 145 bytes that expand to ten rows of T and O per state, with
-// value iteration at a discount of 0.9999 where the MDP rollout is asked
-// for. The default limits stop a model at 1 048 576 rows of T, which loads
-// in under two seconds: every window these tests time is that short, so
-// their servers take kSlowModelLimit and the model five times the rows,
-// which loads for several seconds. Each test checks the code it gets,
-// so a model refused at once for its size cannot pass for one that was
-// stopped.
-constexpr char kSlowModelLimit[] = "--max_model_bytes=67108864";
+// About 145 bytes that expand to ten rows of T and O for each of 100 000
+// states, with value iteration at a discount of 0.9999 where the MDP
+// rollout is asked for. The default limits cap value iteration's work, so
+// that this loads in about a second, inside the windows these tests time;
+// their servers take kSlowModelLimit, under which value iteration runs to
+// convergence (about 2 000 sweeps) and the load takes several seconds.
+// Most of it is value iteration, which stops within milliseconds of being
+// asked; a parse stopped half-way frees what it built first, which takes
+// longer. Each test checks the code it gets, so a model refused at once
+// cannot pass for one whose load was stopped.
+constexpr char kSlowModelLimit[] = "--max_model_bytes=134217728";
 std::string SlowModel() {
-  return Preamble(500000, 10, 2, 0.9999) +
+  return Preamble(100000, 10, 2, 0.9999) +
          "T: * : * : 0 0.5\nT: * : * : 1 0.5\nO: * : * : 0 1.0\nR: * : 0 : * : * 1\n";
 }
 
