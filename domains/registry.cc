@@ -154,26 +154,30 @@ const std::vector<DomainInfo>& BuiltinDomains() {
        "Pokharel's Long Hallway: two identical hallways, information only in room F",
        {{"k1", "1", "rooms between the junction D and the top junction K"},
         {"k2", "1", "rooms between the start room A and the junction D"},
-        {"start", "A", "A (room A facing north) or E (room E facing west)"}}},
+        {"start", "A", "A (room A facing north) or E (room E facing west)"}},
+       /*plugin=*/""},
       {"tiger",
        "Tiger (Kaelbling, Littman & Cassandra 1998)",
        {{"accuracy", "0.85", "probability that listening hears the tiger's side"},
         {"rollout", "mdp",
          "rollout policy: mdp (the fully observed MDP's greedy policy: open the door "
-         "without the tiger) or random"}}},
+         "without the tiger) or random"}},
+       /*plugin=*/""},
       {"rocksample",
        "RockSample(n, k) (Smith & Simmons 2004), published layouts for (7,8), (11,11) and (15,15)",
        {{"n", "7", "grid size"},
         {"k", "8", "number of rocks"},
         {"rollout", "preferred",
-         "rollout policy: preferred (Silver & Veness's preferred actions) or random"}}},
+         "rollout policy: preferred (Silver & Veness's preferred actions) or random"}},
+       /*plugin=*/""},
       {"pomdp_file",
        "any finite POMDP in Cassandra's .pomdp format; no terminal states, episodes "
        "end at the step limit",
        {{"path", "", "the .pomdp file (required; on a server, relative to --models_dir)"},
         {"sampler", "alias", "row sampling: alias (O(1) tables) or cumulative (binary search)"},
         {"rollout", "mdp", "rollout policy: random, or mdp (the greedy policy of the "
-                              "fully observable MDP, by value iteration at load)"}}},
+                              "fully observable MDP, by value iteration at load)"}},
+       /*plugin=*/""},
   };
   return *domains;
 }

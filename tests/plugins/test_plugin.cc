@@ -57,7 +57,7 @@ absl::StatusOr<std::unique_ptr<pomcpe::Model>> MakeCounter(const pomcpe::DomainP
           {{"size", "5", "number of values, an integer in [2, 100]"}}, MakeCounter};
 }
 
-[[maybe_unused]] void Register(pomcpe::DomainRegistrar& registrar) {
+[[maybe_unused]] void Register([[maybe_unused]] pomcpe::DomainRegistrar& registrar) {
 #if TEST_PLUGIN_KIND == 0  // good: two domains
   registrar.Add(CounterDomain("test_counter"));
   registrar.Add(CounterDomain("test_counter_b"));
