@@ -181,10 +181,11 @@ absl::StatusOr<PendingAdvance> Planner::PrepareAdvance(int action, int observati
 }
 
 void Planner::CommitAdvance(PendingAdvance pending) {
-  const int action = pending.action;
-  const int observation = pending.observation;
-  first_->Commit(std::move(pending));
-  if (root_parallel_ != nullptr) root_parallel_->Advance(action, observation);
+  if (root_parallel_ != nullptr) {
+    root_parallel_->Advance(std::move(pending));
+  } else {
+    first_->Commit(std::move(pending));
+  }
 }
 
 absl::Status Planner::Advance(int action, int observation) {

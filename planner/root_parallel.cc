@@ -108,18 +108,28 @@ PlanResult RootParallelSearch::Merge(const std::vector<PlanResult>& parts) const
   return out;
 }
 
-void RootParallelSearch::Advance(int action, int observation) {
+void RootParallelSearch::Advance(PendingAdvance first_step) {
+  const int action = first_step.action;
+  const int observation = first_step.observation;
+  // One flag per tree, written by that tree's thread only and read after
+  // the join.
+  std::vector<char> lost(workers_.size(), 0);
   std::vector<std::thread> threads;
-  const SearchTree::BeliefNode& root = first_.root();
-  for (const std::unique_ptr<TreeSearch>& w : workers_) {
-    TreeSearch* worker = w.get();
-    threads.emplace_back([&root, worker, action, observation] {
-      if (!worker->Advance(action, observation).ok()) {
-        worker->Restart(root.particles, root.memory);
-      }
+  for (size_t i = 0; i < workers_.size(); ++i) {
+    TreeSearch* worker = workers_[i].get();
+    char* lost_i = &lost[i];
+    threads.emplace_back([worker, lost_i, action, observation] {
+      *lost_i = worker->Advance(action, observation).ok() ? 0 : 1;
     });
   }
+  first_.Commit(std::move(first_step));
   for (std::thread& t : threads) t.join();
+  // A failed Advance changes nothing, so restarting after it is the same as
+  // restarting instead of it.
+  const SearchTree::BeliefNode& root = first_.root();
+  for (size_t i = 0; i < workers_.size(); ++i) {
+    if (lost[i]) workers_[i]->Restart(root.particles, root.memory);
+  }
 }
 
 PlanResult RootParallelSearch::Statistics(const PlanResult& first) const {

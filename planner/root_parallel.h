@@ -30,9 +30,12 @@ class RootParallelSearch {
   PlanResult Plan(const Budget& budget);
   // The first tree's statistics `first` merged with the others'.
   PlanResult Statistics(const PlanResult& first) const;
-  // The other trees follow the real step the first one took; one whose own
-  // particles cannot explain it restarts from the first tree's new root.
-  void Advance(int action, int observation);
+  // Every tree takes the real step: the first commits `first_step` on this
+  // thread while each other tree advances in its own, so that a step costs
+  // the wall time of one tree's root compaction rather than of all of them.
+  // A tree whose own particles cannot explain the step restarts from the
+  // first tree's new root.
+  void Advance(PendingAdvance first_step);
   // The other trees restart from `particles`, tree i + 1 with a generator
   // seeded seeds[i].
   void Restore(const ParticleCounts& particles, uint64_t memory,
