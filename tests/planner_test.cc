@@ -199,8 +199,13 @@ TEST(Planner, AdvanceMakesTheChildTheRootWithItsCountsIntact) {
   EXPECT_EQ(p->TEST_root_particles().total(), std::max<int64_t>(child_particles, 1000));
   // Both hallways remain possible after one step north: entropy log 2.
   EXPECT_NEAR(p->Belief().entropy, std::log(2.0), 0.01);
-  // The subtree's statistics came along: the new root already has tried actions.
-  EXPECT_GE(p->Statistics().best_action, 0);
+  // The subtree's statistics came along: every visit of the child but the
+  // one that expanded it chose one of its actions, and under the bound
+  // (which leaf_value auto takes here) each action holds one prior visit too.
+  ASSERT_EQ(p->options().leaf_value, LeafValue::kBeliefBound);
+  int64_t tried = 0;
+  for (const ActionStats& a : p->Statistics().actions) tried += a.visits;
+  EXPECT_EQ(tried, child_visits - 1 + p->model().num_actions());
 }
 
 TEST(Planner, AdvanceKeepsEveryBranchOfTheReusedSubtree) {
@@ -311,7 +316,7 @@ TEST(Planner, TimeBudgetAndDeadlineEndTheSearchAnytime) {
   auto timed = p->Plan(b);
   ASSERT_TRUE(timed.ok());
   EXPECT_GT(timed->simulations, 10);
-  EXPECT_GE(timed->best_action, 0);
+  EXPECT_TRUE(RecommendsATriedAction(*timed));
   EXPECT_LT(timed->elapsed, absl::Seconds(2));  // loose: timing is measured in bench/
   Budget late;
   late.time = absl::Seconds(10);
@@ -320,7 +325,7 @@ TEST(Planner, TimeBudgetAndDeadlineEndTheSearchAnytime) {
   ASSERT_TRUE(rushed.ok());
   EXPECT_EQ(rushed->simulations, 1);  // one simulation always runs
   EXPECT_TRUE(rushed->stopped_early);
-  EXPECT_GE(rushed->best_action, 0);
+  EXPECT_TRUE(RecommendsATriedAction(*rushed));
 }
 
 TEST(Planner, CancelFlagStopsALongSearch) {
@@ -387,7 +392,7 @@ TEST(Planner, NodeLimitStopsTheTreeGrowingButPlanStillAnswers) {
   EXPECT_LE(r->nodes, 200);
   EXPECT_TRUE(r->tree_full);
   EXPECT_EQ(r->simulations, 20000);
-  EXPECT_GE(r->best_action, 0);
+  EXPECT_TRUE(RecommendsATriedAction(*r));
 }
 
 // From E facing west, moving backward enters F and reveals the hallway.

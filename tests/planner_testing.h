@@ -28,6 +28,19 @@ inline Budget Sims(int64_t n) {
   return b;
 }
 
+// The contract of a successful Plan (planner/planner.h): best_action names
+// one of the result's actions, and one that the search tried.
+inline ::testing::AssertionResult RecommendsATriedAction(const PlanResult& r) {
+  if (r.best_action < 0 || r.best_action >= static_cast<int>(r.actions.size())) {
+    return ::testing::AssertionFailure()
+           << "best_action " << r.best_action << " is outside [0, " << r.actions.size() << ")";
+  }
+  if (r.actions[r.best_action].visits <= 0) {
+    return ::testing::AssertionFailure() << "best_action " << r.best_action << " was never tried";
+  }
+  return ::testing::AssertionSuccess();
+}
+
 }  // namespace pomcpe
 
 #endif  // POMCPE_TESTS_PLANNER_TESTING_H_

@@ -100,7 +100,15 @@ TEST_F(ServiceFaultsTest, AFullTreeStillAnswersAndSaysItStoppedGrowing) {
   EXPECT_TRUE(r.tree_full());
   EXPECT_LE(r.nodes(), 500 + 1);
   EXPECT_EQ(r.simulations(), 20000);
-  EXPECT_GE(r.best_action(), 0);
+  // The recommendation is an action the search tried (proto3's default of
+  // 0 would pass a range check alone).
+  const v1::ActionStatistics* best = nullptr;
+  for (const v1::ActionStatistics& a : r.actions()) {
+    if (a.action() == r.best_action()) best = &a;
+  }
+  ASSERT_NE(best, nullptr) << "best_action " << r.best_action() << " has no statistics";
+  EXPECT_GT(best->visits(), 0);
+  EXPECT_EQ(best->name(), r.best_action_name());
   // A session that did not reach the limit says so too.
   request.set_session_id(Create());
   request.set_max_simulations(10);
