@@ -100,8 +100,8 @@ TEST_F(ServiceFaultsTest, AFullTreeStillAnswersAndSaysItStoppedGrowing) {
   EXPECT_TRUE(r.tree_full());
   EXPECT_LE(r.nodes(), 500 + 1);
   EXPECT_EQ(r.simulations(), 20000);
-  // The recommendation is an action the search tried (proto3's default of
-  // 0 would pass a range check alone).
+  // The recommendation is an action the search tried, named as its
+  // statistics name it.
   const v1::ActionStatistics* best = nullptr;
   for (const v1::ActionStatistics& a : r.actions()) {
     if (a.action() == r.best_action()) best = &a;
