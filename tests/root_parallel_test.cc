@@ -53,8 +53,7 @@ TEST(RootParallel, SplitsASimulationBudgetAndMergesTheRootStatistics) {
   // default here) each tree's prior visit of each root action.
   ASSERT_EQ(p->options().leaf_value, LeafValue::kBeliefBound);
   EXPECT_EQ(visits, 10000 + 2 * p->model().num_actions());
-  ASSERT_GE(r->best_action, 0);
-  EXPECT_LT(r->best_action, p->model().num_actions());
+  ASSERT_TRUE(RecommendsATriedAction(*r));
   EXPECT_EQ(r->nodes, p->node_count());
   EXPECT_EQ(p->Statistics().actions[r->best_action].visits, r->actions[r->best_action].visits);
 }

@@ -59,8 +59,7 @@ TEST(SharedTree, RunsASimulationBudgetExactlyOnOneTree) {
   // each root action holds one prior visit.
   ASSERT_EQ(p->options().leaf_value, LeafValue::kBeliefBound);
   EXPECT_EQ(visits, 10000 + p->model().num_actions());
-  ASSERT_GE(r->best_action, 0);
-  EXPECT_LT(r->best_action, p->model().num_actions());
+  ASSERT_TRUE(RecommendsATriedAction(*r));
   EXPECT_EQ(r->nodes, p->Memory().belief_nodes);  // one tree holds them all
   EXPECT_GT(r->model_steps, r->simulations);
 }
