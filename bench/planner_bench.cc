@@ -375,6 +375,8 @@ void BM_EntropyAfterAdd(benchmark::State& state, int64_t base) {
 // Advance after a search of `searched` simulations: after a short one the
 // child holds few particles and the top-up samples most of the 1 000; after
 // a full one Advance also moves the kept subtree and frees the rest.
+constexpr int64_t kBigTreeSimulations = 300'000;
+
 void BM_AdvanceWithTopUp(benchmark::State& state, Domain domain, Algorithm algorithm,
                          int64_t searched) {
   const std::shared_ptr<const Model> model = Load(domain);
@@ -425,7 +427,11 @@ void RegisterAll() {
             ->MeasureProcessCPUTime()
             ->UseRealTime();
       }
-      for (int64_t searched : {int64_t{200}, kSimulations}) {
+      // RockSample also after a search of about what 1 s gives, where the
+      // kept subtree is millions of action nodes.
+      std::vector<int64_t> sizes = {200, kSimulations};
+      if (std::string(d.label).rfind("rocksample", 0) == 0) sizes.push_back(kBigTreeSimulations);
+      for (int64_t searched : sizes) {
         benchmark::RegisterBenchmark((std::string("BM_AdvanceWithTopUp/") + label + "/" +
                                       d.label + "/after_" + std::to_string(searched))
                                          .c_str(),
@@ -433,7 +439,7 @@ void RegisterAll() {
             ->Unit(benchmark::kMicrosecond)
             // Each iteration first searches `searched` simulations, untimed:
             // a fixed count keeps the wall time of the long setup bounded.
-            ->Iterations(searched > 1000 ? 40 : 2000);
+            ->Iterations(searched >= kBigTreeSimulations ? 10 : searched > 1000 ? 40 : 2000);
       }
     }
   }

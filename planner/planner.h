@@ -237,8 +237,9 @@ class Planner {
   int64_t root_visits() const;
   // Approximate bytes held by the tree (nodes and particle storage).
   size_t MemoryBytes() const;
-  // Where those bytes are. Node storage counts the arenas' capacity (live and
-  // spare blocks); particle storage counts each live node's heap.
+  // Where those bytes are. Node storage counts the arenas' capacity (live
+  // nodes, freed action runs awaiting reuse, and the spare belief array);
+  // particle storage counts each live node's heap.
   struct MemoryReport {
     int64_t belief_nodes = 0;
     int64_t action_nodes = 0;

@@ -2,6 +2,7 @@
 
 #include "planner/search_tree.h"
 
+#include <algorithm>
 #include <utility>
 
 namespace pomcpe {
@@ -21,70 +22,82 @@ SearchTree::SearchTree(int num_actions, bool entropy)
     : num_actions_(num_actions),
       entropy_(entropy),
       actions_(ActionBlockLog2(num_actions)),
-      action_entropy_(ActionBlockLog2(num_actions)),
-      spare_actions_(ActionBlockLog2(num_actions)),
-      spare_action_entropy_(ActionBlockLog2(num_actions)) {
+      action_entropy_(ActionBlockLog2(num_actions)) {
   beliefs_.push_back();
 }
 
 void SearchTree::Expand(int32_t b) {
-  // Both arrays grow by the same runs, so their indices stay aligned.
-  beliefs_[b].first_action = static_cast<int32_t>(actions_.append(num_actions_));
-  if (entropy_) action_entropy_.append(num_actions_);
+  const size_t n = static_cast<size_t>(num_actions_);
+  int32_t first;
+  if (!free_runs_.empty()) {
+    first = free_runs_.back();
+    free_runs_.pop_back();
+    ActionNode* run = &actions_[static_cast<size_t>(first)];
+    std::fill(run, run + n, ActionNode());
+    if (entropy_) {
+      ActionEntropy* x = &action_entropy_[static_cast<size_t>(first)];
+      std::fill(x, x + n, ActionEntropy());
+    }
+  } else {
+    // Both arrays grow by the same runs, so their indices stay aligned.
+    first = static_cast<int32_t>(actions_.append(n));
+    if (entropy_) action_entropy_.append(n);
+    ++action_runs_;
+  }
+  beliefs_[static_cast<size_t>(b)].first_action = first;
 }
 
 void SearchTree::Clear() {
   beliefs_.clear();
   actions_.clear();
   action_entropy_.clear();
+  action_runs_ = 0;
+  free_runs_.clear();
   beliefs_.push_back();
 }
 
 void SearchTree::SetRoot(int32_t child, ParticleCounts particles, uint64_t memory) {
-  // Copy the kept subtree into the spare arrays, so the discarded part is
-  // freed and the tree stays compact.
   if (!(child == 0 && beliefs_.size() == 1 && actions_.empty())) {
+    // Copy the kept belief nodes into the spare array, breadth first, and
+    // point their actions at the copies. A node moved out of beliefs_ gets
+    // first_action = -1 there, so that what still holds a run afterwards is
+    // exactly the discarded nodes.
     NodeArena<BeliefNode>& beliefs = spare_beliefs_;
-    NodeArena<ActionNode>& actions = spare_actions_;
-    NodeArena<ActionEntropy>& entropy = spare_action_entropy_;
     beliefs.clear();
-    actions.clear();
-    entropy.clear();
-    beliefs.push_back(std::move(beliefs_[child]));
+    beliefs.push_back(std::move(beliefs_[static_cast<size_t>(child)]));
+    beliefs_[static_cast<size_t>(child)].first_action = -1;
     // The new root has no siblings. Every other node's next_sibling is set
     // when it joins its parent's new child list, below, and must not be
     // reset when the node comes up for copying: each action would keep one
     // child and orphan the rest of the subtree.
     beliefs[0].next_sibling = -1;
     for (size_t next = 0; next < beliefs.size(); ++next) {
-      BeliefNode& b = beliefs[next];
-      if (b.first_action < 0) continue;
-      const int32_t old_first = b.first_action;
-      b.first_action = static_cast<int32_t>(actions.append(num_actions_));
-      if (entropy_) entropy.append(num_actions_);
+      const int32_t first_action = beliefs[next].first_action;
+      if (first_action < 0) continue;
+      // One run is contiguous (NodeArena::append).
+      ActionNode* run = &actions_[static_cast<size_t>(first_action)];
       for (int i = 0; i < num_actions_; ++i) {
-        ActionNode a = actions_[old_first + i];
         int32_t new_first = -1;
-        for (int32_t c = a.first_child; c >= 0;) {
-          const int32_t sibling = beliefs_[c].next_sibling;
-          beliefs.push_back(std::move(beliefs_[c]));
+        for (int32_t c = run[i].first_child; c >= 0;) {
+          BeliefNode& old = beliefs_[static_cast<size_t>(c)];
+          const int32_t sibling = old.next_sibling;
+          beliefs.push_back(std::move(old));
+          old.first_action = -1;
           beliefs.back().next_sibling = new_first;
           new_first = static_cast<int32_t>(beliefs.size() - 1);
           c = sibling;
         }
-        a.first_child = new_first;
-        actions[b.first_action + i] = a;
-        if (entropy_) entropy[b.first_action + i] = action_entropy_[old_first + i];
+        run[i].first_child = new_first;
       }
     }
+    for (size_t i = 0; i < beliefs_.size(); ++i) {
+      const int32_t first_action = beliefs_[i].first_action;
+      if (first_action >= 0) free_runs_.push_back(first_action);
+    }
     beliefs_.swap(beliefs);
-    actions_.swap(actions);
-    action_entropy_.swap(entropy);
-    // The discarded part of the old tree is freed here; its blocks stay for
-    // the next Advance.
+    // The discarded belief nodes' particles are freed here; the array's
+    // blocks stay for the next Advance.
     spare_beliefs_.clear();
-    spare_actions_.clear();
-    spare_action_entropy_.clear();
   }
   root_ = 0;
   BeliefNode& root = beliefs_[0];
@@ -109,10 +122,11 @@ SearchTree::Storage SearchTree::Measure() const {
   Storage s;
   s.belief_nodes = belief_count();
   s.action_nodes = action_count();
+  s.action_storage_bytes = actions_.capacity() * sizeof(ActionNode) +
+                           action_entropy_.capacity() * sizeof(ActionEntropy);
   s.node_storage_bytes =
       (beliefs_.capacity() + spare_beliefs_.capacity()) * sizeof(BeliefNode) +
-      (actions_.capacity() + spare_actions_.capacity()) * sizeof(ActionNode) +
-      (action_entropy_.capacity() + spare_action_entropy_.capacity()) * sizeof(ActionEntropy);
+      s.action_storage_bytes;
   for (size_t i = 0; i < beliefs_.size(); ++i) {
     s.stored_particles += beliefs_[i].particles.total();
     s.particle_heap_bytes += beliefs_[i].particles.HeapBytes();

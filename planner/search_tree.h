@@ -8,10 +8,14 @@
 // arrays (planner/node_arena.h) and name each other by index, which keeps a
 // node small and the tree cheap to walk.
 //
-// When a real step makes a child the root, SetRoot copies the kept subtree,
-// breadth first, into a second set of arrays and swaps the two: the
-// discarded part is freed at once and the live tree stays compact, while the
-// arrays' blocks are reused from one step to the next.
+// When a real step makes a child the root, SetRoot copies the kept belief
+// nodes, breadth first, into a second array and swaps the two, so the live
+// belief nodes stay compact and the discarded ones (and their particles)
+// are freed at once. The action nodes stay where they are: only their
+// child links are rewritten, and the runs of the discarded nodes go on a
+// free list that Expand takes from before it grows the arrays. A big tree's
+// action nodes are most of its bytes (num_actions of them per expanded
+// node), so an Advance neither copies them nor keeps a second array of them.
 //
 // POMCPe's statistics of an action node live in a parallel array with the
 // same indices, which a tree without them (POMCP) never allocates.
@@ -25,6 +29,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <vector>
 
 #include "planner/node_arena.h"
 #include "planner/particle_counts.h"
@@ -76,7 +81,10 @@ class SearchTree {
   bool entropy() const { return entropy_; }
   int32_t root() const { return root_; }
   int64_t belief_count() const { return static_cast<int64_t>(beliefs_.size()); }
-  int64_t action_count() const { return static_cast<int64_t>(actions_.size()); }
+  // The action nodes of expanded belief nodes (not those on the free list).
+  int64_t action_count() const {
+    return (action_runs_ - static_cast<int64_t>(free_runs_.size())) * num_actions_;
+  }
 
   BeliefNode& belief(int32_t b) { return beliefs_[static_cast<size_t>(b)]; }
   const BeliefNode& belief(int32_t b) const { return beliefs_[static_cast<size_t>(b)]; }
@@ -93,7 +101,8 @@ class SearchTree {
   // n_a: the particles in the children of (b, a).
   static int64_t ChildParticles(const ActionNode& a) { return a.visits - a.unplaced; }
 
-  // Gives leaf b its action nodes.
+  // Gives leaf b its action nodes, all at their defaults: a run from the
+  // free list, or a new one.
   void Expand(int32_t b);
   // The child of `a` for `observation`, or -1.
   int32_t FindChild(const ActionNode& a, int observation) const {
@@ -112,16 +121,18 @@ class SearchTree {
   // Makes `child` the root, keeping its subtree and freeing the rest; the
   // root takes `particles` and `memory`, is expanded if it was a leaf, and
   // its entropy and its actions' sums are recomputed so that DH at the root
-  // is exact.
+  // is exact. Belief node indices change (the root becomes 0); action node
+  // indices do not.
   void SetRoot(int32_t child, ParticleCounts particles, uint64_t memory);
   // Drops every node but a new root, which SetRoot(0, ...) then fills.
   void Clear();
 
-  // Storage: nodes, and the arrays' capacity (live and spare blocks).
+  // Storage: nodes, and the arrays' capacity (live, free and spare).
   struct Storage {
     int64_t belief_nodes = 0;
     int64_t action_nodes = 0;
     size_t node_storage_bytes = 0;
+    size_t action_storage_bytes = 0;  // the action nodes' part of it
     int64_t stored_particles = 0;  // particles held by all belief nodes
     size_t particle_heap_bytes = 0;
   };
@@ -133,12 +144,16 @@ class SearchTree {
   int32_t root_ = 0;
   NodeArena<BeliefNode> beliefs_;
   NodeArena<ActionNode> actions_;
-  NodeArena<ActionEntropy> action_entropy_;  // empty without entropy_
-  // The arrays SetRoot compacts the kept subtree into; swapped with the live
-  // ones, so their blocks are reused from one Advance to the next.
+  // Indexed as actions_ and grown with it, so a run is at the same index in
+  // both. Empty without entropy_.
+  NodeArena<ActionEntropy> action_entropy_;
+  // Runs of num_actions action nodes ever appended since the last Clear,
+  // and the first index of each run no belief node holds.
+  int64_t action_runs_ = 0;
+  std::vector<int32_t> free_runs_;
+  // The array SetRoot compacts the kept belief nodes into; swapped with the
+  // live one, so its blocks are reused from one Advance to the next.
   NodeArena<BeliefNode> spare_beliefs_;
-  NodeArena<ActionNode> spare_actions_;
-  NodeArena<ActionEntropy> spare_action_entropy_;
 };
 
 inline int32_t SearchTree::AddToChild(int32_t an, const StepResult& step, uint64_t child_memory,

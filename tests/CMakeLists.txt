@@ -12,7 +12,7 @@ pomcpe_test(sample_stats_test sample_stats_test.cc)
 pomcpe_test(domains_test long_hallway_test.cc tiger_test.cc rocksample_test.cc registry_test.cc)
 target_compile_definitions(domains_test PRIVATE POMCPE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 pomcpe_test(planner_test planner_test.cc node_arena_test.cc root_parallel_test.cc value_scale_test.cc
-  shared_tree_test.cc checkpoint_test.cc deep_search_test.cc selection_test.cc)
+  shared_tree_test.cc checkpoint_test.cc deep_search_test.cc selection_test.cc search_tree_test.cc)
 pomcpe_test(belief_bound_test belief_bound_test.cc)
 target_compile_definitions(belief_bound_test PRIVATE POMCPE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 pomcpe_test(statistical_test statistical_test.cc)
