@@ -32,6 +32,12 @@ for a in pomcp pomcpe; do
     --algorithm=$a --max_steps=3 --sims_per_step=10000 --leaf_value=belief_bound) \
     >>"$results/files/classic-belief-bound.jsonl"
 done
+# and its RockSample rows at a time per step (scripts/reproduce rocksample-timed's file).
+mkdir -p "$results/planner/rocksample-timed"
+"${exp[@]}" --domain=rocksample --params=n=7,k=8 --algorithm=pomcp --max_steps=3 --sims_per_step=0 \
+  --time_per_step_ms=1 >"$results/planner/rocksample-timed/7-8-t1-pomcp.jsonl"
+"$source_dir/scripts/before-after" "$results" | grep -q '^| rocksample n=7,k=8, 1 ms per step, search_threads=1 | 20.71 | not run | [0-9.-]* ± ' ||
+  fail "scripts/before-after has no row for RockSample at a time per step"
 for run in "1 root_trees" "2 root_trees" "2 shared_tree"; do
   set -- $run
   "${exp[@]}" --max_steps=10 --sims_per_step=0 --time_per_step_ms=1 --search_threads="$1" \
