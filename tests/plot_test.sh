@@ -36,8 +36,9 @@ done
 mkdir -p "$results/planner/rocksample-timed"
 "${exp[@]}" --domain=rocksample --params=n=7,k=8 --algorithm=pomcp --max_steps=3 --sims_per_step=0 \
   --time_per_step_ms=1 >"$results/planner/rocksample-timed/7-8-t1-pomcp.jsonl"
-"$source_dir/scripts/before-after" "$results" | grep -q '^| rocksample n=7,k=8, 1 ms per step, search_threads=1 | 20.71 | not run | [0-9.-]* ± ' ||
-  fail "scripts/before-after has no row for RockSample at a time per step"
+table=$("$source_dir/scripts/before-after" "$results") || fail "scripts/before-after failed"
+grep -q '^| rocksample n=7,k=8, 1 ms per step, search_threads=1 | 20.71 | not run | [0-9.-]* ± ' <<<"$table" ||
+  fail "scripts/before-after has no row for RockSample at a time per step: $table"
 for run in "1 root_trees" "2 root_trees" "2 shared_tree"; do
   set -- $run
   "${exp[@]}" --max_steps=10 --sims_per_step=0 --time_per_step_ms=1 --search_threads="$1" \
