@@ -11,6 +11,7 @@
 //   build/bin/pomcpe-bench --benchmark_filter='BM_Plan' --benchmark_repetitions=5
 //     --benchmark_report_aggregates_only=true
 //
+//   build/bin/pomcpe-bench --benchmark_filter='BM_PlanBound'   (leaves by the belief bound)
 //   build/bin/pomcpe-bench --benchmark_filter='BM_PairedStepCost'
 //   build/bin/pomcpe-bench --benchmark_filter='BM_SearchThreadsScaling'
 //     (fresh and reused: new planners for each pair; session: one pair of
@@ -98,7 +99,7 @@ void ReportTree(benchmark::State& state, const Planner& planner) {
           : 0.0;
 }
 
-void BM_Plan(benchmark::State& state, Domain domain, Algorithm algorithm, bool reused) {
+void BM_Plan(benchmark::State& state, Domain domain, PlannerOptions options, bool reused) {
   const std::shared_ptr<const Model> model = Load(domain);
   if (model == nullptr) {
     state.SkipWithError("model failed to load");
@@ -110,7 +111,7 @@ void BM_Plan(benchmark::State& state, Domain domain, Algorithm algorithm, bool r
     state.PauseTiming();
     last.reset();
     std::unique_ptr<Planner> planner =
-        reused ? AdvancedPlanner(model, algorithm) : NewPlanner(model, algorithm);
+        reused ? AdvancedPlanner(model, options) : NewPlanner(model, options);
     if (planner == nullptr) {
       state.ResumeTiming();
       state.SkipWithError("planner setup failed");
@@ -422,7 +423,19 @@ void RegisterAll() {
         benchmark::RegisterBenchmark(
             (std::string("BM_Plan/") + label + "/" + d.label + (reused ? "/reused" : "/fresh"))
                 .c_str(),
-            BM_Plan, d, algorithm, reused)
+            BM_Plan, d, Options(algorithm), reused)
+            ->Unit(benchmark::kMillisecond)
+            ->MeasureProcessCPUTime()
+            ->UseRealTime();
+      }
+      // The same search with the belief bound at the leaves, on the domains
+      // small enough for auto to choose it (RockSample's bound is not).
+      if (std::string(d.label).rfind("rocksample", 0) != 0) {
+        PlannerOptions bound = Options(algorithm);
+        bound.leaf_value = LeafValue::kBeliefBound;
+        benchmark::RegisterBenchmark(
+            (std::string("BM_PlanBound/") + label + "/" + d.label + "/fresh").c_str(), BM_Plan,
+            d, bound, false)
             ->Unit(benchmark::kMillisecond)
             ->MeasureProcessCPUTime()
             ->UseRealTime();
