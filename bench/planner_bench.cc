@@ -88,7 +88,7 @@ std::unique_ptr<Planner> AdvancedPlanner(const std::shared_ptr<const Model>& mod
 }
 
 void ReportTree(benchmark::State& state, const Planner& planner) {
-  const Planner::MemoryReport m = planner.Memory();
+  const MemoryReport m = planner.Memory();
   const double actions = static_cast<double>(planner.model().num_actions());
   state.counters["nodes"] = static_cast<double>(m.belief_nodes);
   state.counters["B/node"] = static_cast<double>(m.belief_node_bytes) +
@@ -396,7 +396,7 @@ void BM_AdvanceWithTopUp(benchmark::State& state, Domain domain, Algorithm algor
     const StepResult step =
         model->Step(model->SampleInitialState(world), plan->best_action, world);
     int64_t before = 0;
-    for (const Planner::ChildView& c : planner->TEST_RootChildren(plan->best_action)) {
+    for (const RootChild& c : planner->TEST_RootChildren(plan->best_action)) {
       if (c.observation == step.observation) before = c.particles->total();
     }
     state.ResumeTiming();

@@ -72,7 +72,7 @@ int Export(const pomcpe::ExperimentConfig& config, const std::string& path) {
 
 // The --tree_dot inspector: one Graphviz file per step in `dir`.
 absl::StatusOr<pomcpe::TreeInspector> TreeDotWriter(const std::string& dir) {
-  pomcpe::Planner::TreeQuery query;
+  pomcpe::TreeQuery query;
   query.max_depth = absl::GetFlag(FLAGS_tree_depth);
   query.max_nodes = absl::GetFlag(FLAGS_tree_max_nodes);
   query.min_visits = absl::GetFlag(FLAGS_tree_min_visits);

@@ -46,7 +46,9 @@
 #define POMCPE_PLANNER_BELIEF_BOUND_H_
 
 #include <cstdint>
+#include <algorithm>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <utility>
 #include <vector>
@@ -125,7 +127,6 @@ class BeliefBound {
   double initial_value() const { return initial_value_; }
   double blind_initial_value() const { return blind_initial_value_; }
   int num_vectors() const { return static_cast<int>(alphas_.size() / num_states_); }
-  int num_beliefs() const { return num_beliefs_; }
   int64_t backups() const { return backups_; }
   int64_t work() const { return work_; }
 
@@ -135,7 +136,7 @@ class BeliefBound {
     int32_t observation;
     double probability;
   };
-  class Builder;
+  class Builder;  // Build's working state (belief_bound_builder.cc)
   BeliefBound() = default;
 
   // The outcomes of (state i, action a), empty for a terminal state.
@@ -170,10 +171,37 @@ class BeliefBound {
   std::vector<double> by_state_;  // the same, num_states x num_vectors
   double initial_value_ = 0.0;
   double blind_initial_value_ = 0.0;
-  int num_beliefs_ = 0;
   int64_t backups_ = 0;
   int64_t work_ = 0;
 };
+
+template <typename Entry>
+inline double BeliefBound::MaxDot(size_t entries, const Entry& entry, Scratch& scratch,
+                           size_t* which) const {
+  // State-major rows, so that each entry adds one contiguous row to every
+  // vector's sum: the loop the compiler turns into vector instructions.
+  const size_t count = static_cast<size_t>(num_vectors());
+  std::vector<double>& dots = scratch.dots;
+  dots.assign(count, 0.0);
+  double* __restrict sums = dots.data();
+  for (size_t j = 0; j < entries; ++j) {
+    const auto [state, mass] = entry(j);
+    const double* __restrict row = by_state_.data() + static_cast<size_t>(state) * count;
+    for (size_t k = 0; k < count; ++k) sums[k] += mass * row[k];
+  }
+  double best = -std::numeric_limits<double>::infinity();
+  if (which == nullptr) {
+    for (size_t k = 0; k < count; ++k) best = std::max(best, sums[k]);
+    return best;
+  }
+  for (size_t k = 0; k < count; ++k) {
+    if (sums[k] > best) {  // the first of equal values, as the builder always chose
+      best = sums[k];
+      *which = k;
+    }
+  }
+  return best;
+}
 
 }  // namespace pomcpe
 

@@ -2,13 +2,74 @@
 
 #include "planner/options.h"
 
+#include <cmath>
 #include <string>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/string_view.h"
 #include "port/quote.h"
 
 namespace pomcpe {
+namespace {
+
+absl::Status Invalid(absl::string_view field, absl::string_view rule, double got) {
+  return absl::InvalidArgumentError(
+      absl::StrCat("planner option ", field, " must be ", rule, ", got ", got));
+}
+
+// Weights past this would overflow the sums the search forms with them
+// (c times a square root above 1 is inf at 1e308). Models' rewards are
+// within +-kMaxReward (checked), so a default c (the reward range) is
+// within it, and a return of at most 10^5 steps of them is finite.
+constexpr double kMaxWeight = 1e102;
+constexpr double kMaxReward = 1e100;
+
+bool Weight(double w) { return w >= 0 && w <= kMaxWeight; }
+
+}  // namespace
+
+absl::Status ValidatePlannerOptions(const Model& model, const PlannerOptions& o) {
+  // First: c's and e's defaults are made from the range.
+  const double low = model.min_reward(), high = model.max_reward();
+  if (!(low >= -kMaxReward && high <= kMaxReward && low <= high)) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "model's reward range [", low, ", ", high, "] must be ordered and within +-1e100"));
+  }
+  if (!Weight(o.c)) return Invalid("c", "in [0, 1e102]", o.c);
+  // NaN: resolved after the leaf value, on which e's default depends.
+  if (!std::isnan(o.e) && !Weight(o.e)) return Invalid("e", "in [0, 1e102]", o.e);
+  if (o.k_threshold < 0) return Invalid("k_threshold", ">= 0", o.k_threshold);
+  if (!(o.entropy_discount > 0 && o.entropy_discount <= 1)) {
+    return Invalid("entropy_discount", "in (0, 1]", o.entropy_discount);
+  }
+  if (!Weight(o.entropy_gate)) return Invalid("entropy_gate", "in [0, 1e102]", o.entropy_gate);
+  if (!Weight(o.shaping)) return Invalid("shaping", "in [0, 1e102]", o.shaping);
+  if (o.particles < 1 || o.particles > kMaxParticles) {
+    return Invalid("particles", "in [1, 10^7]", o.particles);
+  }
+  if (o.min_particles < 0 || o.min_particles > kMaxParticles) {
+    return Invalid("min_particles", "in [0, 10^7] (or -1: particles)", o.min_particles);
+  }
+  if (o.topup_tries_per_particle < 1) {
+    return Invalid("topup_tries_per_particle", ">= 1", o.topup_tries_per_particle);
+  }
+  if (!(o.gamma > 0 && o.gamma <= 1)) return Invalid("gamma", "in (0, 1]", o.gamma);
+  if (!(o.epsilon > 0 && o.epsilon < 1)) return Invalid("epsilon", "in (0, 1)", o.epsilon);
+  if (o.max_depth < 1 || o.max_depth > 100'000) {
+    return Invalid("max_depth", "in [1, 100000]", o.max_depth);
+  }
+  if (o.max_nodes < 0) return Invalid("max_nodes", ">= 0", static_cast<double>(o.max_nodes));
+  if (o.search_threads < 1 || o.search_threads > kMaxSearchThreads) {
+    return Invalid("search_threads", absl::StrCat("in [1, ", kMaxSearchThreads, "]"),
+                   o.search_threads);
+  }
+  if (!Weight(o.virtual_loss)) return Invalid("virtual_loss", "in [0, 1e102]", o.virtual_loss);
+  if (model.num_actions() < 1 || model.num_observations() < 1) {
+    return absl::InvalidArgumentError("model has no actions or no observations");
+  }
+  return absl::OkStatus();
+}
 
 absl::Status ApplyVariant(absl::string_view variant, PlannerOptions* o) {
   if (variant == "thesis") {

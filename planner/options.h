@@ -12,9 +12,11 @@
 #include <string>
 #include <vector>
 
+#include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "absl/time/time.h"
+#include "pomcpe/model.h"
 
 namespace pomcpe {
 
@@ -180,6 +182,16 @@ struct PlannerOptions {
 };
 
 inline constexpr int kMaxSearchThreads = 64;
+// The most particles a root may hold: PlannerOptions::particles and
+// min_particles, and the sum of a checkpoint's counts (Planner::Restore).
+inline constexpr int64_t kMaxParticles = 10'000'000;
+
+// OK, or INVALID_ARGUMENT naming the first field of `options` outside its
+// range (or a model whose reward range, which c's and e's defaults are made
+// from, is unordered or past +-1e100). `options` has c, gamma and
+// min_particles resolved; e may still be NaN (its default waits for the
+// leaf value). Planner::Create calls it; nothing else need.
+absl::Status ValidatePlannerOptions(const Model& model, const PlannerOptions& options);
 
 // The named parameter sets (ExperimentConfig::variant, PlannerConfig.variant).
 //   "thesis": the thesis's form exactly (K_threshold 10, log decay, no gate,
@@ -225,38 +237,6 @@ struct Budget {
   // It may block (the server hands its core to another search there); the
   // clock is read again after it returns.
   std::function<bool()> should_stop;
-};
-
-struct ActionStats {
-  int action;
-  int64_t visits;
-  double q;       // mean discounted return; 0 when not visited
-  double dh;      // one-step entropy reduction DH(b, a) (0 for POMCP)
-  double max_dh;  // largest reduction offered from below
-};
-
-struct PlanResult {
-  int best_action = -1;
-  std::vector<ActionStats> actions;  // one per model action, by index
-  int64_t simulations = 0;           // run by this call
-  absl::Duration elapsed;            // wall time of this call
-  int64_t nodes = 0;                 // belief nodes in the tree after the call
-  int max_depth = 0;                 // deepest tree level a simulation reached
-  int64_t model_steps = 0;           // generative-model calls of this call
-  bool tree_full = false;            // max_nodes stopped the tree growing
-  bool stopped_early = false;        // cancel or deadline ended the search
-};
-
-struct BeliefSummary {
-  double entropy = 0;       // of the root's particle multiset, natural log
-  int64_t particles = 0;
-  int64_t distinct_states = 0;
-  struct Entry {
-    uint64_t state;
-    std::string name;
-    double probability;
-  };
-  std::vector<Entry> top;  // most probable first
 };
 
 }  // namespace pomcpe

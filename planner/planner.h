@@ -73,39 +73,11 @@
 #include "pomcpe/model.h"
 #include "planner/options.h"
 #include "planner/particle_counts.h"
+#include "planner/results.h"
 
 namespace pomcpe {
 
-// The engines behind the facade, internal to the planner.
-class TreeSearch;          // one tree's search (planner/tree_search.h)
-class RootParallelSearch;  // the other trees of root_trees (planner/root_parallel.h)
-class SharedTreeSearch;    // the other threads of shared_tree (planner/shared_tree.h)
-class BeliefBound;         // leaf values on LeafValue::kBeliefBound (planner/belief_bound.h)
-
-// What a planner's state is without its search tree (planner/checkpoint.cc):
-// the root's particles, the model's rollout memory at the root, and the
-// generator. A session store keeps this; Planner::Restore turns it back
-// into a planner whose next search is the one the original would make
-// after DiscardTree.
-struct RootCheckpoint {
-  std::vector<ParticleCounts::Entry> particles;  // distinct states, in insertion order
-  uint64_t memory = 0;
-  Rng::State rng{};
-};
-
-// A real step worked out but not yet applied (Planner::PrepareAdvance): the
-// new root's particles and generator. Valid until the planner next changes.
-struct PendingAdvance {
-  int action = -1;
-  int observation = -1;
-  int32_t child = -1;  // the kept subtree's root, or -1: the tree had no such child
-  ParticleCounts particles;
-  uint64_t memory = 0;
-  Rng rng{0};
-  bool terminal = false;  // every new particle is terminal: the episode ends
-
-  RootCheckpoint Checkpoint() const;
-};
+class Search;  // the engine behind the facade (planner/search.h)
 
 // c when PlannerOptions::c is NaN: the model's one-step reward range
 // R = max_reward - min_reward (Silver & Veness set c from the reward range),
@@ -191,37 +163,8 @@ class Planner {
   // The current statistics of the root's actions, as Plan reports them.
   PlanResult Statistics() const;
 
-  // The top of the search tree, for a person to look at: breadth first
-  // from the root, belief nodes and their action nodes down to
-  // `max_depth` action levels (1: the root and its actions; 2: also the
-  // beliefs those lead to and their actions), skipping nodes with fewer than `min_visits`
-  // visits, at most `max_nodes` nodes (so that it is cheap on a tree of
-  // millions). With search_threads > 1, the first tree.
-  struct TreeQuery {
-    int max_depth = 2;
-    int64_t min_visits = 0;
-    int max_nodes = 200;
-  };
-  struct TreeNode {
-    int32_t parent = -1;  // index in TreeView::nodes; -1 for the root
-    bool belief = true;   // a belief node, else an action node
-    // The action of an action node, the observation that leads to a belief
-    // node (-1 for the root).
-    int index = -1;
-    int depth = 0;  // action levels above the node
-    int64_t visits = 0;
-    // Action nodes: Q, POMCPe's DH and maxDH, and the entropy term the
-    // selection adds to Q's UCB1 score (0 for POMCP).
-    double q = 0, dh = 0, max_dh = 0, entropy_term = 0;
-    // Belief nodes: particles and the entropy of their distribution.
-    int64_t particles = 0;
-    double belief_entropy = 0;
-  };
-  struct TreeView {
-    std::vector<TreeNode> nodes;
-    bool truncated = false;  // max_nodes stopped it before max_depth did
-    int64_t tree_nodes = 0;  // belief nodes in the whole tree
-  };
+  // The top of the search tree, for a person to look at (TreeQuery says
+  // which part). With search_threads > 1, the first tree.
   TreeView Tree(const TreeQuery& query) const;
 
   // True when every root particle is terminal: the episode is over.
@@ -231,36 +174,15 @@ class Planner {
   const Model& model() const { return *model_; }
   // Belief nodes, over every tree with search_threads > 1.
   int64_t node_count() const;
-  // Action nodes of the first tree.
-  int64_t action_node_count() const;
   // Visits of the root belief node (all simulations since it became root).
   int64_t root_visits() const;
-  // Approximate bytes held by the tree (nodes and particle storage).
-  size_t MemoryBytes() const;
-  // Where those bytes are. Node storage counts the arenas' capacity (live
-  // nodes, freed action runs awaiting reuse, and the spare belief array);
-  // particle storage counts each live node's heap.
-  struct MemoryReport {
-    int64_t belief_nodes = 0;
-    int64_t action_nodes = 0;
-    size_t belief_node_bytes = 0;  // sizeof one belief node, inline counts included
-    size_t action_node_bytes = 0;  // sizeof one action node, POMCPe's statistics included
-    size_t node_storage_bytes = 0;
-    int64_t stored_particles = 0;  // particles held by all belief nodes
-    size_t particle_heap_bytes = 0;
-    size_t root_sample_bytes = 0;
-  };
+  // Where the search's bytes are, over every tree.
   MemoryReport Memory() const;
 
   // For tests only: the root's particle multiset and one root action's
   // children (of the first tree).
   const ParticleCounts& TEST_root_particles() const;
-  struct ChildView {
-    int observation;
-    int64_t visits;
-    const ParticleCounts* particles;
-  };
-  std::vector<ChildView> TEST_RootChildren(int action) const;
+  std::vector<RootChild> TEST_RootChildren(int action) const;
   // DH(b, a) of a root action computed from its definition, O(children).
   double TEST_RootReductionByDefinition(int action) const;
   // What c and e multiply on ValueScale::kTreeRange (the first tree's).
@@ -268,18 +190,11 @@ class Planner {
 
  private:
   Planner(std::shared_ptr<const Model> model, const PlannerOptions& options,
-          std::shared_ptr<const BeliefBound> bound);
+          std::unique_ptr<Search> search);
 
   std::shared_ptr<const Model> model_;
   PlannerOptions options_;  // resolved; max_nodes is each tree's share
-  // The first (with search_threads = 1, the only) tree.
-  std::unique_ptr<TreeSearch> first_;
-  // With parallel_search = root_trees and search_threads > 1: the other
-  // trees.
-  std::unique_ptr<RootParallelSearch> root_parallel_;
-  // With parallel_search = shared_tree and search_threads > 1: the other
-  // threads, which search the first tree with it.
-  std::unique_ptr<SharedTreeSearch> shared_;
+  std::unique_ptr<Search> search_;
 };
 
 }  // namespace pomcpe

@@ -1,11 +1,11 @@
 // Copyright 2026 The pomcpe Authors.
 //
-// POMCPe's bookkeeping in one tree step, which the single-thread search
-// (TreeSearch::Simulate, tree_search.cc) and the shared-tree search
-// (SharedTreeSearch::Simulate, shared_tree.cc) both run, inline in each: DH
-// through the noise gate, the backup of maxDH and of the offer to the level
-// above, and entropy shaping. A call per piece showed up in the profile.
-// Internal to the planner.
+// POMCPe's bookkeeping in one tree step: DH through the noise gate, the
+// backup of maxDH and of the offer to the level above, and entropy shaping.
+// Inline in the tree search's phases (TreeSearch::Attach and FinishBackUp,
+// tree_search.cc), which the single-thread search and the shared-tree
+// search both run: a call per piece showed up in the profile. Internal to
+// the planner.
 
 #ifndef POMCPE_PLANNER_POMCPE_TERMS_H_
 #define POMCPE_PLANNER_POMCPE_TERMS_H_

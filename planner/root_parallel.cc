@@ -16,18 +16,20 @@
 #include <utility>
 #include <vector>
 
+#include "planner/search.h"
 #include "planner/tree_search.h"
 
 namespace pomcpe {
 
-RootParallelSearch::RootParallelSearch(TreeSearch& first, const std::shared_ptr<const Model>& model,
-                                       const PlannerOptions& options, int trees)
-    : first_(first) {
+RootParallelSearch::RootParallelSearch(const std::shared_ptr<const Model>& model,
+                                       const PlannerOptions& options,
+                                       const std::shared_ptr<const BeliefBound>& bound, int trees)
+    : Search(std::make_unique<TreeSearch>(model, options, bound)) {
   for (int i = 1; i < trees; ++i) {
     PlannerOptions w = options;
     w.search_threads = 1;
     w.seed = DeriveSeed(options.seed, static_cast<uint64_t>(i));
-    workers_.push_back(std::make_unique<TreeSearch>(model, w, first.bound()));
+    others_.push_back(std::make_unique<TreeSearch>(model, w, bound));
   }
 }
 
@@ -41,21 +43,21 @@ PlanResult RootParallelSearch::Plan(const Budget& budget) {
   Budget theirs = budget;
   theirs.should_stop = nullptr;
   theirs.cancel = &stop;
-  const int64_t trees = static_cast<int64_t>(workers_.size()) + 1;
+  const int64_t trees = static_cast<int64_t>(others_.size()) + 1;
   if (budget.simulations > 0) {
     mine.simulations = theirs.simulations = (budget.simulations + trees - 1) / trees;
   }
-  std::vector<PlanResult> parts(workers_.size() + 1);
-  std::vector<bool> searched(workers_.size(), false);
+  std::vector<PlanResult> parts(others_.size() + 1);
+  std::vector<bool> searched(others_.size(), false);
   std::vector<std::thread> threads;
-  for (size_t i = 0; i < workers_.size(); ++i) {
-    if (workers_[i]->terminal()) continue;
+  for (size_t i = 0; i < others_.size(); ++i) {
+    if (others_[i]->terminal()) continue;
     searched[i] = true;
     threads.emplace_back([this, i, &theirs, &parts] {
-      parts[i + 1] = workers_[i]->Plan(theirs);
+      parts[i + 1] = others_[i]->Plan(theirs);
     });
   }
-  parts[0] = first_.Plan(mine);
+  parts[0] = mutable_first().Plan(mine);
   // A tree that ran its share of a simulation budget leaves the others to
   // finish theirs (so that the result depends on the seed only); one that
   // stopped for time or a cancellation stops them too.
@@ -63,7 +65,7 @@ PlanResult RootParallelSearch::Plan(const Budget& budget) {
   if (!ran_its_share) stop.store(true, std::memory_order_relaxed);
   for (std::thread& t : threads) t.join();
   std::vector<PlanResult> done = {parts[0]};
-  for (size_t i = 0; i < workers_.size(); ++i) {
+  for (size_t i = 0; i < others_.size(); ++i) {
     if (searched[i]) done.push_back(parts[i + 1]);
   }
   PlanResult result = Merge(done);
@@ -104,64 +106,59 @@ PlanResult RootParallelSearch::Merge(const std::vector<PlanResult>& parts) const
     x.dh = v > 0 ? sums[a].dh / v : 0.0;
     x.max_dh = v > 0 ? sums[a].max_dh / v : 0.0;
   }
-  out.best_action = first_.Recommend(out.actions);
+  out.best_action = first().Recommend(out.actions);
   return out;
 }
 
-void RootParallelSearch::Advance(PendingAdvance first_step) {
-  const int action = first_step.action;
-  const int observation = first_step.observation;
+void RootParallelSearch::CommitAdvance(PendingAdvance pending) {
+  const int action = pending.action;
+  const int observation = pending.observation;
   // One flag per tree, written by that tree's thread only and read after
   // the join.
-  std::vector<char> lost(workers_.size(), 0);
+  std::vector<char> lost(others_.size(), 0);
   std::vector<std::thread> threads;
-  for (size_t i = 0; i < workers_.size(); ++i) {
-    TreeSearch* worker = workers_[i].get();
+  for (size_t i = 0; i < others_.size(); ++i) {
+    TreeSearch* worker = others_[i].get();
     char* lost_i = &lost[i];
     threads.emplace_back([worker, lost_i, action, observation] {
       *lost_i = worker->Advance(action, observation).ok() ? 0 : 1;
     });
   }
-  first_.Commit(std::move(first_step));
+  mutable_first().Commit(std::move(pending));
   for (std::thread& t : threads) t.join();
   // A failed Advance changes nothing, so restarting after it is the same as
   // restarting instead of it.
-  const SearchTree::BeliefNode& root = first_.root();
-  for (size_t i = 0; i < workers_.size(); ++i) {
-    if (lost[i]) workers_[i]->Restart(root.particles, root.memory);
+  const SearchTree::BeliefNode& root = first().root();
+  for (size_t i = 0; i < others_.size(); ++i) {
+    if (lost[i]) others_[i]->Restart(root.particles, root.memory);
   }
 }
 
-PlanResult RootParallelSearch::Statistics(const PlanResult& first) const {
-  std::vector<PlanResult> parts = {first};
-  for (const auto& w : workers_) parts.push_back(w->Statistics());
+PlanResult RootParallelSearch::Statistics() const {
+  std::vector<PlanResult> parts = {first().Statistics()};
+  for (const auto& w : others_) parts.push_back(w->Statistics());
   return Merge(parts);
 }
 
-void RootParallelSearch::Restore(const ParticleCounts& particles, uint64_t memory,
-                                 const std::vector<uint64_t>& seeds) {
-  for (size_t i = 0; i < workers_.size(); ++i) {
-    workers_[i]->Reseed(Rng(seeds[i]));
-    workers_[i]->Restart(particles, memory);
+void RootParallelSearch::Restore(const ParticleCounts& particles, uint64_t memory, const Rng& rng,
+                                 uint64_t stream) {
+  Search::Restore(particles, memory, rng, stream);
+  for (size_t i = 0; i < others_.size(); ++i) {
+    others_[i]->Reseed(Rng(RestoredSeed(first().options().seed, i, stream)));
+    others_[i]->Restart(particles, memory);
   }
 }
 
 int64_t RootParallelSearch::node_count() const {
-  int64_t nodes = 0;
-  for (const auto& w : workers_) nodes += w->tree().belief_count();
+  int64_t nodes = Search::node_count();
+  for (const auto& w : others_) nodes += w->tree().belief_count();
   return nodes;
 }
 
-void RootParallelSearch::AddMemory(Planner::MemoryReport* r) const {
-  for (const auto& w : workers_) {
-    const Planner::MemoryReport m = w->Memory();
-    r->belief_nodes += m.belief_nodes;
-    r->action_nodes += m.action_nodes;
-    r->node_storage_bytes += m.node_storage_bytes;
-    r->stored_particles += m.stored_particles;
-    r->particle_heap_bytes += m.particle_heap_bytes;
-    r->root_sample_bytes += m.root_sample_bytes;
-  }
+MemoryReport RootParallelSearch::Memory() const {
+  MemoryReport report = Search::Memory();
+  for (const auto& w : others_) report.Add(w->Memory());
+  return report;
 }
 
 }  // namespace pomcpe

@@ -27,6 +27,7 @@
 
 #include "planner/entropy.h"
 #include "planner/options.h"
+#include "planner/results.h"
 #include "planner/search_tree.h"
 #include "planner/visit_tables.h"
 #include "pomcpe/model.h"

@@ -28,10 +28,11 @@
 #include <chrono>
 #include <mutex>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "planner/budget_loop.h"
-#include "planner/pomcpe_terms.h"
+#include "planner/search.h"
 #include "planner/tree_search.h"
 
 namespace pomcpe {
@@ -58,14 +59,29 @@ class TreeLock {
   std::atomic<bool> locked_{false};
 };
 
-SharedTreeSearch::SharedTreeSearch(TreeSearch& tree, int threads) : tree_(tree) {
+SharedTreeSearch::SharedTreeSearch(std::unique_ptr<TreeSearch> tree, int threads)
+    : Search(std::move(tree)) {
   for (int i = 1; i < threads; ++i) {
-    helpers_.emplace_back(DeriveSeed(tree.options_.seed, static_cast<uint64_t>(i)));
+    helpers_.emplace_back(DeriveSeed(first().options().seed, static_cast<uint64_t>(i)));
   }
 }
 
+void SharedTreeSearch::Restore(const ParticleCounts& particles, uint64_t memory, const Rng& rng,
+                               uint64_t stream) {
+  for (size_t i = 0; i < helpers_.size(); ++i) {
+    helpers_[i].rng = Rng(RestoredSeed(first().options().seed, i, stream));
+  }
+  Search::Restore(particles, memory, rng, stream);
+}
+
 PlanResult SharedTreeSearch::Plan(const Budget& budget) {
-  TreeSearch& p = tree_;
+  return mutable_first().WithEvaluator(
+      [&](const auto& leaves) { return PlanWith(leaves, budget); });
+}
+
+template <typename Evaluator>
+PlanResult SharedTreeSearch::PlanWith(const Evaluator& leaves, const Budget& budget) {
+  TreeSearch& p = mutable_first();
   const std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
   TreeLock tree_lock;
   // The simulations of a simulation budget go to whichever thread claims
@@ -77,7 +93,8 @@ PlanResult SharedTreeSearch::Plan(const Budget& budget) {
            claimed.fetch_add(1, std::memory_order_relaxed) < budget.simulations;
   };
   std::atomic<bool> stop{false};
-  const uint32_t n = static_cast<uint32_t>(p.root_samples_.size());
+  const std::vector<State>& samples = p.root_samples();
+  const uint32_t n = static_cast<uint32_t>(samples.size());
 
   std::vector<std::thread> threads;
   for (SearchThread& helper : helpers_) {
@@ -87,17 +104,19 @@ PlanResult SharedTreeSearch::Plan(const Budget& budget) {
     SearchThread* const self = &helper;
     threads.emplace_back([&, self, n] {
       SearchThread& helper = *self;
+      typename Evaluator::Path path;
       while (!stop.load(std::memory_order_relaxed) &&
              !(budget.cancel != nullptr && budget.cancel->load(std::memory_order_relaxed)) &&
              claim()) {
-        Simulate(p.root_samples_[helper.rng.Uniform(n)], helper, tree_lock);
+        Simulate(leaves, path, samples[helper.rng.Uniform(n)], helper, tree_lock);
         ++helper.simulations;
       }
     });
   }
 
   SearchThread mine(0);
-  mine.rng = p.rng_;
+  mine.rng = p.rng();
+  typename Evaluator::Path my_path;
   Budget counted_by_claims = budget;
   counted_by_claims.simulations = 0;
   PlanResult result;
@@ -105,13 +124,13 @@ PlanResult SharedTreeSearch::Plan(const Budget& budget) {
       counted_by_claims, start,
       [&] {
         if (!claim()) return false;
-        Simulate(p.root_samples_[mine.rng.Uniform(n)], mine, tree_lock);
+        Simulate(leaves, my_path, samples[mine.rng.Uniform(n)], mine, tree_lock);
         return true;
       },
       &result.stopped_early);
   stop.store(true, std::memory_order_relaxed);
   for (std::thread& t : threads) t.join();
-  p.rng_ = mine.rng;
+  p.rng() = mine.rng;
 
   result.simulations = mine.simulations;
   result.model_steps = mine.steps;
@@ -128,34 +147,35 @@ PlanResult SharedTreeSearch::Plan(const Budget& budget) {
   return result;
 }
 
-void SharedTreeSearch::Simulate(State s, SearchThread& thread, TreeLock& tree_lock) {
-  TreeSearch& p = tree_;
-  SearchTree& tree = p.tree_;
+template <typename Evaluator>
+void SharedTreeSearch::Simulate(const Evaluator& leaves, typename Evaluator::Path& beliefs,
+                                State s, SearchThread& thread, TreeLock& tree_lock) {
+  TreeSearch& p = mutable_first();
+  SearchTree& tree = p.mutable_tree();
   std::vector<SearchThread::Level>& path = thread.path;
   path.clear();
   std::unique_lock<TreeLock> lock(tree_lock);
   int32_t b = tree.root();
   int depth = 0;
   double gamma_pow = 1.0;
-  double h = p.shaping_ ? tree.belief(tree.root()).particles.entropy() : 0.0;
+  double h = p.RootShapingEntropy();
   // Where the simulation leaves the tree, if it goes on below it.
-  bool rollout = false;
-  State rollout_state = s;
-  uint64_t rollout_memory = 0;
-  while (gamma_pow >= p.options_.epsilon && depth < p.options_.max_depth) {
+  bool leaf = false;
+  State leaf_state = s;
+  uint64_t leaf_memory = 0;
+  while (p.Continues(depth, gamma_pow)) {
     thread.max_depth = std::max(thread.max_depth, depth);
-    if (tree.belief(b).first_action < 0) {  // expansion, then the rollout
+    if (tree.belief(b).first_action < 0) {  // expansion, then the leaf's value
       tree.Expand(b);
       ++tree.belief(b).visits;
-      rollout = true;
-      rollout_state = s;
-      rollout_memory = tree.belief(b).memory;
+      leaf = true;
+      leaf_state = s;
+      leaf_memory = tree.belief(b).memory;
       break;
     }
     // Selection, with the model's step outside the lock.
-    const double hb = p.entropy_ ? tree.belief(b).particles.entropy() : 0.0;
-    if (p.Unseeded(b)) p.SeedFromBound(b, thread.beliefs, depth);
-    const int a = p.selection_.Select(tree, b, hb, p.SelectionScale(), thread.rng);
+    const double hb = p.SelectionEntropy(b);
+    const int a = p.SelectAction(leaves, beliefs, b, depth, hb, thread.rng);
     const int32_t an = tree.belief(b).first_action + a;
     const uint64_t memory = tree.belief(b).memory;
     lock.unlock();
@@ -163,18 +183,18 @@ void SharedTreeSearch::Simulate(State s, SearchThread& thread, TreeLock& tree_lo
     lock.lock();
     const TreeSearch::Attached at = p.Attach(an, stepped, h, &thread.tree_full);
     // The virtual loss: the visit counts now, as a return of `loss`.
-    const double loss = tree.action(an).q - p.virtual_loss_;
+    const double loss = tree.action(an).q - p.virtual_loss();
     p.CountVisit(b, an, loss);
     path.push_back({b, an, stepped.step.reward + at.shaping, hb, loss});
 
     if (stepped.step.terminal) break;
-    p.FollowPath(thread.beliefs, depth, a, stepped.step.observation);
+    leaves.Follow(beliefs, depth, a, stepped.step.observation);
     ++depth;
-    gamma_pow *= p.gamma_;
-    if (at.child < 0) {  // the tree stops growing here: roll out below it
-      rollout = true;
-      rollout_state = stepped.step.next;
-      rollout_memory = stepped.child_memory;
+    gamma_pow *= p.gamma();
+    if (at.child < 0) {  // the tree stops growing here: the value below it
+      leaf = true;
+      leaf_state = stepped.step.next;
+      leaf_memory = stepped.child_memory;
       break;
     }
     s = stepped.step.next;
@@ -183,16 +203,16 @@ void SharedTreeSearch::Simulate(State s, SearchThread& thread, TreeLock& tree_lo
   }
 
   double future = 0.0;
-  if (rollout && gamma_pow >= p.options_.epsilon && depth < p.options_.max_depth) {
+  if (leaf && p.Continues(depth, gamma_pow)) {
     lock.unlock();
-    future = p.LeafValue(thread.beliefs, depth, rollout_state, rollout_memory, gamma_pow,
-                         thread.rng, thread.steps);
+    future = leaves.Value(beliefs, depth, leaf_state, leaf_memory, gamma_pow, thread.rng,
+                          thread.steps);
     lock.lock();
   }
   // Backup: each level's virtual return becomes the real one.
   double below = 0.0;
   for (auto level = path.rbegin(); level != path.rend(); ++level) {
-    const double value = level->reward_and_shaping + p.gamma_ * future;
+    const double value = level->reward_and_shaping + p.gamma() * future;
     SearchTree::ActionNode& action = tree.action(level->an);
     action.q += (value - level->loss) / static_cast<double>(action.visits);
     below = p.FinishBackUp(level->b, level->an, below, level->hb);

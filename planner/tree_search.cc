@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
@@ -26,100 +27,17 @@ TreeSearch::TreeSearch(std::shared_ptr<const Model> model, const PlannerOptions&
       gamma_(options.gamma),
       rng_(options.seed),
       tree_(model_->num_actions(), entropy_),
-      bound_(std::move(bound)) {
+      leaves_(MakeLeafEvaluator(*model_, options, std::move(bound))) {
   shaping_ = entropy_ && options_.shaping > 0;
   tree_range_ = options_.value_scale == ValueScale::kTreeRange;
   reward_range_ = model_->max_reward() - model_->min_reward();
   virtual_loss_ = options_.virtual_loss * options_.c * (tree_range_ ? reward_range_ : 1.0);
-  CountRolloutSteps();
   offer_per_level_ = options_.entropy_discount * (options_.entropy_gamma_discount ? gamma_ : 1.0);
   ParticleCounts initial;
   for (int i = 0; i < options_.particles; ++i) {
     initial.Add(model_->SampleInitialState(rng_), /*track_entropy=*/false);
   }
   SetRoot(0, std::move(initial), model_->InitialMemory());
-}
-
-void TreeSearch::CountRolloutSteps() {
-  const int levels = std::min(options_.max_depth, kRolloutStepsTableDepth);
-  depth_gamma_pow_.resize(static_cast<size_t>(levels) + 1);
-  rollout_steps_.assign(static_cast<size_t>(levels) + 1, 0);
-  double gamma_pow = 1.0;
-  for (int d = 0; d <= levels; ++d) {
-    depth_gamma_pow_[static_cast<size_t>(d)] = gamma_pow;
-    gamma_pow *= gamma_;
-  }
-  // From depth d a rollout goes on at d + 1 with gamma_pow * gamma, the next
-  // entry, so each count is one more than the next one's; the last is
-  // counted by the loop itself.
-  rollout_steps_[static_cast<size_t>(levels)] =
-      CountSteps(levels, depth_gamma_pow_[static_cast<size_t>(levels)]);
-  for (int d = levels - 1; d >= 0; --d) {
-    const size_t i = static_cast<size_t>(d);
-    if (depth_gamma_pow_[i] >= options_.epsilon) rollout_steps_[i] = 1 + rollout_steps_[i + 1];
-  }
-}
-
-int TreeSearch::CountSteps(int depth, double gamma_pow) const {
-  int steps = 0;
-  while (gamma_pow >= options_.epsilon && depth < options_.max_depth) {
-    gamma_pow *= gamma_;
-    ++depth;
-    ++steps;
-  }
-  return steps;
-}
-
-int TreeSearch::RolloutSteps(int depth, double gamma_pow) const {
-  const size_t i = static_cast<size_t>(depth);
-  if (i < rollout_steps_.size() && depth_gamma_pow_[i] == gamma_pow) return rollout_steps_[i];
-  return CountSteps(depth, gamma_pow);
-}
-
-double TreeSearch::Rollout(State s, uint64_t memory, int depth, double gamma_pow, Rng& rng,
-                           int64_t& steps) const {
-  const int max_steps = RolloutSteps(depth, gamma_pow);
-  if (max_steps == 0) return 0.0;
-  const Model::RolloutReturn r = model_->Rollout(s, memory, max_steps, gamma_, rng);
-  steps += r.steps;
-  return r.value;
-}
-
-double TreeSearch::LeafValue(PathBeliefs& path, int depth, State s, uint64_t memory,
-                             double gamma_pow, Rng& rng, int64_t& steps) const {
-  if (const BeliefBound::Belief* at = BeliefAt(path, depth)) return bound_->Value(*at, path.scratch);
-  return Rollout(s, memory, depth, gamma_pow, rng, steps);
-}
-
-void TreeSearch::SeedFromBound(int32_t b, PathBeliefs& path, int depth) {
-  const BeliefBound::Belief* at = BeliefAt(path, depth);
-  if (at == nullptr) return;
-  const int32_t first = tree_.belief(b).first_action;
-  for (int i = 0; i < model_->num_actions(); ++i) {
-    ActionNode& a = tree_.action(first + i);
-    a.q = bound_->Lookahead(*at, i, path.scratch);
-    a.visits = 1;
-    a.unplaced = 1;
-    a.explore = 1.0;
-  }
-}
-
-void TreeSearch::FollowPath(PathBeliefs& path, int depth, int action, int observation) const {
-  if (bound_ == nullptr) return;
-  const size_t next = static_cast<size_t>(depth) + 1;
-  if (path.at.size() <= next) {
-    path.at.resize(next + 1);
-    path.known.resize(next + 1, 0);
-  }
-  const BeliefBound::Belief* from = BeliefAt(path, depth);
-  path.known[next] =
-      from != nullptr && bound_->Update(*from, action, observation, path.scratch, &path.at[next]);
-}
-
-const BeliefBound::Belief* TreeSearch::BeliefAt(const PathBeliefs& path, int depth) const {
-  if (bound_ == nullptr) return nullptr;
-  if (depth == 0) return root_belief_known_ ? &root_belief_ : nullptr;
-  return path.known[static_cast<size_t>(depth)] ? &path.at[static_cast<size_t>(depth)] : nullptr;
 }
 
 TreeSearch::ModelStepResult TreeSearch::ModelStep(State s, uint64_t memory, int a, Rng& rng,
@@ -151,21 +69,22 @@ double TreeSearch::FinishBackUp(int32_t b, int32_t an, double below, double hb) 
   return entropy_ ? BackUpEntropy(b, an, below, hb) : 0.0;
 }
 
-TreeSearch::SimResult TreeSearch::Simulate(State s, int32_t b, int depth, double gamma_pow,
+template <typename Evaluator>
+TreeSearch::SimResult TreeSearch::Simulate(const Evaluator& leaves, typename Evaluator::Path& path,
+                                           State s, int32_t b, int depth, double gamma_pow,
                                            double h) {
-  if (gamma_pow < options_.epsilon || depth >= options_.max_depth) return {0.0, 0.0};
+  if (!Continues(depth, gamma_pow)) return {0.0, 0.0};
   max_depth_seen_ = std::max(max_depth_seen_, depth);
-  if (tree_.belief(b).first_action < 0) {  // expansion, then the rollout
+  if (tree_.belief(b).first_action < 0) {  // expansion, then the leaf's value
     tree_.Expand(b);
     ++tree_.belief(b).visits;
-    return {LeafValue(path_, depth, s, tree_.belief(b).memory, gamma_pow, rng_, steps_), 0.0};
+    return {leaves.Value(path, depth, s, tree_.belief(b).memory, gamma_pow, rng_, steps_), 0.0};
   }
 
   // Selection. H(b) is fixed while this simulation is below b (its particle
   // went in before): read once for the selection and the backup.
-  const double hb = entropy_ ? tree_.belief(b).particles.entropy() : 0.0;
-  if (Unseeded(b)) SeedFromBound(b, path_, depth);
-  const int a = selection_.Select(tree_, b, hb, SelectionScale(), rng_);
+  const double hb = SelectionEntropy(b);
+  const int a = SelectAction(leaves, path, b, depth, hb, rng_);
   const int32_t an = tree_.belief(b).first_action + a;
   const ModelStepResult stepped = ModelStep(s, tree_.belief(b).memory, a, rng_, steps_);
   const Attached at = Attach(an, stepped, h, &tree_full_);
@@ -173,14 +92,15 @@ TreeSearch::SimResult TreeSearch::Simulate(State s, int32_t b, int depth, double
   double future = 0.0, below = 0.0;
   if (!stepped.step.terminal) {
     const double next_pow = gamma_pow * gamma_;
-    FollowPath(path_, depth, a, stepped.step.observation);
+    leaves.Follow(path, depth, a, stepped.step.observation);
     if (at.child >= 0 && depth + 1 < tree_depth_limit_) {
-      const SimResult sub = Simulate(stepped.step.next, at.child, depth + 1, next_pow, at.h_child);
+      const SimResult sub =
+          Simulate(leaves, path, stepped.step.next, at.child, depth + 1, next_pow, at.h_child);
       future = sub.value;
       below = sub.offer;
-    } else {  // the tree stops growing here: roll out below it
-      future = LeafValue(path_, depth + 1, stepped.step.next, stepped.child_memory, next_pow,
-                         rng_, steps_);
+    } else {  // the tree stops growing here: the value below it
+      future = leaves.Value(path, depth + 1, stepped.step.next, stepped.child_memory, next_pow,
+                            rng_, steps_);
     }
   }
 
@@ -201,6 +121,10 @@ void TreeSearch::CollectStats(PlanResult* result) const {
   }
   result->best_action = selection_.Recommend(result->actions, root.particles.entropy());
   result->nodes = tree_.belief_count();
+}
+
+RootCheckpoint TreeSearch::Checkpoint() const {
+  return CheckpointOf(root().particles, root().memory, rng_);
 }
 
 void TreeSearch::Restart(const ParticleCounts& particles, uint64_t memory) {
@@ -244,15 +168,17 @@ PlanResult TreeSearch::SearchOnThisStack(const Budget& budget) {
   tree_full_ = false;
   PlanResult result;
   const uint32_t n = static_cast<uint32_t>(root_samples_.size());
-  result.simulations = RunWithinBudget(
-      budget, start,
-      [&] {
-        const State s = root_samples_[rng_.Uniform(n)];
-        const double h = shaping_ ? tree_.belief(tree_.root()).particles.entropy() : 0.0;
-        Simulate(s, tree_.root(), 0, 1.0, h);
-        return true;
-      },
-      &result.stopped_early);
+  WithEvaluator([&](const auto& leaves) {
+    typename std::decay_t<decltype(leaves)>::Path path;
+    result.simulations = RunWithinBudget(
+        budget, start,
+        [&] {
+          const State s = root_samples_[rng_.Uniform(n)];
+          Simulate(leaves, path, s, tree_.root(), 0, 1.0, RootShapingEntropy());
+          return true;
+        },
+        &result.stopped_early);
+  });
   result.elapsed = absl::FromChrono(std::chrono::steady_clock::now() - start);
   result.max_depth = max_depth_seen_;
   result.model_steps = steps_;
@@ -269,9 +195,7 @@ void TreeSearch::SetRoot(int32_t child, ParticleCounts particles, uint64_t memor
     root_samples_.insert(root_samples_.end(), static_cast<size_t>(e.count), e.state);
   }
   terminal_ = root_samples_.empty();
-  if (bound_ != nullptr) {
-    root_belief_known_ = bound_->FromSamples(root_samples_, path_.scratch, &root_belief_);
-  }
+  WithEvaluator([&](auto& leaves) { leaves.SetRoot(root_samples_); });
 }
 
 // Importance resampling: `candidates` steps from the old root's particles,
@@ -398,8 +322,8 @@ BeliefSummary TreeSearch::Belief(int top_k) const {
   return summary;
 }
 
-std::vector<Planner::ChildView> TreeSearch::TEST_RootChildren(int action) const {
-  std::vector<Planner::ChildView> out;
+std::vector<RootChild> TreeSearch::TEST_RootChildren(int action) const {
+  std::vector<RootChild> out;
   const ActionNode& a = tree_.action(tree_.belief(tree_.root()).first_action + action);
   for (int32_t c = a.first_child; c >= 0; c = tree_.belief(c).next_sibling) {
     const BeliefNode& child = tree_.belief(c);
@@ -411,7 +335,7 @@ std::vector<Planner::ChildView> TreeSearch::TEST_RootChildren(int action) const 
 double TreeSearch::TEST_RootReductionByDefinition(int action) const {
   double weighted = 0;
   int64_t n = 0;
-  for (const Planner::ChildView& c : TEST_RootChildren(action)) {
+  for (const RootChild& c : TEST_RootChildren(action)) {
     weighted += static_cast<double>(c.particles->total()) * c.particles->ComputeEntropy();
     n += c.particles->total();
   }
@@ -419,8 +343,8 @@ double TreeSearch::TEST_RootReductionByDefinition(int action) const {
   return tree_.belief(tree_.root()).particles.ComputeEntropy() - weighted / static_cast<double>(n);
 }
 
-Planner::MemoryReport TreeSearch::Memory() const {
-  Planner::MemoryReport r;
+MemoryReport TreeSearch::Memory() const {
+  MemoryReport r;
   const SearchTree::Storage storage = tree_.Measure();
   r.belief_nodes = storage.belief_nodes;
   r.action_nodes = storage.action_nodes;

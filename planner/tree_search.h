@@ -9,17 +9,19 @@
 //              (ModelStep) and the step's next state joins the child
 //              (b, a, o) as a particle (Attach), descending into it;
 //   expansion  at a leaf, the node gets its action nodes (SearchTree::Expand);
-//   rollout    below the leaf (or below where the tree stops growing: its
-//              node limit or its stack depth), random actions or the
-//              model's rollout policy until the horizon (Rollout);
+//   evaluation the leaf's value (or, where the tree stops growing at its
+//              node limit or its stack depth, the value below it): a
+//              rollout or the belief bound, the tree's LeafEvaluator
+//              (planner/leaf_evaluator.h);
 //   backup     on the way back up each action node on the path counts the
 //              visit and the return (CountVisit), and POMCPe's maxDH and
 //              offer pass one level up (FinishBackUp, with
 //              planner/pomcpe_terms.h).
 //
 // The single-threaded Simulate recurses through them; the shared-tree search
-// (planner/shared_tree.h) runs the same phases in a loop, with its lock
-// released around ModelStep and Rollout. Internal to the planner.
+// (planner/shared_tree.h) runs the same phases, through the public phase
+// functions below, in a loop with its lock released around the model's
+// step and the leaf's evaluation. Internal to the planner.
 //
 // Not thread-safe: one caller at a time (the shared-tree search holds its
 // lock around every access to the tree).
@@ -30,14 +32,17 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <utility>
+#include <variant>
 #include <vector>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "planner/belief_bound.h"
+#include "planner/leaf_evaluator.h"
 #include "planner/options.h"
 #include "planner/particle_counts.h"
-#include "planner/planner.h"
+#include "planner/results.h"
 #include "planner/search_tree.h"
 #include "planner/selection.h"
 #include "pomcpe/model.h"
@@ -48,7 +53,7 @@ class TreeSearch {
  public:
   // `options` are validated and resolved (Planner::Create); the root takes
   // options.particles samples of the model's initial distribution. `bound`
-  // is the model's BeliefBound when options.leaf_value is kBeliefBound.
+  // (may be null) values the leaves (MakeLeafEvaluator).
   TreeSearch(std::shared_ptr<const Model> model, const PlannerOptions& options,
              std::shared_ptr<const BeliefBound> bound = nullptr);
 
@@ -76,30 +81,20 @@ class TreeSearch {
   int Recommend(const std::vector<ActionStats>& stats) const {
     return selection_.Recommend(stats, root().particles.entropy());
   }
-  Planner::TreeView Tree(const Planner::TreeQuery& query) const;
-  Planner::MemoryReport Memory() const;
+  TreeView Tree(const TreeQuery& query) const;
+  MemoryReport Memory() const;
 
   bool terminal() const { return terminal_; }
-  const std::shared_ptr<const BeliefBound>& bound() const { return bound_; }
+  const PlannerOptions& options() const { return options_; }
   const SearchTree& tree() const { return tree_; }
   const SearchTree::BeliefNode& root() const { return tree_.belief(tree_.root()); }
 
-  std::vector<Planner::ChildView> TEST_RootChildren(int action) const;
-  double TEST_RootReductionByDefinition(int action) const;
-  double TEST_ValueSpread() const { return ValueSpread(); }
+  // The phases of one simulation, for a search that runs them in an order
+  // of its own (the shared-tree search, with its lock released around
+  // ModelStep and the leaf's evaluation). Each reads or writes the tree:
+  // the caller makes them exclusive, and the Simulate of this class never
+  // runs at the same time.
 
- private:
-  friend class SharedTreeSearch;
-  using ActionNode = SearchTree::ActionNode;
-  using ActionEntropy = SearchTree::ActionEntropy;
-  using BeliefNode = SearchTree::BeliefNode;
-
-  // What a simulation returns to the level above: the return, and POMCPe's
-  // reduction offered to the action node above.
-  struct SimResult {
-    double value;
-    double offer;
-  };
   // The model's step from s with action a, and the rollout memory after it
   // (`memory` is b's). Reads nothing of the tree.
   struct ModelStepResult {
@@ -113,66 +108,80 @@ class TreeSearch {
     double shaping;
     double h_child;
   };
-
-  // LeafValue::kBeliefBound: the exact belief at each level of one
-  // simulation's path (level 0 is the root's, root_belief_), and whether
-  // the filter could follow the path that far.
-  struct PathBeliefs {
-    std::vector<BeliefBound::Belief> at;
-    std::vector<char> known;
-    BeliefBound::Scratch scratch;
-  };
-
-  // Selection, expansion, rollout and backup from belief node b at `depth`
-  // (gamma^depth = gamma_pow); `h` is the entropy estimate of b used by
-  // entropy shaping: H(b) once b holds k_threshold particles, else its
-  // parent's estimate.
-  SimResult Simulate(State s, int32_t b, int depth, double gamma_pow, double h);
+  // Whether a simulation at `depth` (gamma^depth = gamma_pow) goes on:
+  // gamma^depth >= epsilon and depth < max_depth.
+  bool Continues(int depth, double gamma_pow) const {
+    return gamma_pow >= options_.epsilon && depth < options_.max_depth;
+  }
+  // H(b) as the selection and the backup read it (0 for POMCP).
+  double SelectionEntropy(int32_t b) const {
+    return entropy_ ? tree_.belief(b).particles.entropy() : 0.0;
+  }
+  // The entropy estimate a simulation starts from at the root (entropy
+  // shaping's; 0 without it).
+  double RootShapingEntropy() const {
+    return shaping_ ? tree_.belief(tree_.root()).particles.entropy() : 0.0;
+  }
+  // Selection at the expanded belief node b at `depth`, whose H(b) is `hb`:
+  // seeds b's actions from the evaluator's priors first if b has none yet.
+  template <typename Evaluator>
+  int SelectAction(const Evaluator& leaves, typename Evaluator::Path& path, int32_t b, int depth,
+                   double hb, Rng& rng);
   ModelStepResult ModelStep(State s, uint64_t memory, int a, Rng& rng, int64_t& steps) const;
   Attached Attach(int32_t an, const ModelStepResult& stepped, double h, bool* tree_full);
-  // Random actions (or the model's rollout policy) from s until the horizon;
-  // `steps` counts the model calls.
-  double Rollout(State s, uint64_t memory, int depth, double gamma_pow, Rng& rng,
-                 int64_t& steps) const;
-  // How many steps a rollout from `depth` may take: while gamma^depth >=
-  // epsilon and depth < max_depth. gamma_pow is the same product of gamma
-  // at a depth on every path, so the counts are tabled once (CountRolloutSteps)
-  // and CountSteps runs the loop only for a gamma_pow the table lacks.
-  int RolloutSteps(int depth, double gamma_pow) const;
-  int CountSteps(int depth, double gamma_pow) const;
-  void CountRolloutSteps();
-  // The value of the leaf at `depth`, where the simulation is in state s
-  // with rollout memory `memory`: the bound at the path's belief there, or
-  // the rollout when there is no bound or the filter lost the path.
-  double LeafValue(PathBeliefs& path, int depth, State s, uint64_t memory, double gamma_pow,
-                   Rng& rng, int64_t& steps) const;
-  // The first selection at b (at `depth`; visited once, when it was
-  // expanded, or not at all for a root SetRoot expanded): with a bound, each action starts at the bound's one-step
-  // lookahead (BeliefBound::Lookahead) as one visit whose particle went
-  // nowhere, so that selection starts from what the bound knows instead of
-  // trying every action once. Not at the expansion: most leaves are never
-  // visited again, and the lookaheads are most of the bound's cost.
-  void SeedFromBound(int32_t b, PathBeliefs& path, int depth);
-  // Whether b's actions are as Expand left them, to be seeded before the
-  // first selection: at most one visit (its expansion; the root is expanded
-  // by SetRoot, unvisited) and none of its first action. Cheap: the second
-  // test runs only on a node visited at most once.
-  bool Unseeded(int32_t b) const {
-    const SearchTree::BeliefNode& node = tree_.belief(b);
-    return bound_ != nullptr && node.visits <= 1 && tree_.action(node.first_action).visits == 0;
-  }
-  // Filters the path's belief at `depth` through (action, observation) into
-  // level depth + 1. Nothing without a bound.
-  void FollowPath(PathBeliefs& path, int depth, int action, int observation) const;
-  // The path's belief at `depth` (the root's at 0), or null when there is
-  // no bound or the filter lost the path before it.
-  const BeliefBound::Belief* BeliefAt(const PathBeliefs& path, int depth) const;
   // One more visit of b and of its action node `an`, which returned `value`.
   void CountVisit(int32_t b, int32_t an, double value);
   // The rest of the backup of `an` once its Q holds the real return: the
   // tree's value range, and POMCPe's offer to the level above from `below`
   // (the offer of the child's actions) and hb = H(b).
   double FinishBackUp(int32_t b, int32_t an, double below, double hb);
+  // The root's statistics, recommendation and node count into `result`.
+  void CollectStats(PlanResult* result) const;
+  // Calls f(evaluator) with this tree's evaluator as its own type.
+  template <typename F>
+  decltype(auto) WithEvaluator(F&& f) {
+    return std::visit(std::forward<F>(f), leaves_);
+  }
+  SearchTree& mutable_tree() { return tree_; }
+  const std::vector<State>& root_samples() const { return root_samples_; }
+  Rng& rng() { return rng_; }
+  double gamma() const { return gamma_; }
+  // The shared tree's virtual loss, options.virtual_loss * c in units of value.
+  double virtual_loss() const { return virtual_loss_; }
+
+  std::vector<RootChild> TEST_RootChildren(int action) const;
+  double TEST_RootReductionByDefinition(int action) const;
+  double TEST_ValueSpread() const { return ValueSpread(); }
+
+ private:
+  using ActionNode = SearchTree::ActionNode;
+  using ActionEntropy = SearchTree::ActionEntropy;
+  using BeliefNode = SearchTree::BeliefNode;
+
+  // What a simulation returns to the level above: the return, and POMCPe's
+  // reduction offered to the action node above.
+  struct SimResult {
+    double value;
+    double offer;
+  };
+
+  // Selection, expansion, evaluation and backup from belief node b at
+  // `depth` (gamma^depth = gamma_pow); `h` is the entropy estimate of b
+  // used by entropy shaping: H(b) once b holds k_threshold particles, else
+  // its parent's estimate.
+  template <typename Evaluator>
+  SimResult Simulate(const Evaluator& leaves, typename Evaluator::Path& path, State s, int32_t b,
+                     int depth, double gamma_pow, double h);
+  // Whether b's actions are as Expand left them, to be seeded before the
+  // first selection: at most one visit (its expansion; the root is expanded
+  // by SetRoot, unvisited) and none of its first action. Cheap: the second
+  // test runs only on a node visited at most once. Not at the expansion:
+  // most leaves are never visited again, and the priors are most of the
+  // belief bound's cost.
+  bool Unseeded(int32_t b) const {
+    const SearchTree::BeliefNode& node = tree_.belief(b);
+    return node.visits <= 1 && tree_.action(node.first_action).visits == 0;
+  }
   // The multiplier of c and e: the spread of Q on ValueScale::kTreeRange.
   double SelectionScale() const { return tree_range_ ? ValueSpread() : 1.0; }
 
@@ -197,20 +206,14 @@ class TreeSearch {
   static constexpr size_t kStackBytesPerLevel = 2048;
   void TopUpByLikelihood(int action, int observation, int64_t target, int64_t candidates,
                          Rng& rng, ParticleCounts& particles) const;
-  // tree_.SetRoot, and the root's flat samples.
+  // tree_.SetRoot, the root's flat samples, and the evaluator's root.
   void SetRoot(int32_t child, ParticleCounts particles, uint64_t memory);
-  void CollectStats(PlanResult* result) const;
 
   std::shared_ptr<const Model> model_;
   PlannerOptions options_;
   ActionSelection selection_;
   bool entropy_ = false;            // POMCPe bookkeeping on
   bool rollout_knowledge_ = false;  // the model keeps rollout memory
-  // Per depth up to kRolloutStepsTableDepth: gamma^depth as the search
-  // multiplies it, and the rollout steps left from there.
-  static constexpr int kRolloutStepsTableDepth = 4096;
-  std::vector<double> depth_gamma_pow_;
-  std::vector<int> rollout_steps_;
   // What a reduction is worth one level up: entropy_discount, times gamma
   // with entropy_gamma_discount.
   double offer_per_level_ = 0.0;
@@ -219,12 +222,7 @@ class TreeSearch {
   Rng rng_;
   SearchTree tree_;
   std::vector<State> root_samples_;  // the root's non-terminal particles, flat
-  std::shared_ptr<const BeliefBound> bound_;
-  // With a bound: the belief root_samples_ weigh equally, and whether each
-  // of them is a state the bound knows.
-  BeliefBound::Belief root_belief_;
-  bool root_belief_known_ = false;
-  PathBeliefs path_;  // the single-thread search's
+  LeafEvaluator leaves_;
   bool terminal_ = false;
   // Per Plan call.
   int max_depth_seen_ = 0;
@@ -252,6 +250,25 @@ class TreeSearch {
   // reward range until two values differ.
   double ValueSpread() const { return q_max_ > q_min_ ? q_max_ - q_min_ : reward_range_; }
 };
+
+template <typename Evaluator>
+int TreeSearch::SelectAction(const Evaluator& leaves, typename Evaluator::Path& path, int32_t b,
+                             int depth, double hb, Rng& rng) {
+  if constexpr (Evaluator::kPriors) {
+    if (Unseeded(b) && leaves.PriorsAt(path, depth)) {
+      const int32_t first = tree_.belief(b).first_action;
+      for (int i = 0; i < model_->num_actions(); ++i) {
+        // One visit whose particle went nowhere.
+        ActionNode& a = tree_.action(first + i);
+        a.q = leaves.Prior(path, depth, i);
+        a.visits = 1;
+        a.unplaced = 1;
+        a.explore = 1.0;
+      }
+    }
+  }
+  return selection_.Select(tree_, b, hb, SelectionScale(), rng);
+}
 
 }  // namespace pomcpe
 

@@ -13,12 +13,12 @@
 
 namespace pomcpe {
 
-Planner::TreeView TreeSearch::Tree(const Planner::TreeQuery& query) const {
-  Planner::TreeView view;
+TreeView TreeSearch::Tree(const TreeQuery& query) const {
+  TreeView view;
   view.tree_nodes = tree_.belief_count();
   // Belief nodes to expand, with their index in view.nodes.
   std::deque<std::pair<int32_t, int32_t>> queue;
-  auto add = [&](const Planner::TreeNode& node) -> int32_t {
+  auto add = [&](const TreeNode& node) -> int32_t {
     if (static_cast<int>(view.nodes.size()) >= query.max_nodes) {
       view.truncated = true;
       return -1;
@@ -28,7 +28,7 @@ Planner::TreeView TreeSearch::Tree(const Planner::TreeQuery& query) const {
   };
   auto belief_record = [&](int32_t b, int32_t parent, int depth) {
     const BeliefNode& node = tree_.belief(b);
-    Planner::TreeNode out;
+    TreeNode out;
     out.parent = parent;
     out.belief = true;
     out.index = node.observation;
@@ -57,7 +57,7 @@ Planner::TreeView TreeSearch::Tree(const Planner::TreeQuery& query) const {
     for (int i = 0; i < tree_.num_actions(); ++i) {
       const ActionNode& a = tree_.action(node.first_action + i);
       if (a.visits < query.min_visits || a.visits == 0) continue;
-      Planner::TreeNode out;
+      TreeNode out;
       out.parent = at;
       out.belief = false;
       out.index = i;

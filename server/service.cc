@@ -717,7 +717,7 @@ grpc::Status PlannerService::GetBelief(grpc::ServerContext* context, const v1::G
 grpc::Status PlannerService::GetTree(grpc::ServerContext* context,
                                      const v1::GetTreeRequest* request, v1::Tree* response) {
   return Serve(*context, "GetTree", request->session_id(), [&]() -> grpc::Status {
-    Planner::TreeQuery query;
+    TreeQuery query;
     if (request->has_max_depth()) query.max_depth = request->max_depth();
     if (request->has_max_nodes()) query.max_nodes = request->max_nodes();
     query.min_visits = request->min_visits();

@@ -4,11 +4,11 @@
 
 namespace pomcpe {
 
-void AppendTreeMessage(const Planner::TreeView& view, const Model& model,
+void AppendTreeMessage(const TreeView& view, const Model& model,
                        pomcpe::v1::Tree* out) {
   const int first = out->nodes_size();
   for (size_t i = 0; i < view.nodes.size(); ++i) {
-    const Planner::TreeNode& n = view.nodes[i];
+    const TreeNode& n = view.nodes[i];
     pomcpe::v1::TreeNode* node = out->add_nodes();
     node->set_id(first + static_cast<int32_t>(i));
     node->set_parent(n.parent < 0 ? -1 : first + n.parent);

@@ -1,6 +1,6 @@
 // Copyright 2026 The pomcpe Authors.
 //
-// Planner::TreeView -> pomcpe.v1.Tree: the GetTree answer, and what
+// TreeView -> pomcpe.v1.Tree: the GetTree answer, and what
 // `pomcpe-experiment --tree_dot` draws, so the two show the same fields.
 
 #ifndef POMCPE_SERVER_TREE_MESSAGE_H_
@@ -14,7 +14,7 @@ namespace pomcpe {
 
 // Appends view's nodes to *out in view's order (node i gets id i), actions
 // and observations named by `model`, and sets truncated and tree_nodes.
-void AppendTreeMessage(const Planner::TreeView& view, const Model& model,
+void AppendTreeMessage(const TreeView& view, const Model& model,
                        pomcpe::v1::Tree* out);
 
 }  // namespace pomcpe

@@ -142,7 +142,7 @@ TEST(Planner, ReductionStaysExactWhenTheNodeLimitLeavesParticlesUnplaced) {
   bool some_unplaced = false;
   for (const ActionStats& a : plan->actions) {
     int64_t held = 0;
-    for (const Planner::ChildView& c : p->TEST_RootChildren(a.action)) held += c.particles->total();
+    for (const RootChild& c : p->TEST_RootChildren(a.action)) held += c.particles->total();
     some_unplaced |= held < a.visits;
     EXPECT_NEAR(a.dh, p->TEST_RootReductionByDefinition(a.action), 1e-9) << "action " << a.action;
   }
@@ -233,7 +233,7 @@ TEST(Planner, AdvanceKeepsEveryBranchOfTheReusedSubtree) {
       const PlanResult kept = p->Statistics();
       for (const ActionStats& a : kept.actions) {
         int64_t particles = 0;
-        for (const Planner::ChildView& c : p->TEST_RootChildren(a.action)) {
+        for (const RootChild& c : p->TEST_RootChildren(a.action)) {
           particles += c.particles->total();
         }
         const int64_t prior = leaf == LeafValue::kBeliefBound && a.visits > 0 ? 1 : 0;

@@ -127,7 +127,7 @@ TEST(ValueScale, OnTheTreesRangeAnAdvanceThatKeepsNothingStartsTheRangeAnew) {
     for (int a = 0; a < tiger->num_actions() && action < 0; ++a) {
       for (int z = 0; z < tiger->num_observations(); ++z) {
         bool seen = false;
-        for (const Planner::ChildView& c : p->TEST_RootChildren(a)) seen |= c.observation == z;
+        for (const RootChild& c : p->TEST_RootChildren(a)) seen |= c.observation == z;
         if (seen == keep) {
           action = a;
           observation = z;
