@@ -10,6 +10,13 @@ endif()
 # RelWithDebInfo's default -O2 keeps asserts off (NDEBUG); the planner's hot
 # loop is what the experiments measure, so keep optimisation on.
 add_compile_options(-Wall -Wextra)
+# The lock annotations (port/mutex.h: every guarded field ABSL_GUARDED_BY)
+# are checked wherever the compiler can check them: a Clang build fails on a
+# field touched without its lock. The fuzz build (scripts/fuzz, in CI) is
+# one; tests/thread_safety proves the check is on.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  add_compile_options(-Wthread-safety -Werror=thread-safety)
+endif()
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
@@ -44,6 +51,7 @@ if(POMCPE_FUZZ)
   add_subdirectory(server)
   enable_testing()
   add_subdirectory(tests/fuzz)
+  add_subdirectory(tests/thread_safety)
   return()
 endif()
 

@@ -2,10 +2,11 @@
 
 #include "planner/belief_bound_cache.h"
 
-#include <mutex>
 #include <utility>
 #include <vector>
 
+#include "absl/base/thread_annotations.h"
+#include "port/mutex.h"
 
 namespace pomcpe {
 namespace {
@@ -20,7 +21,7 @@ class Cache {
  public:
   std::shared_ptr<const BeliefBound> Find(const std::shared_ptr<const Model>& model,
                                           double gamma) {
-    std::lock_guard<std::mutex> lock(mu_);
+    MutexLock lock(&mu_);
     Prune();
     for (const Entry& e : entries_) {
       if (Same(e, model, gamma)) return e.bound;
@@ -32,7 +33,7 @@ class Cache {
   // kept first.
   std::shared_ptr<const BeliefBound> Keep(const std::shared_ptr<const Model>& model, double gamma,
                                           std::shared_ptr<const BeliefBound> bound) {
-    std::lock_guard<std::mutex> lock(mu_);
+    MutexLock lock(&mu_);
     for (const Entry& e : entries_) {
       if (Same(e, model, gamma)) return e.bound;
     }
@@ -44,15 +45,13 @@ class Cache {
   static bool Same(const Entry& e, const std::shared_ptr<const Model>& model, double gamma) {
     return e.gamma == gamma && !e.model.owner_before(model) && !model.owner_before(e.model);
   }
-  void Prune() {  // with mu_ held
+  void Prune() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
     std::erase_if(entries_, [](const Entry& e) { return e.model.expired(); });
   }
 
-  // std::mutex, not absl::Mutex: the thread sanitizer sees through the
-  // standard library's locks but not through the uninstrumented Abseil's.
-  std::mutex mu_;
-  // A handful of models per process: a list is enough. Guarded by mu_.
-  std::vector<Entry> entries_;
+  Mutex mu_;
+  // A handful of models per process: a list is enough.
+  std::vector<Entry> entries_ ABSL_GUARDED_BY(mu_);
 };
 
 Cache& TheCache() {

@@ -1,8 +1,11 @@
 // Copyright 2026 The pomcpe Authors.
 //
-// A mutex for fields marked ABSL_GUARDED_BY, as LevelDB's port::Mutex,
-// carrying Clang's thread-safety attributes so that `-Wthread-safety` checks
-// who touches what. Built on std::mutex and std::condition_variable, which
+// A mutex for fields marked ABSL_GUARDED_BY, and a condition variable to
+// wait on with it, as LevelDB's port::Mutex and port::CondVar, carrying
+// Clang's thread-safety attributes so that `-Wthread-safety` (a Clang
+// build's -Werror=thread-safety, CMakeLists.txt) checks who touches what.
+// Every lock in the project is this one. Built on std::mutex and
+// std::condition_variable, which
 // ThreadSanitizer sees through libstdc++ (it does not see the uninstrumented
 // Abseil that Debian ships), and which give LockUntil: a caller that must
 // answer by a deadline waits for the lock only until then, which
@@ -13,6 +16,7 @@
 #define POMCPE_PORT_MUTEX_H_
 
 #include <algorithm>
+#include <chrono>
 #include <condition_variable>
 #include <mutex>
 
@@ -64,9 +68,66 @@ class ABSL_LOCKABLE Mutex {
   void AssertHeld() const ABSL_ASSERT_EXCLUSIVE_LOCK() {}
 
  private:
+  friend class CondVar;
   std::mutex mu_;                   // guards held_
   std::condition_variable free_;    // held_ became false
   bool held_ = false;
+};
+
+// Waiting for a condition on fields a Mutex guards: the waiter holds the
+// mutex, checks the condition, and waits in a loop (a wait may also return
+// spuriously), `while (!ready_) cv.Wait();`; whoever makes the condition
+// true holds the mutex when it does, and signals (with or without it).
+// The loop, not a predicate lambda: the thread-safety analysis checks the
+// condition's reads where they are written.
+class CondVar {
+ public:
+  explicit CondVar(Mutex* mu) : mu_(mu) {}
+  CondVar(const CondVar&) = delete;
+  CondVar& operator=(const CondVar&) = delete;
+
+  // Releases the mutex, waits for a Signal, takes the mutex again.
+  void Wait() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
+    std::unique_lock<std::mutex> lock(Release());
+    cv_.wait(lock);
+    Reacquire(lock);
+  }
+  // As Wait, until `deadline` at most; false when it passed.
+  template <typename Clock, typename Duration>
+  bool WaitUntil(std::chrono::time_point<Clock, Duration> deadline)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
+    std::unique_lock<std::mutex> lock(Release());
+    const bool signalled = cv_.wait_until(lock, deadline) == std::cv_status::no_timeout;
+    Reacquire(lock);
+    return signalled;
+  }
+  bool WaitUntil(absl::Time deadline) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
+    if (deadline == absl::InfiniteFuture()) {
+      Wait();
+      return true;
+    }
+    return WaitUntil(absl::ToChronoTime(deadline));
+  }
+  void Signal() { cv_.notify_one(); }
+  void SignalAll() { cv_.notify_all(); }
+
+ private:
+  // The waiter gives the mutex up and starts waiting under the mutex's own
+  // lock, so that a signaller, who must take the mutex (and so that lock)
+  // to change the condition, cannot signal in between and be missed.
+  std::unique_lock<std::mutex> Release() {
+    std::unique_lock<std::mutex> lock(mu_->mu_);
+    mu_->held_ = false;
+    mu_->free_.notify_one();
+    return lock;
+  }
+  void Reacquire(std::unique_lock<std::mutex>& lock) {
+    while (mu_->held_) mu_->free_.wait(lock);
+    mu_->held_ = true;
+  }
+
+  Mutex* const mu_;
+  std::condition_variable cv_;
 };
 
 class ABSL_SCOPED_LOCKABLE MutexLock {

@@ -6,7 +6,8 @@ target_link_libraries(pomcpe_tree_message PUBLIC pomcpe_proto pomcpe_planner)
 
 find_package(OpenSSL REQUIRED)
 find_package(prometheus-cpp CONFIG REQUIRED)
-add_library(pomcpe_service service.cc session_manager.cc durable_sessions.cc session_record.cc
+add_library(pomcpe_service service.cc convert.cc call_deadline.cc search_turns.cc rpc_log.cc
+  session_manager.cc durable_sessions.cc session_record.cc
   digest.cc server.cc model_source.cc shared_models.cc access.cc cpu_slots.cc search_workers.cc call_alarms.cc
   metrics.cc metered_store.cc)
 target_link_libraries(pomcpe_service PUBLIC pomcpe_planner_config pomcpe_tree_message pomcpe_domains pomcpe_store

@@ -2,10 +2,10 @@
 
 #include "server/access.h"
 
-#include <mutex>
 #include <random>
 
 #include "absl/strings/str_format.h"
+#include "port/mutex.h"
 #include "server/digest.h"
 
 namespace pomcpe {
@@ -23,9 +23,11 @@ std::vector<std::string> Values(const grpc::ServerContext& context, const char* 
 }  // namespace
 
 std::string NewSecret() {
-  static std::mutex mu;
+  // One device for every thread, whose reads are not thread-safe: the lock
+  // serialises them.
+  static Mutex mu;
   static std::random_device device;
-  std::lock_guard<std::mutex> lock(mu);
+  MutexLock lock(&mu);
   std::string secret;
   for (int i = 0; i < 4; ++i) absl::StrAppendFormat(&secret, "%08x", device());
   return secret;

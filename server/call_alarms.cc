@@ -5,47 +5,49 @@
 namespace pomcpe {
 
 CallAlarms::~CallAlarms() {
+  std::thread thread;
   {
-    std::lock_guard<std::mutex> lock(mu_);
+    MutexLock lock(&mu_);
     stopping_ = true;
+    thread.swap(thread_);
   }
-  changed_.notify_all();
-  if (thread_.joinable()) thread_.join();
+  changed_.SignalAll();
+  if (thread.joinable()) thread.join();
 }
 
 CallAlarms::Armed::Armed(CallAlarms* alarms, absl::Time when, grpc::ServerContext* context)
     : alarms_(alarms) {
   bool first;
   {
-    std::lock_guard<std::mutex> lock(alarms_->mu_);
+    MutexLock lock(&alarms_->mu_);
     key_ = {when, alarms_->next_id_++};
     alarms_->alarms_.emplace(key_, context);
     first = alarms_->alarms_.begin()->first == key_;
     if (!alarms_->thread_.joinable()) alarms_->thread_ = std::thread([a = alarms_] { a->Run(); });
   }
-  if (first) alarms_->changed_.notify_all();
+  if (first) alarms_->changed_.SignalAll();
 }
 
 CallAlarms::Armed::~Armed() {
-  std::lock_guard<std::mutex> lock(alarms_->mu_);
+  MutexLock lock(&alarms_->mu_);
   alarms_->alarms_.erase(key_);
 }
 
 bool CallAlarms::Armed::fired() const {
-  std::lock_guard<std::mutex> lock(alarms_->mu_);
+  MutexLock lock(&alarms_->mu_);
   return alarms_->alarms_.count(key_) == 0;
 }
 
 void CallAlarms::Run() {
-  std::unique_lock<std::mutex> lock(mu_);
+  MutexLock lock(&mu_);
   while (!stopping_) {
     if (alarms_.empty()) {
-      changed_.wait(lock);
+      changed_.Wait();
       continue;
     }
     const auto first = alarms_.begin();
     if (absl::Now() < first->first.first) {
-      changed_.wait_until(lock, absl::ToChronoTime(first->first.first));
+      changed_.WaitUntil(first->first.first);
       continue;
     }
     // TryCancel under the lock: the Armed that owns it cannot return (and

@@ -12,15 +12,15 @@
 #ifndef POMCPE_SERVER_CALL_ALARMS_H_
 #define POMCPE_SERVER_CALL_ALARMS_H_
 
-#include <condition_variable>
 #include <cstdint>
 #include <map>
-#include <mutex>
 #include <thread>
 #include <utility>
 
+#include "absl/base/thread_annotations.h"
 #include "absl/time/time.h"
 #include "grpcpp/server_context.h"
+#include "port/mutex.h"
 
 namespace pomcpe {
 
@@ -51,14 +51,14 @@ class CallAlarms {
  private:
   void Run();
 
-  std::mutex mu_;
-  std::condition_variable changed_;
+  Mutex mu_;
+  CondVar changed_{&mu_};
   // By (when, sequence number): the first is the next to go off; one that
-  // went off is no longer here. Guarded by mu_.
-  std::map<std::pair<absl::Time, uint64_t>, grpc::ServerContext*> alarms_;
-  uint64_t next_id_ = 0;  // guarded by mu_
-  bool stopping_ = false;  // guarded by mu_
-  std::thread thread_;     // started by the first alarm
+  // went off is no longer here.
+  std::map<std::pair<absl::Time, uint64_t>, grpc::ServerContext*> alarms_ ABSL_GUARDED_BY(mu_);
+  uint64_t next_id_ ABSL_GUARDED_BY(mu_) = 0;
+  bool stopping_ ABSL_GUARDED_BY(mu_) = false;
+  std::thread thread_ ABSL_GUARDED_BY(mu_);  // started by the first alarm
 };
 
 }  // namespace pomcpe

@@ -11,22 +11,21 @@ CpuSlots::CpuSlots(int slots, absl::Duration slice)
 
 bool CpuSlots::Acquire(absl::Time deadline, bool urgent, int count) {
   count = std::clamp(count, 1, slots_);
-  std::unique_lock<std::mutex> lock(mu_);
+  MutexLock lock(&mu_);
   if (free_ >= count && queue_.empty()) {
     free_ -= count;
     return true;
   }
   const uint64_t ticket = urgent ? next_urgent_++ : next_ticket_++;
-  std::condition_variable turn;
+  CondVar turn(&mu_);
   queue_.emplace(ticket, &turn);
   waiting_.fetch_add(1, std::memory_order_relaxed);
   if (urgent) urgent_waiting_.fetch_add(1, std::memory_order_relaxed);
-  auto my_turn = [&] { return free_ >= count && queue_.begin()->first == ticket; };
-  bool got = true;
-  if (deadline == absl::InfiniteFuture()) {
-    turn.wait(lock, my_turn);
-  } else {
-    got = turn.wait_until(lock, absl::ToChronoTime(deadline), my_turn);
+  bool got = MyTurn(ticket, count);
+  while (!got) {
+    const bool signalled = turn.WaitUntil(deadline);
+    got = MyTurn(ticket, count);
+    if (!signalled) break;
   }
   queue_.erase(ticket);
   waiting_.fetch_sub(1, std::memory_order_relaxed);
@@ -37,7 +36,7 @@ bool CpuSlots::Acquire(absl::Time deadline, bool urgent, int count) {
 }
 
 void CpuSlots::Release(int count) {
-  std::lock_guard<std::mutex> lock(mu_);
+  MutexLock lock(&mu_);
   free_ += std::clamp(count, 1, slots_);
   WakeFirst();
 }
@@ -45,7 +44,7 @@ void CpuSlots::Release(int count) {
 void CpuSlots::WakeFirst() {
   // The first waiter may need more slots than are free; it checks and
   // sleeps again, and the next Release wakes it again.
-  if (free_ > 0 && !queue_.empty()) queue_.begin()->second->notify_one();
+  if (free_ > 0 && !queue_.empty()) queue_.begin()->second->Signal();
 }
 
 CpuSlots::Hold::Hold(CpuSlots* slots, absl::Time deadline, bool urgent, int count)

@@ -11,21 +11,19 @@
 // sleeping thread that wakes is scheduled at once; the slot it gave up kept
 // the cores busy in the meantime.
 //
-// Thread safety: every method may be called from any thread. std::mutex
-// rather than absl::Mutex: Debian's Abseil is not instrumented, so TSan
-// would not see absl::Mutex order the accesses it guards.
+// Thread safety: every method may be called from any thread.
 
 #ifndef POMCPE_SERVER_CPU_SLOTS_H_
 #define POMCPE_SERVER_CPU_SLOTS_H_
 
 #include <atomic>
-#include <condition_variable>
 #include <cstdint>
 #include <map>
-#include <mutex>
 
+#include "absl/base/thread_annotations.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
+#include "port/mutex.h"
 
 namespace pomcpe {
 
@@ -97,19 +95,23 @@ class CpuSlots {
   };
 
  private:
-  // With mu_ held: wakes the first waiter when a slot is free.
-  void WakeFirst();
+  // Wakes the first waiter when a slot is free.
+  void WakeFirst() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  // Whether the waiter holding `ticket` may take its `count` slots.
+  bool MyTurn(uint64_t ticket, int count) const ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
+    return free_ >= count && queue_.begin()->first == ticket;
+  }
 
   const int slots_;
   const absl::Duration slice_;
-  std::mutex mu_;
-  int free_;                   // guarded by mu_
+  Mutex mu_;
+  int free_ ABSL_GUARDED_BY(mu_);
   // Urgent tickets count up from 0, the others from 2^62: the queue's order.
-  uint64_t next_urgent_ = 0;                 // guarded by mu_
-  uint64_t next_ticket_ = uint64_t{1} << 62;  // guarded by mu_
+  uint64_t next_urgent_ ABSL_GUARDED_BY(mu_) = 0;
+  uint64_t next_ticket_ ABSL_GUARDED_BY(mu_) = uint64_t{1} << 62;
   // Waiting callers by ticket, each woken alone when it is first in line
-  // and a slot is free (no herd of 32 wakeups per handover). Guarded by mu_.
-  std::map<uint64_t, std::condition_variable*> queue_;
+  // and a slot is free (no herd of 32 wakeups per handover).
+  std::map<uint64_t, CondVar*> queue_ ABSL_GUARDED_BY(mu_);
   std::atomic<int> waiting_{0};
   std::atomic<int> urgent_waiting_{0};
 };

@@ -8,6 +8,7 @@
 #include "absl/strings/str_format.h"
 #include "google/protobuf/util/time_util.h"
 #include "port/quote.h"
+#include "port/status_reason.h"
 #include "server/access.h"
 #include "server/digest.h"
 #include "server/session_record.h"
@@ -20,15 +21,14 @@ namespace {
 // that Plans, which write nothing else, keep it from expiring.
 absl::Duration TouchInterval(absl::Duration idle_timeout) { return idle_timeout / 10; }
 
-std::string What(const SessionStore& store, const std::string& id, const char* part) {
-  return absl::StrCat("session ", Quote(id), "s ", part, " in ", store.name());
+std::string What(const std::string& id, const char* part) {
+  return absl::StrCat("session ", Quote(id), "s ", part, " in the server's session store");
 }
 
 // A stored session that cannot become a session again: the code stays (so
 // an operator sees DATA_LOSS or FAILED_PRECONDITION), the message says which.
 absl::Status CannotRestore(const std::string& id, const absl::Status& why) {
-  return absl::Status(why.code(),
-                      absl::StrCat("session ", Quote(id), " cannot be restored: ", why.message()));
+  return Rewrapped(why.code(), absl::StrCat("session ", Quote(id), " cannot be restored: "), why);
 }
 
 }  // namespace
@@ -120,8 +120,8 @@ absl::StatusOr<std::shared_ptr<Session>> DurableSessions::Restore(
   absl::StatusOr<StoredSession> record = store_->Load(id);
   if (!record.ok()) return record.status();
   v1::SessionSpec spec;
-  if (absl::Status s = Unseal(record->spec, What(*store_, id, "spec"), &spec); !s.ok()) {
-    return CannotRestore(id, s);
+  if (absl::Status s = Unseal(record->spec, What(id, "spec"), &spec); !s.ok()) {
+    return CannotRestore(id, MarkSessionStore(s));
   }
   if (spec.session_id() != id || spec.format() != 1) {
     return CannotRestore(id, absl::DataLossError(absl::StrCat(
@@ -133,11 +133,11 @@ absl::StatusOr<std::shared_ptr<Session>> DurableSessions::Restore(
     return owner;
   }
   v1::SessionState state;
-  if (absl::Status s = Unseal(record->state, What(*store_, id, "state"), &state); !s.ok()) {
-    return CannotRestore(id, s);
+  if (absl::Status s = Unseal(record->state, What(id, "state"), &state); !s.ok()) {
+    return CannotRestore(id, MarkSessionStore(s));
   }
-  absl::StatusOr<RootCheckpoint> checkpoint = CheckpointOf(state, What(*store_, id, "state"));
-  if (!checkpoint.ok()) return CannotRestore(id, checkpoint.status());
+  absl::StatusOr<RootCheckpoint> checkpoint = CheckpointOf(state, What(id, "state"));
+  if (!checkpoint.ok()) return CannotRestore(id, MarkSessionStore(checkpoint.status()));
   absl::StatusOr<Built> built = build_(spec.request(), interrupted);
   if (!built.ok()) {
     // A load the caller stopped says so; the record is not at fault.
@@ -179,13 +179,13 @@ absl::Status DurableSessions::Reload(Session& s) {
     return record.status();
   }
   v1::SessionState state;
-  const std::string what = What(*store_, s.id, "state");
-  if (absl::Status u = Unseal(record->state, what, &state); !u.ok()) return u;
+  const std::string what = What(s.id, "state");
+  if (absl::Status u = Unseal(record->state, what, &state); !u.ok()) return MarkSessionStore(u);
   absl::StatusOr<RootCheckpoint> checkpoint = CheckpointOf(state, what);
-  if (!checkpoint.ok()) return checkpoint.status();
+  if (!checkpoint.ok()) return MarkSessionStore(checkpoint.status());
   if (absl::Status r = s.planner->Restore(*checkpoint, state.steps()); !r.ok()) {
-    return absl::DataLossError(
-        absl::StrCat(what, " does not fit the session's model: ", r.message()));
+    return SessionStoreError(absl::StatusCode::kDataLoss,
+                             absl::StrCat(what, " does not fit the session's model: ", r.message()));
   }
   s.steps = state.steps();
   s.history = HistoryOf(state);

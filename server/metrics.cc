@@ -7,11 +7,12 @@
 
 #include <exception>
 #include <fstream>
-#include <mutex>
 #include <utility>
 #include <vector>
 
+#include "absl/base/thread_annotations.h"
 #include "absl/strings/str_cat.h"
+#include "port/mutex.h"
 #include "prometheus/collectable.h"
 #include "prometheus/counter.h"
 #include "prometheus/exposer.h"
@@ -80,13 +81,13 @@ double CpuSeconds() {
 class ServerMetrics::ScrapeTime : public prometheus::Collectable {
  public:
   void Set(std::function<Held()> held) {
-    std::lock_guard<std::mutex> lock(mu_);
+    MutexLock lock(&mu_);
     held_ = std::move(held);
   }
   std::vector<prometheus::MetricFamily> Collect() const override {
     Held held;
     {
-      std::lock_guard<std::mutex> lock(mu_);
+      MutexLock lock(&mu_);
       if (held_) held = held_();
     }
     using prometheus::MetricType;
@@ -103,8 +104,8 @@ class ServerMetrics::ScrapeTime : public prometheus::Collectable {
   }
 
  private:
-  mutable std::mutex mu_;
-  std::function<Held()> held_;
+  mutable Mutex mu_;
+  std::function<Held()> held_ ABSL_GUARDED_BY(mu_);
 };
 
 ServerMetrics::ServerMetrics()

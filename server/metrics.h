@@ -44,21 +44,17 @@ class Family;
 
 namespace pomcpe {
 
-class ServerMetrics {
+// What the service records of its calls. A server without metrics records
+// them in a NullMetrics, so that no call site asks whether there are any.
+class CallMetrics {
  public:
-  ServerMetrics();
-  ~ServerMetrics();
-  ServerMetrics(const ServerMetrics&) = delete;
-  ServerMetrics& operator=(const ServerMetrics&) = delete;
+  virtual ~CallMetrics() = default;
 
   // A call of `method` ended with `code` after `seconds` in the server.
-  void Rpc(const char* method, grpc::StatusCode code, double seconds);
-  void PlanOvershoot(double seconds);
-  void SearchSlotWait(double seconds);
-  void Simulations(int64_t count);
-  // A session-store `operation` ended with `code` after `seconds`
-  // (server/metered_store.h).
-  void StoreOperation(const char* operation, absl::StatusCode code, double seconds);
+  virtual void Rpc(const char* method, grpc::StatusCode code, double seconds) = 0;
+  virtual void PlanOvershoot(double seconds) = 0;
+  virtual void SearchSlotWait(double seconds) = 0;
+  virtual void Simulations(int64_t count) = 0;
 
   // What the server holds, asked at each scrape: sessions, tree nodes, and
   // the distinct models its sessions share (server/shared_models.h).
@@ -67,7 +63,33 @@ class ServerMetrics {
     int64_t tree_nodes = 0;
     int64_t models = 0;
   };
-  void SetHeld(std::function<Held()> held);
+  virtual void SetHeld(std::function<Held()> held) = 0;
+};
+
+class NullMetrics final : public CallMetrics {
+ public:
+  void Rpc(const char*, grpc::StatusCode, double) override {}
+  void PlanOvershoot(double) override {}
+  void SearchSlotWait(double) override {}
+  void Simulations(int64_t) override {}
+  void SetHeld(std::function<Held()>) override {}
+};
+
+class ServerMetrics final : public CallMetrics {
+ public:
+  ServerMetrics();
+  ~ServerMetrics() override;
+  ServerMetrics(const ServerMetrics&) = delete;
+  ServerMetrics& operator=(const ServerMetrics&) = delete;
+
+  void Rpc(const char* method, grpc::StatusCode code, double seconds) override;
+  void PlanOvershoot(double seconds) override;
+  void SearchSlotWait(double seconds) override;
+  void Simulations(int64_t count) override;
+  void SetHeld(std::function<Held()> held) override;
+  // A session-store `operation` ended with `code` after `seconds`
+  // (server/metered_store.h).
+  void StoreOperation(const char* operation, absl::StatusCode code, double seconds);
 
   // What an exposer serves: the registry and the scrape-time values.
   std::vector<std::shared_ptr<prometheus::Collectable>> Collectables() const;

@@ -6,6 +6,7 @@
 #include <sched.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -19,10 +20,10 @@ SearchWorkers::SearchWorkers(absl::Duration idle_exit) : idle_exit_(idle_exit) {
 SearchWorkers::~SearchWorkers() {
   std::vector<std::thread> threads;
   {
-    std::unique_lock<std::mutex> lock(mu_);
+    MutexLock lock(&mu_);
     stopping_ = true;
-    for (Worker* w : parked_) w->wake.notify_one();
-    all_exited_.wait(lock, [this] { return live_ == 0; });
+    for (Worker* w : parked_) w->wake.Signal();
+    while (live_ != 0) all_exited_.Wait();
     threads.swap(threads_);
   }
   for (std::thread& t : threads) t.join();
@@ -32,21 +33,21 @@ void SearchWorkers::Run(const std::function<void()>& work) {
   // The caller's own completion flag and condition: a worker is parked, and
   // may be handed more work, before its caller has seen it finish.
   bool done = false;
-  std::condition_variable finished;
+  CondVar finished(&mu_);
   {
-    std::unique_lock<std::mutex> lock(mu_);
+    mu_.Lock();
     Worker* w;
     if (!parked_.empty()) {
       w = parked_.back();  // the warmest: its stack and caches were used last
       parked_.pop_back();
     } else {
-      auto fresh = std::make_unique<Worker>();
+      auto fresh = std::make_unique<Worker>(&mu_);
       try {
         threads_.emplace_back(&SearchWorkers::Loop, this, fresh.get());
       } catch (const std::exception&) {
         // No thread to be had (RLIMIT_NPROC, memory): the search still
         // runs, here, at the caller's priority.
-        lock.unlock();
+        mu_.Unlock();
         work();
         return;
       }
@@ -56,8 +57,9 @@ void SearchWorkers::Run(const std::function<void()>& work) {
     w->work = &work;
     w->done = &done;
     w->finished = &finished;
-    w->wake.notify_one();
-    finished.wait(lock, [&] { return done; });
+    w->wake.Signal();
+    while (!done) finished.Wait();
+    mu_.Unlock();
   }
   JoinExited();
 }
@@ -79,36 +81,41 @@ void SearchWorkers::Loop(Worker* worker) {
                    std::strerror(refused));
     });
   }
-  std::unique_lock<std::mutex> lock(mu_);
+  mu_.Lock();
   if (refused != 0) background_ = false;
   while (true) {
-    worker->wake.wait_for(lock, absl::ToChronoNanoseconds(idle_exit_),
-                          [&] { return worker->work != nullptr || stopping_; });
+    const auto idle_until =
+        std::chrono::steady_clock::now() + absl::ToChronoNanoseconds(idle_exit_);
+    bool in_time = true;
+    while (worker->work == nullptr && !stopping_ && in_time) {
+      in_time = worker->wake.WaitUntil(idle_until);
+    }
     if (worker->work == nullptr) {
       // Idle too long, or the pool is ending: leave the parked list.
       parked_.erase(std::remove(parked_.begin(), parked_.end(), worker), parked_.end());
       break;
     }
     const std::function<void()>* work = worker->work;
-    lock.unlock();
+    mu_.Unlock();
     (*work)();
-    lock.lock();
+    mu_.Lock();
     worker->work = nullptr;
     *worker->done = true;
-    worker->finished->notify_one();
+    worker->finished->Signal();
     worker->done = nullptr;
     worker->finished = nullptr;
     parked_.push_back(worker);
   }
   --live_;
   exited_.push_back(std::this_thread::get_id());
-  all_exited_.notify_all();
+  all_exited_.SignalAll();
+  mu_.Unlock();
 }
 
 void SearchWorkers::JoinExited() {
   std::vector<std::thread> ended;
   {
-    std::lock_guard<std::mutex> lock(mu_);
+    MutexLock lock(&mu_);
     if (exited_.empty()) return;
     for (const std::thread::id id : exited_) {
       auto it = std::find_if(threads_.begin(), threads_.end(),
@@ -123,12 +130,12 @@ void SearchWorkers::JoinExited() {
 }
 
 int SearchWorkers::live() const {
-  std::lock_guard<std::mutex> lock(mu_);
+  MutexLock lock(&mu_);
   return live_;
 }
 
 bool SearchWorkers::background() const {
-  std::lock_guard<std::mutex> lock(mu_);
+  MutexLock lock(&mu_);
   return background_;
 }
 

@@ -22,13 +22,13 @@
 #ifndef POMCPE_SERVER_SEARCH_WORKERS_H_
 #define POMCPE_SERVER_SEARCH_WORKERS_H_
 
-#include <condition_variable>
 #include <functional>
-#include <mutex>
 #include <thread>
 #include <vector>
 
+#include "absl/base/thread_annotations.h"
 #include "absl/time/time.h"
+#include "port/mutex.h"
 
 namespace pomcpe {
 
@@ -56,26 +56,29 @@ class SearchWorkers {
   bool background() const;
 
  private:
-  // A worker's hand-off, guarded by mu_: the work, and its caller's flag
-  // and condition to set when it is done.
+  // A worker's hand-off: the work, and its caller's flag and condition to
+  // set when it is done. Each field is guarded by the pool's mu_, which an
+  // annotation in a nested struct cannot name: only the pool's functions
+  // that hold mu_ touch them (Run, Loop).
   struct Worker {
+    explicit Worker(Mutex* mu) : wake(mu) {}
     const std::function<void()>* work = nullptr;
     bool* done = nullptr;
-    std::condition_variable* finished = nullptr;
-    std::condition_variable wake;  // work came, or the pool is ending
+    CondVar* finished = nullptr;
+    CondVar wake;  // work came, or the pool is ending
   };
   void Loop(Worker* worker);
-  void JoinExited();  // with mu_ not held
+  void JoinExited() ABSL_LOCKS_EXCLUDED(mu_);
 
   const absl::Duration idle_exit_;
-  mutable std::mutex mu_;
-  bool stopping_ = false;           // guarded by mu_
-  bool background_ = true;          // guarded by mu_
-  int live_ = 0;                    // guarded by mu_
-  std::vector<Worker*> parked_;     // guarded by mu_; most recently parked last
-  std::vector<std::thread> threads_;   // guarded by mu_; workers not yet joined
-  std::vector<std::thread::id> exited_;  // guarded by mu_; ended, to be joined
-  std::condition_variable all_exited_;
+  mutable Mutex mu_;
+  bool stopping_ ABSL_GUARDED_BY(mu_) = false;
+  bool background_ ABSL_GUARDED_BY(mu_) = true;
+  int live_ ABSL_GUARDED_BY(mu_) = 0;
+  std::vector<Worker*> parked_ ABSL_GUARDED_BY(mu_);  // most recently parked last
+  std::vector<std::thread> threads_ ABSL_GUARDED_BY(mu_);  // workers not yet joined
+  std::vector<std::thread::id> exited_ ABSL_GUARDED_BY(mu_);  // ended, to be joined
+  CondVar all_exited_{&mu_};
 };
 
 }  // namespace pomcpe

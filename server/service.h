@@ -4,6 +4,11 @@
 // turns requests into calls on domains/ and planner/, and absl::Status into
 // gRPC status codes. Validation happens before anything is changed, so a bad
 // request leaves a session exactly as it was.
+//
+// Its parts, each a file of its own: the messages' conversion
+// (server/convert.h), the call's time (server/call_deadline.h), the search
+// in turns of a core (server/search_turns.h), the operator's log
+// (server/rpc_log.h); the handlers in service.cc put them together.
 
 #ifndef POMCPE_SERVER_SERVICE_H_
 #define POMCPE_SERVER_SERVICE_H_
@@ -16,10 +21,12 @@
 #include "server/model_source.h"
 #include "server/shared_models.h"
 #include "server/call_alarms.h"
+#include "server/convert.h"
 #include "server/cpu_slots.h"
 #include "server/search_workers.h"
 #include "server/durable_sessions.h"
 #include "server/metrics.h"
+#include "server/search_turns.h"
 #include "server/session_manager.h"
 #include "store/session_store.h"
 
@@ -109,13 +116,10 @@ class PlannerService final : public pomcpe::v1::Planner::Service {
 
  private:
   // What every call shares: the server-wide token (--auth_token_file)
-  // checked before the handler runs, and one log line per call with its
-  // method, session, code and duration (at --v=1).
+  // checked before the handler runs, the call's metrics, the operator's log
+  // line (server/rpc_log.h), and the status as gRPC's.
   grpc::Status Serve(const grpc::ServerContext& context, const char* method,
-                     const std::string& session, absl::FunctionRef<grpc::Status()> handler);
-  // `status` as a client may see it: the session store named by its role,
-  // not by its path or address (logged on stderr in full instead).
-  grpc::Status ForClient(grpc::Status status) const;
+                     const std::string& session, absl::FunctionRef<absl::Status()> handler);
 
   // The session `id` when the call carries its token: NOT_FOUND,
   // UNAUTHENTICATED (no token) or PERMISSION_DENIED (wrong token) otherwise.
@@ -132,7 +136,7 @@ class PlannerService final : public pomcpe::v1::Planner::Service {
   // session (FindForCaller), waited for until the call's deadline
   // (WaitForSession) and Ready. On OK its lock is held, for the caller to
   // adopt (MutexLock(&s.mu, std::adopt_lock)); otherwise it is not.
-  grpc::Status LockForCall(const grpc::ServerContext& context, const std::string& id,
+  absl::Status LockForCall(const grpc::ServerContext& context, const std::string& id,
                            std::shared_ptr<Session>* session);
   // A CreateSession request's model and planner, under this server's
   // limits: for new sessions and for restored ones alike.
@@ -140,20 +144,16 @@ class PlannerService final : public pomcpe::v1::Planner::Service {
   absl::StatusOr<DurableSessions::Built> Build(const pomcpe::v1::CreateSessionRequest& request,
                                                const DurableSessions::Interrupted& interrupted);
 
-  // Runs `budget`'s search on the session's planner (its lock held) in turns
-  // of the cores `core` holds: each turn is one Planner::Plan call, on a
-  // search worker when background_searches; when others wait for a core,
-  // the turn ends after a slice and this thread queues for the next one.
-  // The result is the whole search's: counts added up, the tree's statistics
-  // as the last turn left them, elapsed from the first turn.
-  // NOT_FOUND when the session is deleted meanwhile (its search stops).
-  // Adds the time the turns searched (on a core) to *on_core.
-  absl::StatusOr<PlanResult> Search(Session& session, Budget budget,
-                                    grpc::ServerContext* context, CpuSlots::Hold* core,
-                                    absl::Duration* on_core)
+  // The search of Plan and PlanStream on the session's planner (its lock
+  // held), in turns of the cores `core` holds (SearchInTurns), stopped when
+  // the caller leaves or the session is deleted (then NOT_FOUND).
+  absl::StatusOr<SearchTurnsResult> Search(Session& session, const Budget& budget,
+                                           grpc::ServerContext* context, CpuSlots::Hold& core)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(session.mu);
+  BudgetLimits budget_limits() const { return {limits_.max_budget, limits_.max_simulations}; }
 
   const ServiceLimits limits_;
+  const std::shared_ptr<CallMetrics> metrics_;  // limits_.metrics, or a NullMetrics
   SharedModels models_;
   DurableSessions sessions_;
   std::unique_ptr<CpuSlots> search_slots_;  // null: no admission control

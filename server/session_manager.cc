@@ -17,10 +17,10 @@ SessionManager::SessionManager(SessionLimits limits) : limits_(limits) {
 
 SessionManager::~SessionManager() {
   {
-    std::lock_guard<std::mutex> lock(mu_);
+    MutexLock lock(&mu_);
     stopping_ = true;
   }
-  housekeeping_cv_.notify_all();
+  housekeeping_cv_.SignalAll();
   housekeeping_.join();
 }
 
@@ -29,16 +29,16 @@ void SessionManager::HousekeepingLoop() {
   const auto interval = absl::ToChronoNanoseconds(limits_.trim_interval);
   Clock::time_point next_expiry = Clock::now() + std::chrono::seconds(1);
   Clock::time_point next_trim_allowed = Clock::now();
-  std::unique_lock<std::mutex> lock(mu_);
+  mu_.Lock();
   while (!stopping_) {
     Clock::time_point wake = next_expiry;
     if (trim_pending_) wake = std::min(wake, std::max(trim_after_, next_trim_allowed));
-    housekeeping_cv_.wait_until(lock, wake);
+    housekeeping_cv_.WaitUntil(wake);
     if (stopping_) break;
     const Clock::time_point now = Clock::now();
     const bool trim = trim_pending_ && now >= trim_after_ && now >= next_trim_allowed;
     if (trim) trim_pending_ = false;
-    lock.unlock();
+    mu_.Unlock();
     if (now >= next_expiry) {
       ExpireIdle(absl::Now());
       if (limits_.housekeeping) limits_.housekeeping();
@@ -51,8 +51,9 @@ void SessionManager::HousekeepingLoop() {
       memory_trims_.fetch_add(1, std::memory_order_relaxed);
       next_trim_allowed = Clock::now() + interval;
     }
-    lock.lock();
+    mu_.Lock();
   }
+  mu_.Unlock();
 }
 
 namespace {
@@ -64,13 +65,13 @@ absl::Status Full(int max_sessions) {
 }  // namespace
 
 absl::Status SessionManager::CheckCapacity() const {
-  std::lock_guard<std::mutex> lock(mu_);
+  MutexLock lock(&mu_);
   if (static_cast<int>(sessions_.size()) >= limits_.max_sessions) return Full(limits_.max_sessions);
   return absl::OkStatus();
 }
 
 absl::StatusOr<std::shared_ptr<Session>> SessionManager::Add(std::shared_ptr<Session> session) {
-  std::lock_guard<std::mutex> lock(mu_);
+  MutexLock lock(&mu_);
   if (auto it = sessions_.find(session->id); it != sessions_.end()) return it->second;
   if (static_cast<int>(sessions_.size()) >= limits_.max_sessions) return Full(limits_.max_sessions);
   sessions_.emplace(session->id, session);
@@ -78,7 +79,7 @@ absl::StatusOr<std::shared_ptr<Session>> SessionManager::Add(std::shared_ptr<Ses
 }
 
 absl::StatusOr<std::shared_ptr<Session>> SessionManager::Find(const std::string& id) const {
-  std::lock_guard<std::mutex> lock(mu_);
+  MutexLock lock(&mu_);
   auto it = sessions_.find(id);
   if (it == sessions_.end()) {
     return absl::NotFoundError(absl::StrCat("no session ", Quote(id)));
@@ -93,7 +94,7 @@ absl::Status SessionManager::Evict(const std::string& id) { return Drop(id, /*de
 absl::Status SessionManager::Drop(const std::string& id, bool deleted) {
   std::shared_ptr<Session> removed;
   {
-    std::lock_guard<std::mutex> lock(mu_);
+    MutexLock lock(&mu_);
     auto it = sessions_.find(id);
     if (it == sessions_.end()) return absl::NotFoundError(absl::StrCat("no session ", Quote(id)));
     removed = std::move(it->second);
@@ -104,14 +105,14 @@ absl::Status SessionManager::Drop(const std::string& id, bool deleted) {
   // session; then when that call ends), and the heap trimmed later.
   removed.reset();
   {
-    std::lock_guard<std::mutex> lock(mu_);
+    MutexLock lock(&mu_);
     if (!trim_pending_) {
       trim_pending_ = true;
       trim_after_ = std::chrono::steady_clock::now() +
                     absl::ToChronoNanoseconds(limits_.trim_interval / 10);
     }
   }
-  housekeeping_cv_.notify_all();
+  housekeeping_cv_.SignalAll();
   return absl::OkStatus();
 }
 
@@ -133,7 +134,7 @@ bool SessionManager::MakeRoom() {
 }
 
 std::vector<std::shared_ptr<Session>> SessionManager::List() const {
-  std::lock_guard<std::mutex> lock(mu_);
+  MutexLock lock(&mu_);
   std::vector<std::shared_ptr<Session>> out;
   out.reserve(sessions_.size());
   for (const auto& [id, session] : sessions_) out.push_back(session);
@@ -141,7 +142,7 @@ std::vector<std::shared_ptr<Session>> SessionManager::List() const {
 }
 
 size_t SessionManager::size() const {
-  std::lock_guard<std::mutex> lock(mu_);
+  MutexLock lock(&mu_);
   return sessions_.size();
 }
 

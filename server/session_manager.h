@@ -9,15 +9,14 @@
 
 #include <atomic>
 #include <chrono>
-#include <condition_variable>
 #include <cstdint>
 #include <functional>
 #include <memory>
-#include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "absl/base/thread_annotations.h"
 #include "absl/container/flat_hash_map.h"
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
@@ -127,12 +126,12 @@ class SessionManager {
   void HousekeepingLoop();
 
   const SessionLimits limits_;
-  mutable std::mutex mu_;
-  absl::flat_hash_map<std::string, std::shared_ptr<Session>> sessions_;
-  std::condition_variable housekeeping_cv_;
-  bool stopping_ = false;
-  bool trim_pending_ = false;                          // guarded by mu_
-  std::chrono::steady_clock::time_point trim_after_;  // guarded by mu_
+  mutable Mutex mu_;
+  absl::flat_hash_map<std::string, std::shared_ptr<Session>> sessions_ ABSL_GUARDED_BY(mu_);
+  CondVar housekeeping_cv_{&mu_};
+  bool stopping_ ABSL_GUARDED_BY(mu_) = false;
+  bool trim_pending_ ABSL_GUARDED_BY(mu_) = false;
+  std::chrono::steady_clock::time_point trim_after_ ABSL_GUARDED_BY(mu_);
   std::atomic<int64_t> memory_trims_{0};
   std::thread housekeeping_;
 };

@@ -24,7 +24,7 @@ absl::StatusOr<std::shared_ptr<const Model>> SharedModels::Load(
   const std::string key = absl::StrCat(recipe->domain.size(), ":", recipe->domain,
                                        recipe->params.size(), ":", recipe->params, digest);
   {
-    std::lock_guard<std::mutex> lock(mu_);
+    MutexLock lock(&mu_);
     auto found = models_.find(key);
     if (found != models_.end()) {
       if (std::shared_ptr<const Model> model = found->second.lock()) return model;
@@ -34,7 +34,7 @@ absl::StatusOr<std::shared_ptr<const Model>> SharedModels::Load(
   absl::StatusOr<std::unique_ptr<Model>> built = BuildModel(*recipe, options_, interrupted);
   if (!built.ok()) return built.status();
   std::shared_ptr<const Model> model = *std::move(built);
-  std::lock_guard<std::mutex> lock(mu_);
+  MutexLock lock(&mu_);
   // Forget the models no one holds any more, so the map stays as small as
   // the set of models in use.
   absl::erase_if(models_, [](const auto& entry) { return entry.second.expired(); });
@@ -47,12 +47,12 @@ absl::StatusOr<std::shared_ptr<const Model>> SharedModels::Load(
 }
 
 SharedModels::~SharedModels() {
-  std::lock_guard<std::mutex> lock(mu_);
+  MutexLock lock(&mu_);
   models_.clear();
 }
 
 int SharedModels::live() const {
-  std::lock_guard<std::mutex> lock(mu_);
+  MutexLock lock(&mu_);
   int n = 0;
   for (const auto& [key, model] : models_) n += model.expired() ? 0 : 1;
   return n;

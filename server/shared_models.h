@@ -18,14 +18,15 @@
 
 #include <functional>
 #include <memory>
-#include <mutex>
 #include <string>
 #include <utility>
 
+#include "absl/base/thread_annotations.h"
 #include "absl/container/flat_hash_map.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "pomcpe/model.h"
+#include "port/mutex.h"
 #include "server/model_source.h"
 
 namespace pomcpe {
@@ -55,11 +56,9 @@ class SharedModels {
 
  private:
   const ModelSourceOptions options_;
-  // std::mutex, not absl::Mutex: the thread sanitizer sees through the
-  // standard library's locks but not through the uninstrumented Abseil's.
-  mutable std::mutex mu_;
-  // Keyed by domain, parameters and SHA-256 of the text. Guarded by mu_.
-  absl::flat_hash_map<std::string, std::weak_ptr<const Model>> models_;
+  mutable Mutex mu_;
+  // Keyed by domain, parameters and SHA-256 of the text.
+  absl::flat_hash_map<std::string, std::weak_ptr<const Model>> models_ ABSL_GUARDED_BY(mu_);
 };
 
 }  // namespace pomcpe

@@ -14,6 +14,7 @@
 #include "absl/strings/str_split.h"
 #include "port/mutex.h"
 #include "port/quote.h"
+#include "port/status_reason.h"
 
 namespace pomcpe {
 namespace {
@@ -103,7 +104,7 @@ class RedisStore final : public SessionStore {
     if (!r.ok()) return r.status();
     if ((*r)->type != REDIS_REPLY_INTEGER) return Unexpected("insert");
     if ((*r)->integer == 0) {
-      return absl::AlreadyExistsError(absl::StrCat("session store ", name_, " holds ", Quote(id)));
+      return SessionStoreError(absl::StatusCode::kAlreadyExists, absl::StrCat("the server's session store holds ", Quote(id)));
     }
     return absl::OkStatus();
   }
@@ -138,8 +139,8 @@ class RedisStore final : public SessionStore {
     const long long result = (*r)->integer;
     if (result == 1) return absl::OkStatus();
     if (result == -1) return Missing(id);
-    return absl::AbortedError(absl::StrCat("session ", Quote(id), " is at version ", -2 - result,
-                                           " in ", name_, ", not ", expected_version));
+    return SessionStoreError(absl::StatusCode::kAborted, absl::StrCat("session ", Quote(id), " is at version ", -2 - result,
+                                           " in the server's session store, not ", expected_version));
   }
 
   absl::Status Touch(absl::string_view id, absl::string_view token_hash,
@@ -215,8 +216,10 @@ class RedisStore final : public SessionStore {
       // ours does that) or a hand left behind: the caller sees a corrupt
       // record, not an empty one.
       if (reply->element[i]->type != REDIS_REPLY_STRING) {
-        return absl::DataLossError(absl::StrCat("session ", Quote(id), " in ", name_,
-                                                " lacks field ", command[i + 2]));
+        return SessionStoreError(absl::StatusCode::kDataLoss,
+                                 absl::StrCat("session ", Quote(id),
+                                              " in the server's session store lacks field ",
+                                              command[i + 2]));
       }
     }
     auto text = [&](size_t i) {
@@ -225,8 +228,8 @@ class RedisStore final : public SessionStore {
     StoredSession out;
     int64_t last_write_us = 0;
     if (!absl::SimpleAtoi(text(0), &out.version) || !absl::SimpleAtoi(text(1), &last_write_us)) {
-      return absl::DataLossError(
-          absl::StrCat("session ", Quote(id), " in ", name_, " has a malformed version or time"));
+      return SessionStoreError(absl::StatusCode::kDataLoss,
+          absl::StrCat("session ", Quote(id), " in the server's session store has a malformed version or time"));
     }
     out.last_write = absl::FromUnixMicros(last_write_us);
     out.state = text(2);
@@ -254,7 +257,7 @@ class RedisStore final : public SessionStore {
     if (reply->type == REDIS_REPLY_ERROR) {
       const std::string error(reply->str, reply->len);
       Give(*std::move(c));
-      return absl::UnavailableError(absl::StrCat("session store ", name_, ": ", error));
+      return SessionStoreError(absl::StatusCode::kUnavailable, absl::StrCat("the server's session store: ", error));
     }
     Give(*std::move(c));
     return reply;
@@ -272,7 +275,7 @@ class RedisStore final : public SessionStore {
     const timeval timeout = ToTimeval(options_.timeout);
     Connection c(redisConnectWithTimeout(host_.c_str(), port_, timeout));
     if (c == nullptr) {
-      return absl::UnavailableError(absl::StrCat("session store ", name_, ": out of memory"));
+      return SessionStoreError(absl::StatusCode::kUnavailable, absl::StrCat("the server's session store: out of memory"));
     }
     if (c->err != 0) return Broken(*c);
     redisSetTimeout(c.get(), timeout);
@@ -282,15 +285,16 @@ class RedisStore final : public SessionStore {
       Reply r(static_cast<redisReply*>(redisCommandArgv(c.get(), 2, argv, lengths)));
       if (r == nullptr) return Broken(*c);
       if (r->type == REDIS_REPLY_ERROR) {
-        return absl::UnavailableError(absl::StrCat("session store ", name_,
-                                                   ": authentication failed: ", r->str));
+        return SessionStoreError(
+            absl::StatusCode::kUnavailable,
+            absl::StrCat("the server's session store: authentication failed: ", r->str));
       }
     }
     if (db_ != 0) {
       Reply r(static_cast<redisReply*>(redisCommand(c.get(), "SELECT %d", db_)));
       if (r == nullptr) return Broken(*c);
       if (r->type == REDIS_REPLY_ERROR) {
-        return absl::UnavailableError(absl::StrCat("session store ", name_, ": ", r->str));
+        return SessionStoreError(absl::StatusCode::kUnavailable, absl::StrCat("the server's session store: ", r->str));
       }
     }
     return c;
@@ -304,12 +308,12 @@ class RedisStore final : public SessionStore {
   }
 
   absl::Status Broken(const redisContext& c) const {
-    return absl::UnavailableError(absl::StrCat("session store ", name_, ": ",
+    return SessionStoreError(absl::StatusCode::kUnavailable, absl::StrCat("the server's session store: ",
                                                c.err != 0 ? c.errstr : "connection lost"));
   }
   absl::Status Unexpected(absl::string_view what) const {
-    return absl::UnavailableError(
-        absl::StrCat("session store ", name_, ": unexpected reply to ", what));
+    return SessionStoreError(absl::StatusCode::kUnavailable,
+        absl::StrCat("the server's session store: unexpected reply to ", what));
   }
   absl::Status Missing(absl::string_view id) const {
     return absl::NotFoundError(absl::StrCat("no session ", Quote(id)));

@@ -14,10 +14,15 @@
 //
 // Errors: NOT_FOUND for an id the store does not hold; ABORTED for a lost
 // compare-and-swap; ALREADY_EXISTS for an Insert of an id it holds;
-// UNAVAILABLE, with a message that names the store, when the store cannot
-// be reached or refuses (a Redis that went away, a locked or read-only
-// SQLite file). A store recovers by itself: after UNAVAILABLE the next call
-// tries again (Redis reconnects).
+// UNAVAILABLE when the store cannot be reached or refuses (a Redis that went
+// away, a locked or read-only SQLite file); DATA_LOSS for a record that
+// does not read back. A store recovers by itself: after UNAVAILABLE the
+// next call tries again (Redis reconnects). Every failure of the store
+// itself is marked MarkSessionStore (port/status_reason.h) and names the
+// store by its role, "the server's session store", never by its path or
+// address, for its message may reach a client: name() has those, and the
+// server logs them together. OpenSessionStore's errors, which only the
+// operator starting the server reads, name it.
 //
 // Thread safety: every method may be called from any thread at once.
 

@@ -16,6 +16,7 @@
 #include "absl/strings/str_cat.h"
 #include "port/mutex.h"
 #include "port/quote.h"
+#include "port/status_reason.h"
 
 namespace pomcpe {
 namespace {
@@ -87,7 +88,8 @@ class SqliteStore final : public SessionStore {
     }
     for (int i = 0; i < kStatements; ++i) {
       if (sqlite3_prepare_v2(db_, kSql[i], -1, &statements_[i], nullptr) != SQLITE_OK) {
-        return Failure("prepare");
+        return absl::UnavailableError(
+            absl::StrCat("session store ", name_, ": prepare failed: ", sqlite3_errmsg(db_)));
       }
     }
     return absl::OkStatus();
@@ -102,7 +104,7 @@ class SqliteStore final : public SessionStore {
                                      BlobArg(state)});
     const int rc = sqlite3_step(s);
     if (rc == SQLITE_CONSTRAINT) {
-      return absl::AlreadyExistsError(absl::StrCat("session store ", name_, " holds ", Quote(id)));
+      return SessionStoreError(absl::StatusCode::kAlreadyExists, absl::StrCat("the server's session store holds ", Quote(id)));
     }
     if (rc != SQLITE_DONE) return Failure("insert");
     return absl::OkStatus();
@@ -136,9 +138,10 @@ class SqliteStore final : public SessionStore {
     const int rc = sqlite3_step(v);
     if (rc == SQLITE_DONE) return Missing(id);
     if (rc != SQLITE_ROW) return Failure("read");
-    return absl::AbortedError(absl::StrCat("session ", Quote(id), " is at version ",
-                                           sqlite3_column_int64(v, 0), " in ", name_,
-                                           ", not ", expected_version));
+    return SessionStoreError(
+        absl::StatusCode::kAborted,
+        absl::StrCat("session ", Quote(id), " is at version ", sqlite3_column_int64(v, 0),
+                     " in the server's session store, not ", expected_version));
   }
 
   absl::Status Touch(absl::string_view id, absl::string_view, absl::Time now) override {
@@ -249,8 +252,9 @@ class SqliteStore final : public SessionStore {
   }
 
   absl::Status Failure(absl::string_view what) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
-    return absl::UnavailableError(
-        absl::StrCat("session store ", name_, ": ", what, " failed: ", sqlite3_errmsg(db_)));
+    return SessionStoreError(
+        absl::StatusCode::kUnavailable,
+        absl::StrCat("the server's session store: ", what, " failed: ", sqlite3_errmsg(db_)));
   }
   absl::Status Missing(absl::string_view id) const {
     return absl::NotFoundError(absl::StrCat("no session ", Quote(id)));

@@ -1,4 +1,5 @@
 include(GoogleTest)
+add_subdirectory(thread_safety)
 
 # One executable per area; each test's name says what it proves.
 function(pomcpe_test name)
@@ -24,6 +25,10 @@ add_executable(service_test service_test.cc)
 target_link_libraries(service_test PRIVATE pomcpe_service pomcpe_experiment grpc_health_proto
   GTest::gtest_main GTest::gmock)
 gtest_discover_tests(service_test DISCOVERY_TIMEOUT 60)
+
+add_executable(service_parts_test service_parts_test.cc)
+target_link_libraries(service_parts_test PRIVATE pomcpe_service GTest::gtest_main GTest::gmock)
+gtest_discover_tests(service_parts_test DISCOVERY_TIMEOUT 60)
 
 add_executable(cpu_slots_test cpu_slots_test.cc)
 target_link_libraries(cpu_slots_test PRIVATE pomcpe_service GTest::gtest_main)

@@ -17,6 +17,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
 #include "gtest/gtest.h"
+#include "port/status_reason.h"
 #include "store/session_store.h"
 #include "tests/local_process.h"
 
@@ -158,7 +159,7 @@ TEST(SqliteStore, AFileThatIsNotADatabaseIsRefusedNamingIt) {
   EXPECT_NE(store.status().message().find(path), std::string::npos) << store.status();
 }
 
-TEST(RedisStore, FailsUnavailableNamingTheStoreWhileRedisIsDownAndRecoversAfter) {
+TEST(RedisStore, FailsUnavailableAsTheSessionStoreWhileRedisIsDownAndRecoversAfter) {
   LocalRedis redis;
   ASSERT_TRUE(redis.Start());
   SessionStoreOptions options;
@@ -169,7 +170,12 @@ TEST(RedisStore, FailsUnavailableNamingTheStoreWhileRedisIsDownAndRecoversAfter)
   redis.Stop();
   absl::Status down = (*store)->CompareAndSwap("kept", "h", 0, "lost", absl::Now());
   EXPECT_EQ(down.code(), absl::StatusCode::kUnavailable) << down;
-  EXPECT_NE(down.message().find(redis.url()), std::string::npos) << down;
+  // A store's failure is marked as one and names the store by its role: a
+  // client may read it. Its address is the store's name, for the log.
+  EXPECT_TRUE(IsSessionStoreError(down)) << down;
+  EXPECT_NE(down.message().find("the server's session store"), std::string::npos) << down;
+  EXPECT_EQ(down.message().find(redis.url()), std::string::npos) << down;
+  EXPECT_EQ((*store)->name(), redis.url());
   EXPECT_EQ((*store)->Load("kept").status().code(), absl::StatusCode::kUnavailable);
   // Back on the same port with the same append-only file: the record is
   // there, unchanged, and the store reconnects by itself.

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "port/status_reason.h"
 
 namespace pomcpe {
 namespace {
@@ -73,10 +74,10 @@ absl::Status FileModel::CompileRewards(const PomdpLimits& limits) {
     }
     return &reward_by_observation_[reward_slot_[k]];
   };
-  const absl::Status too_many = absl::InvalidArgumentError(absl::StrCat(
+  const absl::Status too_many = AtServerLimit(absl::InvalidArgumentError(absl::StrCat(
       "the R entries make rewards depend on the observation for more transitions than the "
       "limit of ", limits.max_compiled_rewards, " compiled rewards allows (", m,
-      " per transition)"));
+      " per transition)")));
   auto set_row = [&](int64_t k, const double* values) {
     bool constant = true;
     for (int o = 1; o < m && constant; ++o) constant = values[o] == values[0];
@@ -107,9 +108,9 @@ absl::Status FileModel::CompileRewards(const PomdpLimits& limits) {
         }
         writes += 1 + (end - begin);
         if (writes > max_writes) {
-          return absl::InvalidArgumentError(absl::StrCat(
+          return AtServerLimit(absl::InvalidArgumentError(absl::StrCat(
               "the R entries need more than the limit of ", max_writes,
-              " writes to compile (wildcard rules over many transitions)"));
+              " writes to compile (wildcard rules over many transitions)")));
         }
         if (absl::Status go_on = progress.Add(1 + (end - begin)); !go_on.ok()) return go_on;
         for (int64_t k = begin; k < end; ++k) {

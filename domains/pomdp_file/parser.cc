@@ -18,6 +18,7 @@
 #include "domains/pomdp_file/lexer.h"
 #include "domains/pomdp_file/pomdp.h"
 #include "domains/pomdp_file/row_store.h"
+#include "port/status_reason.h"
 
 namespace pomcpe {
 namespace {
@@ -252,8 +253,9 @@ absl::Status Parser::ParseDeclaration(Space space) {
                                                               : &pomdp_.observation_names;
   if (tok_.kind == TokenKind::kInteger) {
     if (tok_.number < 1 || tok_.number > max) {
-      return Error(tok_, absl::StrCat("the number of ", SpaceName(space), "s must be in [1, ",
-                                      max, "], got ", tok_.text));
+      return AtServerLimit(Error(tok_, absl::StrCat("the number of ", SpaceName(space),
+                                                    "s must be in [1, ", max, "], got ",
+                                                    tok_.text)));
     }
     count = static_cast<int>(tok_.number);
     POMCPE_RETURN_IF_ERROR(Advance());
@@ -308,9 +310,10 @@ absl::Status Parser::CheckPreamble() {
   }
   const int64_t rows = int64_t{pomdp_.num_actions} * pomdp_.num_states;
   if (rows > limits_.max_rows) {
-    return Error(tok_, absl::StrCat(pomdp_.num_actions, " actions x ", pomdp_.num_states,
-                                    " states = ", rows, " rows of T, more than the limit of ",
-                                    limits_.max_rows));
+    return AtServerLimit(Error(tok_, absl::StrCat(pomdp_.num_actions, " actions x ",
+                                                  pomdp_.num_states, " states = ", rows,
+                                                  " rows of T, more than the limit of ",
+                                                  limits_.max_rows)));
   }
   transitions_ = std::make_unique<RowStore>(rows, pomdp_.num_states, limits_.max_nonzeros,
                                             limits_.max_entry_writes);
@@ -464,8 +467,8 @@ absl::Status Parser::ParseNumbers(int64_t n, absl::string_view what,
                                       n == 1 ? " number" : " numbers"));
     }
     if (reward_values_ + static_cast<int64_t>(out->size()) >= limits_.max_reward_values) {
-      return Error(tok_, absl::StrCat("more than ", limits_.max_reward_values,
-                                      " reward values in the file"));
+      return AtServerLimit(Error(tok_, absl::StrCat("more than ", limits_.max_reward_values,
+                                                    " reward values in the file")));
     }
     const Token at = tok_;
     double v = 0;
@@ -490,12 +493,14 @@ absl::Status Parser::ParseNumbers(int64_t n, absl::string_view what,
 absl::Status Parser::LimitError(const Token& at, const RowStore& store,
                                 absl::string_view what) {
   if (store.nonzeros_exhausted()) {
-    return Error(at, absl::StrCat(what, " would hold more than ", limits_.max_nonzeros,
-                                  " non-zero probabilities (the limit)"));
+    return AtServerLimit(Error(at, absl::StrCat(what, " would hold more than ",
+                                                limits_.max_nonzeros,
+                                                " non-zero probabilities (the limit)")));
   }
-  return Error(at, absl::StrCat("the file asks for more than ", limits_.max_entry_writes,
-                                " matrix-entry writes (the limit); wildcard entries over "
-                                "large state sets write many"));
+  return AtServerLimit(Error(at, absl::StrCat("the file asks for more than ",
+                                              limits_.max_entry_writes,
+                                              " matrix-entry writes (the limit); wildcard "
+                                              "entries over large state sets write many")));
 }
 
 absl::Status Parser::SetEntry(RowStore& store, const char* matrix, const Token& head,
@@ -751,9 +756,9 @@ absl::Status Parser::Finish() {
 absl::StatusOr<Pomdp> ParsePomdp(absl::string_view text, absl::string_view name,
                                  const PomdpLimits& limits) {
   if (static_cast<int64_t>(text.size()) > limits.max_file_bytes) {
-    return absl::InvalidArgumentError(absl::StrCat(name, ":1:1: the model is ", text.size(),
-                                                   " bytes, more than the limit of ",
-                                                   limits.max_file_bytes));
+    return AtServerLimit(absl::InvalidArgumentError(
+        absl::StrCat(name, ":1:1: the model is ", text.size(), " bytes, more than the limit of ",
+                     limits.max_file_bytes)));
   }
   Parser parser(text, name, limits);
   return parser.Parse();

@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include "absl/strings/str_cat.h"
+#include "port/status_reason.h"
 
 namespace pomcpe {
 
@@ -79,9 +80,8 @@ absl::StatusOr<Pomdp> ReadPomdpFile(const std::string& path, const PomdpLimits& 
   const uintmax_t size = std::filesystem::file_size(path, error);
   if (error) return absl::NotFoundError(absl::StrCat(path, ": ", error.message()));
   if (size > static_cast<uintmax_t>(limits.max_file_bytes)) {
-    return absl::InvalidArgumentError(absl::StrCat(path, ": ", size,
-                                                   " bytes, more than the limit of ",
-                                                   limits.max_file_bytes));
+    return AtServerLimit(absl::InvalidArgumentError(absl::StrCat(
+        path, ": ", size, " bytes, more than the limit of ", limits.max_file_bytes)));
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) return absl::PermissionDeniedError(absl::StrCat(path, ": cannot be read"));

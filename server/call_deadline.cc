@@ -1,0 +1,39 @@
+// Copyright 2026 The pomcpe Authors.
+
+#include "server/call_deadline.h"
+
+#include <algorithm>
+
+namespace pomcpe {
+
+absl::Time CallEnd(std::chrono::system_clock::time_point deadline) {
+  if (deadline == std::chrono::system_clock::time_point::max()) return absl::InfiniteFuture();
+  return absl::FromChrono(deadline);
+}
+
+absl::Time CallEnd(const grpc::ServerContext& context) { return CallEnd(context.deadline()); }
+
+absl::Time SearchDeadline(absl::Time call_end, absl::Time now, absl::Duration margin) {
+  if (call_end == absl::InfiniteFuture()) return call_end;
+  margin = std::min(margin, (call_end - now) / 5);
+  return call_end - std::max(margin, absl::ZeroDuration());
+}
+
+absl::Time SearchDeadline(const grpc::ServerContext& context, absl::Duration margin) {
+  return SearchDeadline(CallEnd(context), absl::Now(), margin);
+}
+
+absl::Status Late(const grpc::ServerContext& context) {
+  if (context.deadline() <= std::chrono::system_clock::now()) {
+    return absl::DeadlineExceededError(
+        "the call's deadline passed while it waited for the session; nothing was done");
+  }
+  if (context.IsCancelled()) return absl::CancelledError("the caller cancelled the call");
+  return absl::OkStatus();
+}
+
+bool Starved(absl::Duration budget_time, absl::Duration on_core) {
+  return budget_time > absl::ZeroDuration() && on_core < budget_time / 2;
+}
+
+}  // namespace pomcpe
