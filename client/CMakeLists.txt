@@ -4,13 +4,11 @@ target_include_directories(pomcpe_client PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(pomcpe_client PUBLIC pomcpe_proto gRPC::grpc++ absl::statusor absl::time
   absl::strings)
 
-# GetTree answers as text or Graphviz: the CLI and pomcpe-experiment.
-add_library(pomcpe_tree_format tree_format.cc)
-target_include_directories(pomcpe_tree_format PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(pomcpe_tree_format PUBLIC pomcpe_proto absl::strings absl::str_format)
+add_library(pomcpe_remote_planner remote_planner.cc)
+target_link_libraries(pomcpe_remote_planner PUBLIC pomcpe_client pomcpe_experiment)
 
 add_executable(pomcpe cli_main.cc)
-target_link_libraries(pomcpe PRIVATE pomcpe_client pomcpe_tree_format pomcpe_run_flags pomcpe_planner_config grpc_health_proto
+target_link_libraries(pomcpe PRIVATE pomcpe_client pomcpe_remote_planner pomcpe_view pomcpe_run_flags pomcpe_planner_config grpc_health_proto
   gRPC::grpc++ absl::flags absl::flags_parse absl::flags_usage)
 
 # Python stubs, generated at build time with Debian's protoc and gRPC Python

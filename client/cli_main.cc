@@ -16,7 +16,6 @@
 //   pomcpe health
 //   pomcpe run --domain=long_hallway --params=k1=1,k2=1 --episodes=100 --parallel=4
 //   pomcpe run --model_file=models/tiger.95.pomdp --max_steps=90
-//   pomcpe load --sessions=8 --rounds=20 --budget=50ms   (Plan latency under load)
 //
 // SESSION is the handle ID:TOKEN that `create` prints: the token proves the
 // session is the caller's. --auth_token_file for a server that wants one.
@@ -32,8 +31,6 @@
 #include <sstream>
 #include <algorithm>
 #include <memory>
-#include <mutex>
-#include <thread>
 #include <string>
 #include <vector>
 
@@ -46,7 +43,7 @@
 #include "absl/strings/str_join.h"
 #include "absl/time/time.h"
 #include "client/connection.h"
-#include "client/tree_format.h"
+#include "client/remote_planner.h"
 #include "domains/plugins.h"
 #include "domains/registry.h"
 #include "experiment/progress.h"
@@ -59,6 +56,7 @@
 #include "grpcpp/grpcpp.h"
 #include "pomcpe/v1/planner_service.grpc.pb.h"
 #include "server/planner_config.h"
+#include "view/tree_format.h"
 
 ABSL_FLAG(std::string, server, "127.0.0.1:50051", "host:port of pomcpe-server");
 ABSL_FLAG(bool, json, false, "print JSON instead of text");
@@ -96,8 +94,6 @@ ABSL_FLAG(bool, keep_sessions, false,
 ABSL_FLAG(std::string, history_out, "",
           "run: write each episode's session id and its steps (action:observation ...) to "
           "this file, one line per episode");
-ABSL_FLAG(int, sessions, 8, "load: concurrent sessions, one client thread each");
-ABSL_FLAG(int, rounds, 20, "load: Plan/Advance rounds per session");
 
 namespace {
 
@@ -155,14 +151,6 @@ std::unique_ptr<Connection> ConnectOrDie() {
     std::exit(2);
   }
   return *std::move(connection);
-}
-
-// Best effort: a session left behind expires after the server's idle timeout.
-void DeleteQuietly(Connection& client, const std::string& session) {
-  v1::DeleteSessionRequest request;
-  request.set_session_id(IdOf(session));
-  v1::DeleteSessionResponse r;
-  (void)client.api().DeleteSession(client.Context(TokenOf(session)).get(), request, &r);
 }
 
 void PrintPlan(const v1::PlanResponse& r) {
@@ -455,89 +443,6 @@ int Health(Connection& client) {
   return serving ? 0 : 1;
 }
 
-// --history_out: one line per episode, "SESSION_ID a:o a:o ...", written
-// as episodes end (from several threads).
-class HistoryFile {
- public:
-  explicit HistoryFile(const std::string& path) : out_(path) {}
-  bool ok() const { return static_cast<bool>(out_); }
-  void Write(const std::string& id, const std::vector<std::string>& steps) {
-    std::lock_guard<std::mutex> lock(mu_);
-    out_ << id;
-    for (const std::string& step : steps) out_ << " " << step;
-    out_ << std::endl;
-  }
-
- private:
-  std::mutex mu_;
-  std::ofstream out_;
-};
-
-// One session on the server behind the runner's EpisodePlanner interface.
-class RemotePlanner final : public pomcpe::EpisodePlanner {
- public:
-  // `session`: the handle ID:TOKEN.
-  // `history`: where the episode's steps are written when it ends (null: nowhere).
-  RemotePlanner(Connection& client, std::string session, v1::PlanRequest plan,
-                HistoryFile* history)
-      : client_(client), session_(std::move(session)), plan_(std::move(plan)),
-        history_(history) {
-    plan_.set_session_id(IdOf(session_));
-  }
-  ~RemotePlanner() override {
-    if (history_ != nullptr) history_->Write(IdOf(session_), steps_taken_);
-    if (!absl::GetFlag(FLAGS_keep_sessions)) DeleteQuietly(client_, session_);
-  }
-
-  absl::StatusOr<pomcpe::PlanResult> Plan() override {
-    v1::PlanResponse r;
-    grpc::Status s = client_.Retry(TokenOf(session_), [&](grpc::ClientContext* context) {
-      return client_.api().Plan(context, plan_, &r);
-    });
-    if (!s.ok()) return ToAbsl(s);
-    pomcpe::PlanResult out;
-    out.best_action = r.best_action();
-    out.simulations = r.simulations();
-    out.elapsed = absl::Nanoseconds(TimeUtil::DurationToNanoseconds(r.elapsed()));
-    out.nodes = r.nodes();
-    out.max_depth = r.max_depth();
-    for (const v1::ActionStatistics& a : r.actions()) {
-      out.actions.push_back({a.action(), a.visits(), a.q(), a.dh(), a.max_dh()});
-    }
-    return out;
-  }
-
-  absl::Status Advance(int action, int observation) override {
-    v1::AdvanceRequest request;
-    request.set_session_id(IdOf(session_));
-    request.set_action_index(action);
-    request.set_observation_index(observation);
-    // With the step, a retry after a lost answer (a replica that died after
-    // its store had the step) is answered, not applied again.
-    request.set_step(steps_);
-    v1::AdvanceResponse r;
-    absl::Status s = ToAbsl(client_.Retry(TokenOf(session_), [&](grpc::ClientContext* context) {
-      return client_.api().Advance(context, request, &r);
-    }));
-    if (s.ok()) {
-      steps_ = r.steps();
-      steps_taken_.push_back(absl::StrCat(action, ":", observation));
-    }
-    return s;
-  }
-
- private:
-  static absl::Status ToAbsl(const grpc::Status& s) {
-    return absl::Status(static_cast<absl::StatusCode>(s.error_code()), s.error_message());
-  }
-  Connection& client_;
-  std::string session_;
-  v1::PlanRequest plan_;
-  int steps_ = 0;  // Advance calls applied so far
-  HistoryFile* history_;
-  std::vector<std::string> steps_taken_;  // "action:observation" per step
-};
-
 int Run(Connection& client) {
   // `run` plays the world with its own copy of the model: a plugin's domain
   // needs the plugin here as on the server.
@@ -571,9 +476,9 @@ int Run(Connection& client) {
   *plan.mutable_time_budget() =
       TimeUtil::NanosecondsToDuration(absl::ToInt64Nanoseconds(config.time_per_step));
 
-  std::unique_ptr<HistoryFile> history;
+  std::unique_ptr<pomcpe::HistoryFile> history;
   if (const std::string path = absl::GetFlag(FLAGS_history_out); !path.empty()) {
-    history = std::make_unique<HistoryFile>(path);
+    history = std::make_unique<pomcpe::HistoryFile>(path);
     if (!history->ok()) return Usage(absl::StrCat("--history_out: cannot write ", path));
   }
   pomcpe::ProgressBar progress("episodes", config.episodes);
@@ -598,7 +503,11 @@ int Run(Connection& client) {
           return absl::Status(static_cast<absl::StatusCode>(s.error_code()),
                               absl::StrCat("CreateSession: ", s.error_message()));
         }
-        RemotePlanner remote(client, SessionHandle::Of(session).ToString(), plan, history.get());
+        pomcpe::RemotePlannerOptions remote_options;
+        remote_options.keep_session = absl::GetFlag(FLAGS_keep_sessions);
+        remote_options.history = history.get();
+        pomcpe::RemotePlanner remote(client, SessionHandle::Of(session).ToString(), plan,
+                                     remote_options);
         return pomcpe::PlayEpisode(**model, remote, config.max_steps,
                                    pomcpe::WorldSeed(config.seed, i));
       },
@@ -615,128 +524,56 @@ int Run(Connection& client) {
   return 0;
 }
 
-// Concurrent sessions, each looping Plan(--budget) / Advance against the
-// server, with a world simulated here; prints the distribution of how much
-// each Plan's wall time (as the client sees it) exceeded the budget.
-int Load(Connection& client) {
-  const int sessions = absl::GetFlag(FLAGS_sessions), rounds = absl::GetFlag(FLAGS_rounds);
-  const absl::Duration budget = absl::GetFlag(FLAGS_budget);
-  if (sessions < 1 || sessions > 1000 || rounds < 1 || rounds > 100000 ||
-      budget <= absl::ZeroDuration()) {
-    return Usage("load needs --sessions in [1, 1000], --rounds in [1, 100000], --budget > 0");
+// The subcommands: each one's name, the arguments it takes, and what runs
+// it. The usage and the dispatch are made from this table.
+using Arguments = std::vector<std::string>;
+struct Command {
+  const char* name;
+  int arguments;       // how many; -1: any number
+  const char* syntax;  // its arguments as the usage shows them
+  int (*run)(Connection& client, const Arguments& args);
+};
+constexpr Command kCommands[] = {
+    {"domains", 0, "", [](Connection& c, const Arguments&) { return Domains(c); }},
+    {"describe", 1, "DOMAIN", [](Connection& c, const Arguments& a) { return Describe(c, a[0]); }},
+    {"create", 1, "DOMAIN", [](Connection& c, const Arguments& a) { return Create(c, a[0]); }},
+    {"plan", 1, "SESSION", [](Connection& c, const Arguments& a) { return Plan(c, a[0]); }},
+    {"advance", 3, "SESSION ACTION OBSERVATION",
+     [](Connection& c, const Arguments& a) { return Advance(c, a[0], a[1], a[2]); }},
+    {"belief", 1, "SESSION", [](Connection& c, const Arguments& a) { return Belief(c, a[0]); }},
+    {"tree", 1, "SESSION", [](Connection& c, const Arguments& a) { return Tree(c, a[0]); }},
+    {"sessions", -1, "[SESSION...]", [](Connection& c, const Arguments& a) { return Sessions(c, a); }},
+    {"delete", 1, "SESSION", [](Connection& c, const Arguments& a) { return Delete(c, a[0]); }},
+    {"health", 0, "", [](Connection& c, const Arguments&) { return Health(c); }},
+    {"run", 0, "(flags only)", [](Connection& c, const Arguments&) { return Run(c); }},
+};
+
+std::string UsageText() {
+  std::string text = "command-line client of pomcpe-server.\n";
+  for (const Command& command : kCommands) {
+    absl::StrAppend(&text, "  pomcpe ", command.name, *command.syntax ? " " : "", command.syntax,
+                    "\n");
   }
-  const std::string domain = absl::GetFlag(FLAGS_domain), params = absl::GetFlag(FLAGS_params);
-  absl::StatusOr<std::unique_ptr<pomcpe::Model>> model = pomcpe::MakeModel(domain, params);
-  if (!model.ok()) return Fail(model.status());
-  std::vector<std::vector<double>> overshoot_ms(sessions);
-  std::vector<grpc::Status> errors(sessions);
-  std::vector<std::thread> threads;
-  for (int i = 0; i < sessions; ++i) {
-    threads.emplace_back([&, i] {
-      v1::CreateSessionRequest request;
-      request.set_domain(domain);
-      request.set_params(params);
-      request.mutable_planner()->set_seed(i + 1);
-      v1::Session session;
-      errors[i] = client.api().CreateSession(client.Context().get(), request, &session);
-      if (!errors[i].ok()) return;
-      pomcpe::Rng world(i + 1);
-      pomcpe::State state = (*model)->SampleInitialState(world);
-      std::string handle = SessionHandle::Of(session).ToString();
-      v1::PlanRequest plan;
-      plan.set_session_id(session.session_id());
-      *plan.mutable_time_budget() =
-          TimeUtil::NanosecondsToDuration(absl::ToInt64Nanoseconds(budget));
-      for (int r = 0; r < rounds; ++r) {
-        v1::PlanResponse response;
-        const auto start = std::chrono::steady_clock::now();
-        errors[i] = client.api().Plan(client.Context(TokenOf(handle)).get(), plan, &response);
-        const double ms = std::chrono::duration<double, std::milli>(
-                              std::chrono::steady_clock::now() - start)
-                              .count();
-        if (!errors[i].ok()) break;
-        overshoot_ms[i].push_back(ms - absl::ToDoubleMilliseconds(budget));
-        const pomcpe::StepResult step =
-            (*model)->Step(state, response.best_action(), world);
-        v1::AdvanceRequest advance;
-        advance.set_session_id(session.session_id());
-        advance.set_action_index(response.best_action());
-        advance.set_observation_index(step.observation);
-        v1::AdvanceResponse ignored;
-        if (step.terminal ||
-            !client.api().Advance(client.Context(TokenOf(handle)).get(), advance, &ignored).ok()) {
-          // The episode ended: start the world and the session's belief over.
-          DeleteQuietly(client, handle);
-          errors[i] = client.api().CreateSession(client.Context().get(), request, &session);
-          if (!errors[i].ok()) break;
-          handle = SessionHandle::Of(session).ToString();
-          plan.set_session_id(session.session_id());
-          state = (*model)->SampleInitialState(world);
-        } else {
-          state = step.next;
-        }
-      }
-      DeleteQuietly(client, handle);
-    });
-  }
-  for (std::thread& t : threads) t.join();
-  for (const grpc::Status& e : errors) {
-    if (!e.ok()) return Fail(e);
-  }
-  std::vector<double> all;
-  for (const auto& v : overshoot_ms) all.insert(all.end(), v.begin(), v.end());
-  std::sort(all.begin(), all.end());
-  auto pct = [&](double p) { return all[std::min(all.size() - 1, static_cast<size_t>(p * all.size()))]; };
-  if (absl::GetFlag(FLAGS_json)) {
-    std::cout << absl::StrFormat(
-        "{\"sessions\":%d,\"rounds\":%d,\"budget_ms\":%g,\"calls\":%d,"
-        "\"overshoot_p50_ms\":%.3f,\"overshoot_p99_ms\":%.3f,\"overshoot_max_ms\":%.3f}\n",
-        sessions, rounds, absl::ToDoubleMilliseconds(budget), all.size(), pct(0.5), pct(0.99),
-        all.back());
-  } else {
-    std::cout << absl::StrFormat(
-        "%d sessions x %d rounds, budget %s: Plan wall time minus budget p50 %.3f ms, p99 %.3f "
-        "ms, max %.3f ms (%d calls)\n",
-        sessions, rounds, absl::FormatDuration(budget), pct(0.5), pct(0.99), all.back(),
-        all.size());
-  }
-  return 0;
+  absl::StrAppend(&text, "flags go anywhere, e.g. pomcpe plan SESSION --budget=100ms --json");
+  return text;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  pomcpe::SetUsage(
-      "command-line client of pomcpe-server.\n"
-      "  pomcpe domains | describe DOMAIN | create DOMAIN | plan SESSION |\n"
-      "  advance SESSION ACTION OBSERVATION | belief SESSION | tree SESSION |\n"
-      "  sessions [SESSION...] |\n"
-      "  delete SESSION | health | run | load\n"
-      "flags go anywhere, e.g. pomcpe plan SESSION --budget=100ms --json");
+  pomcpe::SetUsage(UsageText());
   std::vector<char*> args = absl::ParseCommandLine(argc, argv);
   if (args.size() < 2) return Usage("no command given");
-  const std::string command = args[1];
-  std::vector<std::string> rest(args.begin() + 2, args.end());
-  auto need = [&](size_t n, const char* what) -> bool {
-    if (rest.size() == n) return true;
-    Usage(absl::StrCat(command, " takes ", what));
-    return false;
-  };
-  std::unique_ptr<Connection> connection = ConnectOrDie();
-  Connection& client = *connection;
-  if (command == "domains") return need(0, "no arguments") ? Domains(client) : 2;
-  if (command == "describe") return need(1, "DOMAIN") ? Describe(client, rest[0]) : 2;
-  if (command == "create") return need(1, "DOMAIN") ? Create(client, rest[0]) : 2;
-  if (command == "plan") return need(1, "SESSION") ? Plan(client, rest[0]) : 2;
-  if (command == "advance") {
-    return need(3, "SESSION ACTION OBSERVATION") ? Advance(client, rest[0], rest[1], rest[2]) : 2;
+  const std::string name = args[1];
+  const Arguments rest(args.begin() + 2, args.end());
+  for (const Command& command : kCommands) {
+    if (name != command.name) continue;
+    if (command.arguments >= 0 && rest.size() != static_cast<size_t>(command.arguments)) {
+      return Usage(absl::StrCat(name, " takes ",
+                                command.arguments == 0 ? "no arguments" : command.syntax));
+    }
+    std::unique_ptr<Connection> connection = ConnectOrDie();
+    return command.run(*connection, rest);
   }
-  if (command == "belief") return need(1, "SESSION") ? Belief(client, rest[0]) : 2;
-  if (command == "tree") return need(1, "SESSION") ? Tree(client, rest[0]) : 2;
-  if (command == "sessions") return Sessions(client, rest);
-  if (command == "delete") return need(1, "SESSION") ? Delete(client, rest[0]) : 2;
-  if (command == "health") return need(0, "no arguments") ? Health(client) : 2;
-  if (command == "run") return need(0, "no arguments (flags only)") ? Run(client) : 2;
-  if (command == "load") return need(0, "no arguments (flags only)") ? Load(client) : 2;
-  return Usage(absl::StrCat("unknown command '", command, "'"));
+  return Usage(absl::StrCat("unknown command '", name, "'"));
 }

@@ -7,14 +7,15 @@
 
 #include <cstdlib>
 #include <exception>
-#include <mutex>
 #include <set>
 #include <utility>
 
+#include "absl/base/thread_annotations.h"
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/strip.h"
+#include "port/mutex.h"
 #include "port/quote.h"
 
 namespace pomcpe {
@@ -25,18 +26,16 @@ struct LoadedDomain {
   DomainFactory factory;
 };
 
-// Written at start-up, read by every call that makes a model.
-std::mutex& RegistryMutex() {
-  static auto* mu = new std::mutex;
-  return *mu;
-}
-std::vector<LoadedDomain>& Registry() {
-  static auto* domains = new std::vector<LoadedDomain>;
-  return *domains;
-}
-std::set<std::string>& LoadedPaths() {
-  static auto* paths = new std::set<std::string>;
-  return *paths;
+// The plugins' domains: written at start-up, read by every call that makes
+// a model.
+struct Registry {
+  Mutex mu;
+  std::vector<LoadedDomain> domains ABSL_GUARDED_BY(mu);
+  std::set<std::string> loaded_paths ABSL_GUARDED_BY(mu);
+};
+Registry& TheRegistry() {
+  static auto* registry = new Registry;  // never destroyed: models may outlive main
+  return *registry;
 }
 
 class Collector final : public DomainRegistrar {
@@ -53,11 +52,11 @@ bool ValidName(absl::string_view name) {
   return true;
 }
 
-bool Taken(absl::string_view name) {
+bool Taken(Registry& registry, absl::string_view name) ABSL_EXCLUSIVE_LOCKS_REQUIRED(registry.mu) {
   for (const DomainInfo& d : BuiltinDomains()) {
     if (d.name == name) return true;
   }
-  for (const LoadedDomain& d : Registry()) {
+  for (const LoadedDomain& d : registry.domains) {
     if (d.info.name == name) return true;
   }
   return false;
@@ -85,7 +84,8 @@ absl::StatusOr<std::unique_ptr<Model>> Call(const DomainFactory& factory,
 
 // Checks one library's domains against the registry and each other, and
 // builds each once with its defaults.
-absl::Status Check(const std::string& path, const std::vector<PluginDomain>& domains) {
+absl::Status Check(Registry& registry, const std::string& path,
+                   const std::vector<PluginDomain>& domains) ABSL_EXCLUSIVE_LOCKS_REQUIRED(registry.mu) {
   if (domains.empty()) {
     return absl::FailedPreconditionError(
         absl::StrCat("domain plugin ", path, " registered no domain"));
@@ -97,7 +97,7 @@ absl::Status Check(const std::string& path, const std::vector<PluginDomain>& dom
           "domain plugin ", path, ": domain name ", Quote(d.name),
           " must be 1 to 64 lowercase letters, digits or '_'"));
     }
-    if (Taken(d.name) || !names.insert(d.name).second) {
+    if (Taken(registry, d.name) || !names.insert(d.name).second) {
       return absl::AlreadyExistsError(absl::StrCat("domain plugin ", path, ": domain ",
                                                    Quote(d.name), " is already taken"));
     }
@@ -126,12 +126,13 @@ absl::Status Check(const std::string& path, const std::vector<PluginDomain>& dom
   return absl::OkStatus();
 }
 
-absl::Status LoadOne(const std::string& path) {
+absl::Status LoadOne(Registry& registry, const std::string& path)
+    ABSL_EXCLUSIVE_LOCKS_REQUIRED(registry.mu) {
   struct stat st;
   if (stat(path.c_str(), &st) != 0) {
     return absl::NotFoundError(absl::StrCat("domain plugin ", path, ": no such file"));
   }
-  if (LoadedPaths().count(path) > 0) return absl::OkStatus();
+  if (registry.loaded_paths.count(path) > 0) return absl::OkStatus();
   // RTLD_LOCAL: two plugins may define the same symbols without meeting.
   // Never dlclose'd: models made by it may outlive any caller.
   void* library = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
@@ -164,7 +165,7 @@ absl::Status LoadOne(const std::string& path) {
         "; this program has version ", kDomainPluginAbiVersion,
         ": rebuild it against this pomcpe's SDK"));
   }
-  if (absl::Status s = Check(path, collector.domains); !s.ok()) return s;
+  if (absl::Status s = Check(registry, path, collector.domains); !s.ok()) return s;
   for (PluginDomain& d : collector.domains) {
     LoadedDomain loaded;
     loaded.info.name = d.name;
@@ -174,18 +175,20 @@ absl::Status LoadOne(const std::string& path) {
       loaded.info.parameters.push_back({p.name, p.default_value, p.description});
     }
     loaded.factory = std::move(d.factory);
-    Registry().push_back(std::move(loaded));
+    registry.domains.push_back(std::move(loaded));
   }
-  LoadedPaths().insert(path);
+  registry.loaded_paths.insert(path);
   return absl::OkStatus();
 }
 
 }  // namespace
 
 absl::Status LoadDomainPlugins(absl::string_view paths) {
-  std::lock_guard<std::mutex> lock(RegistryMutex());
+  Registry& registry = TheRegistry();
+  MutexLock lock(&registry.mu);
   for (absl::string_view path : absl::StrSplit(paths, ',', absl::SkipWhitespace())) {
-    if (absl::Status s = LoadOne(std::string(absl::StripAsciiWhitespace(path))); !s.ok()) {
+    if (absl::Status s = LoadOne(registry, std::string(absl::StripAsciiWhitespace(path)));
+        !s.ok()) {
       return s;
     }
   }
@@ -199,9 +202,10 @@ absl::Status LoadDomainPluginsFromFlag(absl::string_view flag) {
 }
 
 std::vector<DomainInfo> PluginDomains() {
-  std::lock_guard<std::mutex> lock(RegistryMutex());
+  Registry& registry = TheRegistry();
+  MutexLock lock(&registry.mu);
   std::vector<DomainInfo> out;
-  for (const LoadedDomain& d : Registry()) out.push_back(d.info);
+  for (const LoadedDomain& d : registry.domains) out.push_back(d.info);
   return out;
 }
 
@@ -209,8 +213,9 @@ absl::StatusOr<std::unique_ptr<Model>> MakePluginModel(absl::string_view name,
                                                        const DomainParams& params) {
   DomainFactory factory;
   {
-    std::lock_guard<std::mutex> lock(RegistryMutex());
-    for (const LoadedDomain& d : Registry()) {
+    Registry& registry = TheRegistry();
+    MutexLock lock(&registry.mu);
+    for (const LoadedDomain& d : registry.domains) {
       if (d.info.name == name) factory = d.factory;
     }
   }

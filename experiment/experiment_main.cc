@@ -19,7 +19,6 @@
 #include "absl/flags/usage.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
-#include "client/tree_format.h"
 #include "domains/plugins.h"
 #include "domains/pomdp_file/writer.h"
 #include "domains/registry.h"
@@ -27,7 +26,8 @@
 #include "experiment/run_flags.h"
 #include "experiment/runner.h"
 #include "port/usage.h"
-#include "server/tree_message.h"
+#include "view/tree_format.h"
+#include "view/tree_message.h"
 
 ABSL_FLAG(int, threads, 2, "episodes played in parallel");
 ABSL_FLAG(bool, json, false, "print JSON (one object per line) instead of a table");

@@ -6,7 +6,6 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <mutex>
 #include <thread>
 
 #include "absl/strings/numbers.h"
@@ -16,6 +15,7 @@
 #include "domains/registry.h"
 #include "google/protobuf/util/json_util.h"
 #include "planner/planner.h"
+#include "port/mutex.h"
 #include "port/provenance.h"
 
 namespace pomcpe {
@@ -118,21 +118,24 @@ absl::StatusOr<std::vector<EpisodeResult>> RunEpisodesInParallel(
     const std::function<void(int, const EpisodeResult&)>& progress) {
   std::vector<EpisodeResult> results(episodes);
   std::atomic<int> next{0};
-  std::mutex mu;
-  int finished = 0;
-  absl::Status error;
+  // What the workers share, under mu.
+  struct Shared {
+    Mutex mu;
+    int finished ABSL_GUARDED_BY(mu) = 0;
+    absl::Status error ABSL_GUARDED_BY(mu);
+  } shared;
   auto worker = [&] {
     for (int i = next++; i < episodes; i = next++) {
       absl::StatusOr<EpisodeResult> r = play(i);
-      std::lock_guard<std::mutex> lock(mu);
+      MutexLock lock(&shared.mu);
       if (!r.ok()) {
-        if (error.ok()) error = r.status();
+        if (shared.error.ok()) shared.error = r.status();
         next = episodes;
         return;
       }
       results[i] = *r;
-      ++finished;
-      if (progress) progress(finished, results[i]);
+      ++shared.finished;
+      if (progress) progress(shared.finished, results[i]);
     }
   };
   const int n = std::clamp(threads, 1, std::max(episodes, 1));
@@ -140,7 +143,8 @@ absl::StatusOr<std::vector<EpisodeResult>> RunEpisodesInParallel(
   for (int t = 1; t < n; ++t) pool.emplace_back(worker);
   worker();
   for (std::thread& t : pool) t.join();
-  if (!error.ok()) return error;
+  MutexLock lock(&shared.mu);
+  if (!shared.error.ok()) return shared.error;
   return results;
 }
 
@@ -455,13 +459,5 @@ std::string FormatTable(const std::vector<pomcpe::v1::ExperimentSummary>& rows) 
   return out;
 }
 
-std::string ToJson(const google::protobuf::Message& message) {
-  google::protobuf::util::JsonPrintOptions options;
-  options.always_print_primitive_fields = true;
-  options.preserve_proto_field_names = true;
-  std::string json;
-  (void)google::protobuf::util::MessageToJsonString(message, &json, options);
-  return json;
-}
 
 }  // namespace pomcpe

@@ -23,10 +23,11 @@
 
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
-#include "pomcpe/model.h"
 #include "planner/options.h"
 #include "planner/planner.h"
+#include "pomcpe/model.h"
 #include "pomcpe/v1/summary.pb.h"
+#include "view/json.h"
 
 namespace pomcpe {
 
@@ -150,9 +151,6 @@ absl::StatusOr<std::vector<ExperimentConfig>> ExpandGrid(const ExperimentConfig&
 // Human-readable table of summaries, one row each.
 std::string FormatTable(const std::vector<pomcpe::v1::ExperimentSummary>& rows);
 
-// One line of JSON (protobuf's JSON printer, field names as in the .proto,
-// every field printed).
-std::string ToJson(const google::protobuf::Message& message);
 
 }  // namespace pomcpe
 

@@ -22,7 +22,7 @@
 #include "server/planner_config.h"
 #include "server/rpc_log.h"
 #include "server/search_turns.h"
-#include "server/tree_message.h"
+#include "view/tree_message.h"
 
 namespace pomcpe {
 namespace {

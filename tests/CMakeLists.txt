@@ -19,7 +19,7 @@ target_compile_definitions(belief_bound_test PRIVATE POMCPE_MODELS_DIR="${PROJEC
 pomcpe_test(statistical_test statistical_test.cc)
 target_compile_definitions(statistical_test PRIVATE POMCPE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 pomcpe_test(experiment_test experiment_test.cc tree_format_test.cc)
-target_link_libraries(experiment_test PRIVATE pomcpe_tree_format pomcpe_tree_message)
+target_link_libraries(experiment_test PRIVATE pomcpe_view)
 
 add_executable(service_test service_test.cc)
 target_link_libraries(service_test PRIVATE pomcpe_service pomcpe_experiment grpc_health_proto

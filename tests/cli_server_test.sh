@@ -98,8 +98,11 @@ done
 timeout 60 "$bin/pomcpe-experiment" --domain=long_hallway --export_pomdp="$tmp/lh.pomdp" 2>/dev/null
 cli run --model_file="$tmp/lh.pomdp" --episodes=1 --sims_per_step=200 --max_steps=5 >/dev/null || fail "run exported"
 
-# A small bounded load: every Plan answers, the overshoot is reported.
-cli load --sessions=3 --rounds=4 --budget=10ms | grep -q 'p99' || fail "load"
+# A small bounded load (pomcpe-load, the one load generator): every Plan
+# answers, the overshoot is reported.
+load=$(timeout 60 "$bin/pomcpe-load" --server="$address" --sessions=3 --rounds=4 --budget_ms=10) ||
+  fail "load"
+grep -q 'over p99' <<<"$load" || fail "load reported no overshoot: $load"
 
 # One log line per RPC went to stderr.
 grep -q 'rpc method=Plan session=' "$tmp/server.err" || fail "no RPC log lines"

@@ -4,7 +4,7 @@
 // every node drawn once under its own parent, names escaped, and the tree
 // drawn at a traced step is the one that chose that step's action.
 
-#include "client/tree_format.h"
+#include "view/tree_format.h"
 
 #include <algorithm>
 #include <sstream>
@@ -14,7 +14,7 @@
 #include "absl/status/status.h"
 #include "absl/strings/str_split.h"
 #include "experiment/runner.h"
-#include "server/tree_message.h"
+#include "view/tree_message.h"
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"

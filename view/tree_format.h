@@ -3,8 +3,8 @@
 // A GetTree answer for people: an indented outline, or a Graphviz graph
 // (`pomcpe tree SESSION --format=dot | dot -Tsvg > tree.svg`).
 
-#ifndef POMCPE_CLIENT_TREE_FORMAT_H_
-#define POMCPE_CLIENT_TREE_FORMAT_H_
+#ifndef POMCPE_VIEW_TREE_FORMAT_H_
+#define POMCPE_VIEW_TREE_FORMAT_H_
 
 #include <string>
 
@@ -25,4 +25,4 @@ std::string TreeDot(const pomcpe::v1::Tree& tree);
 
 }  // namespace pomcpe
 
-#endif  // POMCPE_CLIENT_TREE_FORMAT_H_
+#endif  // POMCPE_VIEW_TREE_FORMAT_H_

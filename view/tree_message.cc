@@ -1,6 +1,6 @@
 // Copyright 2026 The pomcpe Authors.
 
-#include "server/tree_message.h"
+#include "view/tree_message.h"
 
 namespace pomcpe {
 

@@ -1,6 +1,6 @@
 // Copyright 2026 The pomcpe Authors.
 
-#include "client/tree_format.h"
+#include "view/tree_format.h"
 
 #include <algorithm>
 #include <functional>

@@ -3,8 +3,8 @@
 // TreeView -> pomcpe.v1.Tree: the GetTree answer, and what
 // `pomcpe-experiment --tree_dot` draws, so the two show the same fields.
 
-#ifndef POMCPE_SERVER_TREE_MESSAGE_H_
-#define POMCPE_SERVER_TREE_MESSAGE_H_
+#ifndef POMCPE_VIEW_TREE_MESSAGE_H_
+#define POMCPE_VIEW_TREE_MESSAGE_H_
 
 #include "pomcpe/model.h"
 #include "planner/planner.h"
@@ -19,4 +19,4 @@ void AppendTreeMessage(const TreeView& view, const Model& model,
 
 }  // namespace pomcpe
 
-#endif  // POMCPE_SERVER_TREE_MESSAGE_H_
+#endif  // POMCPE_VIEW_TREE_MESSAGE_H_

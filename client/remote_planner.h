@@ -1,0 +1,77 @@
+// Copyright 2026 The pomcpe Authors.
+//
+// One session on a pomcpe-server behind the experiment runner's
+// EpisodePlanner interface (experiment/runner.h), so that `pomcpe run`
+// plays episodes against a server exactly as pomcpe-experiment plays them
+// in-process: the world is simulated here, the server plans.
+
+#ifndef POMCPE_CLIENT_REMOTE_PLANNER_H_
+#define POMCPE_CLIENT_REMOTE_PLANNER_H_
+
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "absl/base/thread_annotations.h"
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "client/connection.h"
+#include "experiment/runner.h"
+#include "port/mutex.h"
+#include "pomcpe/v1/planner_service.pb.h"
+
+namespace pomcpe {
+
+// Where whole episodes' steps are written: one line per episode,
+// "SESSION_ID a:o a:o ...", as episodes end (from any thread).
+class HistoryFile {
+ public:
+  explicit HistoryFile(const std::string& path) : out_(path) {}
+  bool ok() const { return static_cast<bool>(out_); }
+  void Write(const std::string& id, const std::vector<std::string>& steps);
+
+ private:
+  Mutex mu_;
+  std::ofstream out_ ABSL_GUARDED_BY(mu_);
+};
+
+struct RemotePlannerOptions {
+  // Leave the session on the server when the planner is destroyed (it then
+  // expires after the server's idle timeout); else delete it.
+  bool keep_session = false;
+  // Where the episode's steps are written when the planner is destroyed
+  // (null: nowhere).
+  HistoryFile* history = nullptr;
+};
+
+class RemotePlanner final : public EpisodePlanner {
+ public:
+  // `session` is the handle ID:TOKEN that CreateSession's answer makes
+  // (SessionHandle); `plan` the request of every Plan (its session id is
+  // set here). Calls go through `client`'s retries.
+  RemotePlanner(Connection& client, std::string session, pomcpe::v1::PlanRequest plan,
+                RemotePlannerOptions options);
+  ~RemotePlanner() override;
+
+  absl::StatusOr<PlanResult> Plan() override;
+  // Sends the step with its number, so that a retry after a lost answer (a
+  // replica that died after its store had the step) is answered, not
+  // applied again.
+  absl::Status Advance(int action, int observation) override;
+
+ private:
+  Connection& client_;
+  SessionHandle session_;
+  pomcpe::v1::PlanRequest plan_;
+  RemotePlannerOptions options_;
+  int steps_ = 0;                         // Advance calls applied so far
+  std::vector<std::string> steps_taken_;  // "action:observation" per step
+};
+
+// Deletes `session` (a handle ID:TOKEN), ignoring the answer: a session left
+// behind expires after the server's idle timeout.
+void DeleteQuietly(Connection& client, const SessionHandle& session);
+
+}  // namespace pomcpe
+
+#endif  // POMCPE_CLIENT_REMOTE_PLANNER_H_
