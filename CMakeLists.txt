@@ -19,6 +19,9 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
 endif()
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# compile_commands.json: tests/thread_safety/check.py runs Clang's lock
+# analysis with the build's own flags.
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 # Fuzzing build (scripts/fuzz): clang, every library instrumented for coverage
 # and ASan/UBSan, and only what the fuzz targets need (no tests).

@@ -27,11 +27,14 @@ namespace pomcpe {
 class HistoryFile {
  public:
   explicit HistoryFile(const std::string& path) : out_(path) {}
-  bool ok() const { return static_cast<bool>(out_); }
+  bool ok() const {
+    MutexLock lock(&mu_);
+    return static_cast<bool>(out_);
+  }
   void Write(const std::string& id, const std::vector<std::string>& steps);
 
  private:
-  Mutex mu_;
+  mutable Mutex mu_;
   std::ofstream out_ ABSL_GUARDED_BY(mu_);
 };
 

@@ -442,17 +442,18 @@ std::string FormatTable(const std::vector<pomcpe::v1::ExperimentSummary>& rows) 
   for (const auto& r : rows) {
     // The entropy columns mean nothing for POMCP.
     const bool e = r.algorithm() == "pomcpe";
-    auto num = [e](const char* format, double v) {
-      return e ? absl::StrFormat(format, v) : std::string("-");
+    // A number with `digits` decimals.
+    auto num = [e](int digits, double v) {
+      return e ? absl::StrFormat("%.*f", digits, v) : std::string("-");
     };
     absl::StrAppendFormat(
         &out,
         "%-12s %-16s %-7s %-8s %6.1f %6s %5s %5s %4s %-6s %-6s | %9.3f +- %6.3f %9.3f +- "
         "%6.3f %6.1f%% %6.1f %9.0f %9.0f\n",
         r.domain(), r.params().empty() ? "-" : r.params(), r.algorithm(),
-        r.variant().empty() ? "-" : r.variant(), r.c(), num("%.1f", r.e()),
-        num("%.2f", r.entropy_discount()), num("%.1f", r.entropy_gate()),
-        num("%.0f", r.k_threshold()), e ? r.entropy_decay() : "-", r.recommendation(),
+        r.variant().empty() ? "-" : r.variant(), r.c(), num(1, r.e()),
+        num(2, r.entropy_discount()), num(1, r.entropy_gate()),
+        num(0, r.k_threshold()), e ? r.entropy_decay() : "-", r.recommendation(),
         r.mean_discounted(), r.se_discounted(), r.mean_cumulative(), r.se_cumulative(),
         100 * r.success_rate(), r.mean_steps(), r.sims_per_sec(), r.mean_sims_per_step());
   }

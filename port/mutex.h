@@ -74,39 +74,40 @@ class ABSL_LOCKABLE Mutex {
   bool held_ = false;
 };
 
-// Waiting for a condition on fields a Mutex guards: the waiter holds the
-// mutex, checks the condition, and waits in a loop (a wait may also return
-// spuriously), `while (!ready_) cv.Wait();`; whoever makes the condition
-// true holds the mutex when it does, and signals (with or without it).
-// The loop, not a predicate lambda: the thread-safety analysis checks the
-// condition's reads where they are written.
+// Waiting for a condition on fields a Mutex guards, as absl::CondVar: the
+// waiter holds the mutex, checks the condition, and waits in a loop (a wait
+// may also return spuriously), `while (!ready_) cv.Wait(&mu_);`; whoever
+// makes the condition true holds the mutex when it does, and signals (with
+// or without it). The loop, not a predicate lambda: the thread-safety
+// analysis checks the condition's reads where they are written. One
+// condition variable waits with one mutex at a time.
 class CondVar {
  public:
-  explicit CondVar(Mutex* mu) : mu_(mu) {}
+  CondVar() = default;
   CondVar(const CondVar&) = delete;
   CondVar& operator=(const CondVar&) = delete;
 
-  // Releases the mutex, waits for a Signal, takes the mutex again.
-  void Wait() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
-    std::unique_lock<std::mutex> lock(Release());
+  // Releases `mu`, waits for a Signal, takes `mu` again.
+  void Wait(Mutex* mu) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu) {
+    std::unique_lock<std::mutex> lock(Release(mu));
     cv_.wait(lock);
-    Reacquire(lock);
+    Reacquire(mu, lock);
   }
   // As Wait, until `deadline` at most; false when it passed.
   template <typename Clock, typename Duration>
-  bool WaitUntil(std::chrono::time_point<Clock, Duration> deadline)
-      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
-    std::unique_lock<std::mutex> lock(Release());
+  bool WaitUntil(Mutex* mu, std::chrono::time_point<Clock, Duration> deadline)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu) {
+    std::unique_lock<std::mutex> lock(Release(mu));
     const bool signalled = cv_.wait_until(lock, deadline) == std::cv_status::no_timeout;
-    Reacquire(lock);
+    Reacquire(mu, lock);
     return signalled;
   }
-  bool WaitUntil(absl::Time deadline) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
+  bool WaitUntil(Mutex* mu, absl::Time deadline) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu) {
     if (deadline == absl::InfiniteFuture()) {
-      Wait();
+      Wait(mu);
       return true;
     }
-    return WaitUntil(absl::ToChronoTime(deadline));
+    return WaitUntil(mu, absl::ToChronoTime(deadline));
   }
   void Signal() { cv_.notify_one(); }
   void SignalAll() { cv_.notify_all(); }
@@ -115,18 +116,17 @@ class CondVar {
   // The waiter gives the mutex up and starts waiting under the mutex's own
   // lock, so that a signaller, who must take the mutex (and so that lock)
   // to change the condition, cannot signal in between and be missed.
-  std::unique_lock<std::mutex> Release() {
-    std::unique_lock<std::mutex> lock(mu_->mu_);
-    mu_->held_ = false;
-    mu_->free_.notify_one();
+  static std::unique_lock<std::mutex> Release(Mutex* mu) {
+    std::unique_lock<std::mutex> lock(mu->mu_);
+    mu->held_ = false;
+    mu->free_.notify_one();
     return lock;
   }
-  void Reacquire(std::unique_lock<std::mutex>& lock) {
-    while (mu_->held_) mu_->free_.wait(lock);
-    mu_->held_ = true;
+  static void Reacquire(Mutex* mu, std::unique_lock<std::mutex>& lock) {
+    while (mu->held_) mu->free_.wait(lock);
+    mu->held_ = true;
   }
 
-  Mutex* const mu_;
   std::condition_variable cv_;
 };
 

@@ -42,12 +42,12 @@ void CallAlarms::Run() {
   MutexLock lock(&mu_);
   while (!stopping_) {
     if (alarms_.empty()) {
-      changed_.Wait();
+      changed_.Wait(&mu_);
       continue;
     }
     const auto first = alarms_.begin();
     if (absl::Now() < first->first.first) {
-      changed_.WaitUntil(first->first.first);
+      changed_.WaitUntil(&mu_, first->first.first);
       continue;
     }
     // TryCancel under the lock: the Armed that owns it cannot return (and

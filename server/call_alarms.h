@@ -52,7 +52,7 @@ class CallAlarms {
   void Run();
 
   Mutex mu_;
-  CondVar changed_{&mu_};
+  CondVar changed_;
   // By (when, sequence number): the first is the next to go off; one that
   // went off is no longer here.
   std::map<std::pair<absl::Time, uint64_t>, grpc::ServerContext*> alarms_ ABSL_GUARDED_BY(mu_);

@@ -17,13 +17,13 @@ bool CpuSlots::Acquire(absl::Time deadline, bool urgent, int count) {
     return true;
   }
   const uint64_t ticket = urgent ? next_urgent_++ : next_ticket_++;
-  CondVar turn(&mu_);
+  CondVar turn;
   queue_.emplace(ticket, &turn);
   waiting_.fetch_add(1, std::memory_order_relaxed);
   if (urgent) urgent_waiting_.fetch_add(1, std::memory_order_relaxed);
   bool got = MyTurn(ticket, count);
   while (!got) {
-    const bool signalled = turn.WaitUntil(deadline);
+    const bool signalled = turn.WaitUntil(&mu_, deadline);
     got = MyTurn(ticket, count);
     if (!signalled) break;
   }

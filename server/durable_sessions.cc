@@ -227,7 +227,7 @@ absl::StatusOr<DurableSessions::Applied> DurableSessions::Advance(Session& s, in
   // mismatch, a retry, the planner's refusal) is first checked against the
   // store's version, since a stale copy would give it wrongly.
   bool current = store_ == nullptr;
-  auto refresh = [&]() {
+  auto refresh = [&]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(s.mu) {
     current = true;
     return Refresh(s);
   };

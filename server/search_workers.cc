@@ -23,7 +23,7 @@ SearchWorkers::~SearchWorkers() {
     MutexLock lock(&mu_);
     stopping_ = true;
     for (Worker* w : parked_) w->wake.Signal();
-    while (live_ != 0) all_exited_.Wait();
+    while (live_ != 0) all_exited_.Wait(&mu_);
     threads.swap(threads_);
   }
   for (std::thread& t : threads) t.join();
@@ -33,7 +33,7 @@ void SearchWorkers::Run(const std::function<void()>& work) {
   // The caller's own completion flag and condition: a worker is parked, and
   // may be handed more work, before its caller has seen it finish.
   bool done = false;
-  CondVar finished(&mu_);
+  CondVar finished;
   {
     mu_.Lock();
     Worker* w;
@@ -41,7 +41,7 @@ void SearchWorkers::Run(const std::function<void()>& work) {
       w = parked_.back();  // the warmest: its stack and caches were used last
       parked_.pop_back();
     } else {
-      auto fresh = std::make_unique<Worker>(&mu_);
+      auto fresh = std::make_unique<Worker>();
       try {
         threads_.emplace_back(&SearchWorkers::Loop, this, fresh.get());
       } catch (const std::exception&) {
@@ -58,7 +58,7 @@ void SearchWorkers::Run(const std::function<void()>& work) {
     w->done = &done;
     w->finished = &finished;
     w->wake.Signal();
-    while (!done) finished.Wait();
+    while (!done) finished.Wait(&mu_);
     mu_.Unlock();
   }
   JoinExited();
@@ -88,7 +88,7 @@ void SearchWorkers::Loop(Worker* worker) {
         std::chrono::steady_clock::now() + absl::ToChronoNanoseconds(idle_exit_);
     bool in_time = true;
     while (worker->work == nullptr && !stopping_ && in_time) {
-      in_time = worker->wake.WaitUntil(idle_until);
+      in_time = worker->wake.WaitUntil(&mu_, idle_until);
     }
     if (worker->work == nullptr) {
       // Idle too long, or the pool is ending: leave the parked list.

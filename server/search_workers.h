@@ -61,7 +61,6 @@ class SearchWorkers {
   // annotation in a nested struct cannot name: only the pool's functions
   // that hold mu_ touch them (Run, Loop).
   struct Worker {
-    explicit Worker(Mutex* mu) : wake(mu) {}
     const std::function<void()>* work = nullptr;
     bool* done = nullptr;
     CondVar* finished = nullptr;
@@ -78,7 +77,7 @@ class SearchWorkers {
   std::vector<Worker*> parked_ ABSL_GUARDED_BY(mu_);  // most recently parked last
   std::vector<std::thread> threads_ ABSL_GUARDED_BY(mu_);  // workers not yet joined
   std::vector<std::thread::id> exited_ ABSL_GUARDED_BY(mu_);  // ended, to be joined
-  CondVar all_exited_{&mu_};
+  CondVar all_exited_;
 };
 
 }  // namespace pomcpe

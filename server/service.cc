@@ -146,19 +146,18 @@ absl::Status PlannerService::Ready(const grpc::ServerContext& context, Session& 
   return sessions_.Sync(s);
 }
 
-absl::Status PlannerService::LockForCall(const grpc::ServerContext& context,
-                                         const std::string& id,
-                                         std::shared_ptr<Session>* session) {
-  absl::StatusOr<std::shared_ptr<Session>> found = FindForCaller(context, id);
-  if (!found.ok()) return found.status();
-  Session& s = **found;
-  if (!WaitForSession(context, s)) return GaveUpWaiting(context);
+bool PlannerService::TakeForCall(const grpc::ServerContext& context, Session& s,
+                                 absl::Status* why) {
+  if (!WaitForSession(context, s)) {
+    *why = GaveUpWaiting(context);
+    return false;
+  }
   if (absl::Status ready = Ready(context, s); !ready.ok()) {
     s.mu.Unlock();
-    return ready;
+    *why = ready;
+    return false;
   }
-  *session = *std::move(found);
-  return absl::OkStatus();
+  return true;
 }
 
 absl::StatusOr<SearchTurnsResult> PlannerService::Search(Session& session, const Budget& budget,
@@ -263,11 +262,11 @@ grpc::Status PlannerService::Plan(grpc::ServerContext* context, const v1::PlanRe
   return Serve(*context, "Plan", request->session_id(), [&]() -> absl::Status {
     absl::StatusOr<Budget> budget = BudgetOf(*request, budget_limits());
     if (!budget.ok()) return budget.status();
-    std::shared_ptr<Session> session;
-    if (absl::Status held = LockForCall(*context, request->session_id(), &session); !held.ok()) {
-      return held;
-    }
-    Session& s = *session;
+    absl::StatusOr<std::shared_ptr<Session>> session = FindForCaller(*context, request->session_id());
+    if (!session.ok()) return session.status();
+    Session& s = **session;
+    absl::Status why;
+    if (!TakeForCall(*context, s, &why)) return why;
     MutexLock lock(&s.mu, std::adopt_lock);
     budget->deadline = SearchDeadline(*context, limits_.deadline_margin);
     budget->started = arrived;
@@ -301,12 +300,11 @@ grpc::Status PlannerService::PlanStream(grpc::ServerContext* context,
     if (!total.ok()) return total.status();
     absl::StatusOr<absl::Duration> interval = ReportIntervalOf(*request);
     if (!interval.ok()) return interval.status();
-    std::shared_ptr<Session> session;
-    if (absl::Status held = LockForCall(*context, request->plan().session_id(), &session);
-        !held.ok()) {
-      return held;
-    }
-    Session& s = *session;
+    absl::StatusOr<std::shared_ptr<Session>> session = FindForCaller(*context, request->plan().session_id());
+    if (!session.ok()) return session.status();
+    Session& s = **session;
+    absl::Status why;
+    if (!TakeForCall(*context, s, &why)) return why;
     MutexLock lock(&s.mu, std::adopt_lock);
     // The search runs in slices of one interval each; the tree persists, so the
     // slices are one search. Statistics accumulate across slices.
@@ -404,11 +402,11 @@ grpc::Status PlannerService::GetBelief(grpc::ServerContext* context, const v1::G
       return absl::InvalidArgumentError(
           absl::StrCat("top_k must be in [0, 1000], got ", request->top_k()));
     }
-    std::shared_ptr<Session> session;
-    if (absl::Status held = LockForCall(*context, request->session_id(), &session); !held.ok()) {
-      return held;
-    }
-    Session& s = *session;
+    absl::StatusOr<std::shared_ptr<Session>> session = FindForCaller(*context, request->session_id());
+    if (!session.ok()) return session.status();
+    Session& s = **session;
+    absl::Status why;
+    if (!TakeForCall(*context, s, &why)) return why;
     MutexLock lock(&s.mu, std::adopt_lock);
     FillBelief(*s.planner, request->top_k() == 0 ? 10 : request->top_k(), response);
     return absl::OkStatus();
@@ -420,11 +418,11 @@ grpc::Status PlannerService::GetTree(grpc::ServerContext* context,
   return Serve(*context, "GetTree", request->session_id(), [&]() -> absl::Status {
     absl::StatusOr<TreeQuery> query = TreeQueryOf(*request);
     if (!query.ok()) return query.status();
-    std::shared_ptr<Session> session;
-    if (absl::Status held = LockForCall(*context, request->session_id(), &session); !held.ok()) {
-      return held;
-    }
-    Session& s = *session;
+    absl::StatusOr<std::shared_ptr<Session>> session = FindForCaller(*context, request->session_id());
+    if (!session.ok()) return session.status();
+    Session& s = **session;
+    absl::Status why;
+    if (!TakeForCall(*context, s, &why)) return why;
     MutexLock lock(&s.mu, std::adopt_lock);
     AppendTreeMessage(s.planner->Tree(*query), *s.model, response);
     return absl::OkStatus();

@@ -132,12 +132,15 @@ class PlannerService final : public pomcpe::v1::Planner::Service {
   // the store's version (DurableSessions::Sync).
   absl::Status Ready(const grpc::ServerContext& context, Session& s)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(s.mu);
-  // What Plan, PlanStream, GetBelief and GetTree begin with: the caller's
-  // session (FindForCaller), waited for until the call's deadline
-  // (WaitForSession) and Ready. On OK its lock is held, for the caller to
-  // adopt (MutexLock(&s.mu, std::adopt_lock)); otherwise it is not.
-  absl::Status LockForCall(const grpc::ServerContext& context, const std::string& id,
-                           std::shared_ptr<Session>* session);
+  // What Plan, PlanStream, GetBelief and GetTree do with the caller's
+  // session (FindForCaller) before they touch it: take its lock, waiting at
+  // most until the call's deadline or its cancellation (a call that would
+  // get it too late to answer neither waits on nor does anything), and
+  // bring it up to the store's version (Ready). True with the lock held, for
+  // the caller to adopt (MutexLock(&s.mu, std::adopt_lock)); false, with
+  // *why set, without it.
+  bool TakeForCall(const grpc::ServerContext& context, Session& s, absl::Status* why)
+      ABSL_EXCLUSIVE_TRYLOCK_FUNCTION(true, s.mu);
   // A CreateSession request's model and planner, under this server's
   // limits: for new sessions and for restored ones alike.
   // The load is asked `interrupted` as it goes.

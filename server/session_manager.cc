@@ -33,7 +33,7 @@ void SessionManager::HousekeepingLoop() {
   while (!stopping_) {
     Clock::time_point wake = next_expiry;
     if (trim_pending_) wake = std::min(wake, std::max(trim_after_, next_trim_allowed));
-    housekeeping_cv_.WaitUntil(wake);
+    housekeeping_cv_.WaitUntil(&mu_, wake);
     if (stopping_) break;
     const Clock::time_point now = Clock::now();
     const bool trim = trim_pending_ && now >= trim_after_ && now >= next_trim_allowed;

@@ -128,7 +128,7 @@ class SessionManager {
   const SessionLimits limits_;
   mutable Mutex mu_;
   absl::flat_hash_map<std::string, std::shared_ptr<Session>> sessions_ ABSL_GUARDED_BY(mu_);
-  CondVar housekeeping_cv_{&mu_};
+  CondVar housekeeping_cv_;
   bool stopping_ ABSL_GUARDED_BY(mu_) = false;
   bool trim_pending_ ABSL_GUARDED_BY(mu_) = false;
   std::chrono::steady_clock::time_point trim_after_ ABSL_GUARDED_BY(mu_);
