@@ -141,10 +141,11 @@ void BM_Plan(benchmark::State& state, Domain domain, PlannerOptions options, boo
 // POMCPe's cost per model step over POMCP's, measured in pairs: each
 // iteration runs one POMCP and one POMCPe search of kSimulations (from the
 // same kind of root, in alternating order) and the counter is the median of
-// the per-pair ratios of time per model step. This VM's speed drifts by 20 %
-// and more between runs of a second (BM_Plan's repetitions of the two
-// algorithms disagree by that much even when interleaved); two searches
-// 20 ms apart see the same machine, so the ratio of a pair is the cost.
+// the per-pair ratios of time per model step. A shared machine's speed
+// drifts between runs of a second by more than the difference measured
+// (BM_Plan's repetitions of the two algorithms can disagree by as much, even
+// interleaved); two searches 20 ms apart see the same machine, so the ratio
+// of a pair is the cost.
 void BM_PairedStepCost(benchmark::State& state, Domain domain, bool reused) {
   const std::shared_ptr<const Model> model = Load(domain);
   if (model == nullptr) {

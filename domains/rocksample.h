@@ -87,7 +87,6 @@ class RockSample final : public Model {
   int RolloutAction(State s, uint64_t memory, Rng& rng) const override;
 
   int size() const { return n_; }
-  int num_rocks() const { return k_; }
   struct Cell {
     int x, y;
   };

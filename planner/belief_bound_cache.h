@@ -3,9 +3,11 @@
 // One belief bound per (model, discount) for as long as the model lives.
 //
 // Why: the bound depends on nothing but the model's tables and the
-// discount, and takes from milliseconds to seconds to build (RockSample(7,8)
-// about ten). Every episode of an experiment and every session of a model
-// in a server would otherwise build the same one again.
+// discount, and its build grows with the states and the backups' work
+// (BeliefBound::Limits: up to about a second of backups, and the tables of
+// a model of many states before them). Every episode of an experiment and
+// every session of a model in a server would otherwise build the same one
+// again.
 //
 // A model is known by its shared_ptr's ownership (its control block), not
 // its address, so a new model allocated where a freed one was is never

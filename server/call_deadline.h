@@ -26,9 +26,9 @@ absl::Time CallEnd(const grpc::ServerContext& context);
 // When the search must end for its answer to reach the caller before
 // `call_end`: `margin` before it, or a fifth of the time left at `now` if
 // that is less, so that a short deadline keeps most of its time for the
-// search. A fifth, not less: beside two CPU hogs, 8 sessions with 100 ms
-// deadlines missed 3.9 % of them at a tenth and none at a fifth
-// (docs/decisions/0007-deadline-margin.md).
+// search. A fifth rather than a tenth: under CPU contention a tenth left too
+// little for the answer's write (docs/decisions/0007-deadline-margin.md has
+// the measurements).
 absl::Time SearchDeadline(absl::Time call_end, absl::Time now, absl::Duration margin);
 absl::Time SearchDeadline(const grpc::ServerContext& context, absl::Duration margin);
 

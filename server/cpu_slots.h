@@ -4,10 +4,10 @@
 // of them by default; a search with k threads holds k slots), and a search
 // that holds slots while others wait hands them over after a slice (the
 // server's --search_slice, 2 ms), in arrival order. Why: with more
-// searching threads than cores, the kernel deschedules a thread for tens of
-// milliseconds at a time (32 threads on 2 cores: each runs one slice in
-// 16), so a search whose deadline passes while it is off the core answers
-// that much late. A search waiting here sleeps on a deadline instead, and a
+// searching threads than cores, the kernel's time slices go round all of
+// them, so a thread waits off the core for one slice per other thread (tens
+// of milliseconds once there are a few dozen), and a search whose deadline
+// passes while it is off the core answers that much late. A search waiting here sleeps on a deadline instead, and a
 // sleeping thread that wakes is scheduled at once; the slot it gave up kept
 // the cores busy in the meantime.
 //
@@ -110,7 +110,7 @@ class CpuSlots {
   uint64_t next_urgent_ ABSL_GUARDED_BY(mu_) = 0;
   uint64_t next_ticket_ ABSL_GUARDED_BY(mu_) = uint64_t{1} << 62;
   // Waiting callers by ticket, each woken alone when it is first in line
-  // and a slot is free (no herd of 32 wakeups per handover).
+  // and a slot is free (no herd of wakeups, one per waiter, per handover).
   std::map<uint64_t, CondVar*> queue_ ABSL_GUARDED_BY(mu_);
   std::atomic<int> waiting_{0};
   std::atomic<int> urgent_waiting_{0};

@@ -378,7 +378,8 @@ grpc::Status PlannerService::Advance(grpc::ServerContext* context, const v1::Adv
     // big tree: under admission control it is CPU work like a search, and
     // takes a slot rather than running beside two searches on two cores. It
     // goes ahead of the waiting searches (urgent): an agent waits on it, and
-    // behind 32 searches' turns it took 17 ms at p50 (docs/decisions/0004-deadline-experiments.md).
+    // behind every waiting search's turn it would wait a slice per search
+    // (docs/decisions/0004-deadline-experiments.md measures it).
     CpuSlots::Hold core(search_slots_.get(), SearchDeadline(*context, limits_.deadline_margin),
                         /*urgent=*/true, s.planner->options().search_threads);
     absl::StatusOr<DurableSessions::Applied> applied = sessions_.Advance(

@@ -181,6 +181,20 @@ TEST_F(ServiceModelsTest, AFileThatChangesIsANewModelForNewSessionsOnly) {
     EXPECT_TRUE(s.ok()) << s.error_message();
     EXPECT_EQ(planned.simulations(), 500);
   }
+  // The session made before the change plans on the old model, which its
+  // twin still shares; the new one has the new model.
+  auto model_of = [&](const v1::Session& session) {
+    absl::StatusOr<std::shared_ptr<Session>> found =
+        server_.service->sessions().Find(session.session_id());
+    EXPECT_TRUE(found.ok()) << found.status();
+    return found.ok() ? (*found)->model : nullptr;
+  };
+  ASSERT_NE(model_of(before), nullptr);
+  ASSERT_NE(model_of(after), nullptr);
+  EXPECT_DOUBLE_EQ(model_of(before)->discount(), 0.95);
+  EXPECT_EQ(model_of(before), model_of(twin));
+  EXPECT_DOUBLE_EQ(model_of(after)->discount(), 0.75);
+  EXPECT_NE(model_of(before), model_of(after));
 }
 
 TEST_F(ServiceModelsTest, PathsOutsideModelsDirAreRefused) {

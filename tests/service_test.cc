@@ -250,8 +250,20 @@ TEST_F(ServiceTest, EndedEpisodeRefusesPlanAndAdvance) {
     s = r.next;
   }
   v1::PlanResponse plan;
-  EXPECT_EQ(Plan(id, 10, &plan).error_code(), grpc::StatusCode::FAILED_PRECONDITION);
-  EXPECT_EQ(Advance(id, 0, 0).error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+  // Refused because the episode is over, and saying so: not some other
+  // precondition (an impossible observation is FAILED_PRECONDITION too).
+  const grpc::Status planned = Plan(id, 10, &plan);
+  EXPECT_EQ(planned.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+  EXPECT_THAT(planned.error_message(), HasSubstr("the episode has ended"));
+  const grpc::Status advanced = Advance(id, 0, 0);
+  EXPECT_EQ(advanced.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+  EXPECT_THAT(advanced.error_message(), HasSubstr("the episode has ended"));
+  // The refusals changed nothing: the session is still at its last step.
+  v1::ListSessionsResponse listed;
+  ASSERT_TRUE(stub_->ListSessions(Context().get(), v1::ListSessionsRequest(), &listed).ok());
+  ASSERT_EQ(listed.sessions_size(), 1);
+  EXPECT_EQ(listed.sessions(0).steps(), 9);
+  EXPECT_TRUE(listed.sessions(0).terminal());
 }
 
 TEST_F(ServiceTest, SessionLimitIsResourceExhaustedAndSparesTheOthers) {

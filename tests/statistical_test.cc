@@ -90,22 +90,25 @@ TEST(Statistical, WithDefaultsBothPlannersPlayLongHallwayOptimally) {
   }
 }
 
-TEST(Statistical, PomcpOnTheTiger95FileComesWithinTwelveOfItsReferenceValue) {
+TEST(Statistical, PomcpOnTheTiger95FileUsesTheObservationsAndStaysBelowTheOptimum) {
   // models/SOURCES.md: SARSOP bounds 19.3711 / 19.3721 on the discounted
-  // return from the start belief. 90 steps leave 0.95^90 < 1 % of it out.
+  // return from the start belief; 90 steps leave 0.95^90 < 1 % of it out.
+  // Listening forever earns -20 and opening a door blindly -45 a time, so
+  // a planner that ignores what it hears scores below 0 (POMCP with random
+  // rollouts: about -39 here): the search, with its default leaves (auto:
+  // the belief bound on this model), must score above 0 by three standard
+  // errors, and no more than SARSOP's upper bound within three.
   ExperimentConfig c;
   c.domain = "pomdp_file";
-  c.params = std::string("path=") + POMCPE_MODELS_DIR + "/tiger.95.pomdp";  // rollout=mdp
+  c.params = std::string("path=") + POMCPE_MODELS_DIR + "/tiger.95.pomdp";
   c.planner.algorithm = Algorithm::kPomcp;
-  c.episodes = 40;
+  c.episodes = 100;
   c.max_steps = 90;
-  c.sims_per_step = 2000;
+  c.sims_per_step = 1000;
   auto s = RunExperiment(c);
   ASSERT_TRUE(s.ok()) << s.status();
-  // Margin 12: the MDP rollout's optimism (it sees the tiger) makes POMCP
-  // listen longer than it should (docs/pomdp-files.md). Random rollouts score
-  // about -42 here and listening forever -19.9, so both fail this test.
-  EXPECT_GT(s->mean_discounted() + 3 * s->se_discounted(), 19.3711 - 12) << ToJson(*s);
+  EXPECT_EQ(s->leaf_value(), "belief_bound");
+  EXPECT_GT(s->mean_discounted() - 3 * s->se_discounted(), 0.0) << ToJson(*s);
   EXPECT_LT(s->mean_discounted() - 3 * s->se_discounted(), 19.3721) << ToJson(*s);
 }
 
