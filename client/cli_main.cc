@@ -30,7 +30,9 @@
 #include <iostream>
 #include <sstream>
 #include <algorithm>
+#include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -49,6 +51,7 @@
 #include "experiment/progress.h"
 #include "experiment/run_flags.h"
 #include "experiment/runner.h"
+#include "port/mutex.h"
 #include "port/usage.h"
 #include "google/protobuf/util/json_util.h"
 #include "google/protobuf/util/time_util.h"
@@ -481,6 +484,13 @@ int Run(Connection& client) {
     history = std::make_unique<pomcpe::HistoryFile>(path);
     if (!history->ok()) return Usage(absl::StrCat("--history_out: cannot write ", path));
   }
+  // The planner as the server resolved it (c, e, the leaf value and the
+  // recommendation in force), from the first session's echo: what the
+  // summary reports, as pomcpe-experiment's does.
+  struct Resolved {
+    pomcpe::Mutex mu;
+    std::optional<v1::PlannerConfig> planner ABSL_GUARDED_BY(mu);
+  } resolved;
   pomcpe::ProgressBar progress("episodes", config.episodes);
   const auto start = std::chrono::steady_clock::now();
   auto results = pomcpe::RunEpisodesInParallel(
@@ -503,6 +513,10 @@ int Run(Connection& client) {
           return absl::Status(static_cast<absl::StatusCode>(s.error_code()),
                               absl::StrCat("CreateSession: ", s.error_message()));
         }
+        {
+          pomcpe::MutexLock lock(&resolved.mu);
+          if (!resolved.planner.has_value()) resolved.planner = session.planner();
+        }
         pomcpe::RemotePlannerOptions remote_options;
         remote_options.keep_session = absl::GetFlag(FLAGS_keep_sessions);
         remote_options.history = history.get();
@@ -515,6 +529,14 @@ int Run(Connection& client) {
   if (!results.ok()) return Fail(results.status());
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  {
+    pomcpe::MutexLock lock(&resolved.mu);
+    if (resolved.planner.has_value()) {
+      absl::StatusOr<pomcpe::PlannerOptions> in_force =
+          pomcpe::OptionsFromConfig(*resolved.planner, std::numeric_limits<int>::max());
+      if (in_force.ok()) config.planner = *in_force;
+    }
+  }
   const v1::ExperimentSummary summary = pomcpe::Summarize(config, **model, *results, wall);
   if (absl::GetFlag(FLAGS_json)) {
     std::cout << pomcpe::ToJson(summary) << "\n";

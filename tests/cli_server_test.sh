@@ -77,9 +77,13 @@ args=(--domain=long_hallway --params=k1=1,k2=1 --episodes=4 --sims_per_step=500 
 remote=$(cli run "${args[@]}" --parallel=2)
 local=$(timeout 120 "$bin/pomcpe-experiment" "${args[@]}")
 key() { echo "$1" | grep -o "\"$2\":[^,]*"; }
-for k in mean_discounted mean_cumulative success_rate mean_steps; do
+# The summary reports the planner's settings in force, as the server
+# resolved them (c, e, the leaf value, the recommendation), not the NaN and
+# auto it was asked with.
+for k in mean_discounted mean_cumulative success_rate mean_steps c e leaf_value recommendation; do
   [ "$(key "$remote" $k)" = "$(key "$local" $k)" ] || fail "run vs experiment differ on $k: $remote / $local"
 done
+grep -q '"leaf_value":"belief_bound"' <<<"$remote" || fail "run reports no leaf value in force: $remote"
 
 # .pomdp models: inline from the client, by path under --models_dir, and a
 # built-in exported by pomcpe-experiment; run plays the same episodes as the
