@@ -29,9 +29,11 @@ namespace {
 
 using google::protobuf::util::TimeUtil;
 
+// The status as the client receives it: its message bounded (a message
+// built from a client's text must not outgrow what the client accepts).
 grpc::Status ToGrpc(const absl::Status& s) {
   if (s.ok()) return grpc::Status::OK;
-  return grpc::Status(static_cast<grpc::StatusCode>(s.code()), std::string(s.message()));
+  return grpc::Status(static_cast<grpc::StatusCode>(s.code()), BoundForClient(s.message()));
 }
 
 google::protobuf::Duration ProtoDuration(absl::Duration d) {

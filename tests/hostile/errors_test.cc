@@ -75,6 +75,49 @@ TEST(HostileErrors, LongClientTextComesBackQuotedShortAndEscaped) {
                      grpc::StatusCode::INVALID_ARGUMENT);
 }
 
+// Whatever a refusal echoes of what the client sent, and however its
+// message was built, it reaches the client as the service's own error:
+// its code, not gRPC's refusal of an oversized header, and short.
+void ExpectBoundedRefusal(const grpc::Status& status, grpc::StatusCode code) {
+  EXPECT_EQ(status.error_code(), code) << status.error_message().substr(0, 200);
+  EXPECT_LE(status.error_message().size(), 1200u) << status.error_message().substr(0, 200);
+}
+
+TEST(HostileErrors, EveryRefusalFitsWhatTheClientAcceptsWhateverTextItEchoes) {
+  HostileServer server;
+  server.Start({});
+  v1::DescribeDomainRequest describe;
+  v1::DomainDescription described;
+  describe.set_domain("tiger");
+  describe.set_params("accuracy=" + kLong);
+  ExpectBoundedRefusal(server.stub().DescribeDomain(server.Context().get(), describe, &described),
+                       grpc::StatusCode::INVALID_ARGUMENT);
+  describe.set_params("rollout=" + kLong);
+  ExpectBoundedRefusal(server.stub().DescribeDomain(server.Context().get(), describe, &described),
+                       grpc::StatusCode::INVALID_ARGUMENT);
+  // Inline .pomdp texts whose parse errors echo a long token: a keyword, a
+  // state's name, a number, a value of discount.
+  describe.set_domain("pomdp_file");
+  describe.set_params("");
+  const std::string head = "discount: 0.95\nvalues: reward\nstates: 2\nactions: 2\nobservations: 2\n";
+  for (const std::string& text :
+       {kLong + ": 1\n", head + "T: " + kLong + " : 0 : 0 1.0\n",
+        "discount: " + std::string(8000, '9') + "\n", head + "start: " + kLong + "\n",
+        "states: " + kLong + "\n"}) {
+    SCOPED_TRACE(text.substr(0, 40));
+    describe.set_model_text(text);
+    ExpectBoundedRefusal(
+        server.stub().DescribeDomain(server.Context().get(), describe, &described),
+        grpc::StatusCode::INVALID_ARGUMENT);
+    v1::CreateSessionRequest create;
+    create.set_domain("pomdp_file");
+    create.set_model_text(text);
+    v1::Session session;
+    ExpectBoundedRefusal(server.stub().CreateSession(server.Context().get(), create, &session),
+                         grpc::StatusCode::INVALID_ARGUMENT);
+  }
+}
+
 TEST(HostileErrors, ErrorsNameModelFilesAsTheClientDidNeverWhereTheServerKeepsThem) {
   HostileServer server;
   const std::string models = server.dir() / "models";
