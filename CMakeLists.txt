@@ -1,5 +1,8 @@
 cmake_minimum_required(VERSION 3.25)
-project(pomcpe LANGUAGES CXX)
+# The SDK's version: find_package(pomcpe 3 CONFIG) takes any 3.x (the
+# installed pomcpe-config-version.cmake says so); the plugin ABI has its own
+# number (include/pomcpe/plugin.h).
+project(pomcpe VERSION 3.0.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -111,8 +114,18 @@ install(TARGETS pomcpe pomcpe-server pomcpe-experiment pomcpe-load pomcpe-bench
   RUNTIME DESTINATION bin)
 install(FILES include/pomcpe/model.h include/pomcpe/random.h include/pomcpe/plugin.h
   DESTINATION include/pomcpe)
+include(CMakePackageConfigHelpers)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/pomcpe-config-version.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
 install(FILES cmake/pomcpe-config.cmake cmake/pomcpe_plugin.cmake
+  ${CMAKE_BINARY_DIR}/pomcpe-config-version.cmake
   DESTINATION lib/cmake/pomcpe)
+# What a newcomer is pointed at, beside the SDK: the example plugins' sources
+# (each a CMake project that builds against this prefix) and the classic
+# .pomdp models with their sources and reference values.
+install(DIRECTORY examples/plugins/tag examples/plugins/laser_tag
+  DESTINATION share/pomcpe/examples/plugins)
+install(DIRECTORY models/ DESTINATION share/pomcpe/models)
 
 enable_testing()
 add_subdirectory(tests)

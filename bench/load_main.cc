@@ -39,12 +39,13 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
-#include "absl/synchronization/mutex.h"
+#include "absl/base/thread_annotations.h"
 #include "bench/sample_stats.h"
 #include "client/connection.h"
 #include "domains/registry.h"
 #include "grpcpp/grpcpp.h"
 #include "planner/planner.h"
+#include "port/mutex.h"
 #include "port/provenance.h"
 #include "port/usage.h"
 #include "pomcpe/v1/planner_service.grpc.pb.h"
@@ -148,7 +149,7 @@ std::unique_ptr<pomcpe::Connection> Connect(const std::string& address) {
 }
 
 struct Totals {
-  absl::Mutex mu;
+  pomcpe::Mutex mu;
   std::vector<double> overshoot_ms ABSL_GUARDED_BY(mu);
   // The same without each session's first Plan, whose tree grows into fresh
   // memory while gRPC starts threads for the new calls: the steady state.
@@ -163,7 +164,7 @@ struct Totals {
   std::map<std::string, int64_t> errors ABSL_GUARDED_BY(mu);
 
   void Error(const std::string& what, const grpc::Status& s) {
-    absl::MutexLock lock(&mu);
+    pomcpe::MutexLock lock(&mu);
     ++errors[absl::StrCat(what, ": ", s.error_code(), " ", s.error_message())];
   }
 };
@@ -218,7 +219,7 @@ void RunSession(pomcpe::Connection* client, const pomcpe::Model& world, int inde
     const double wall_ms =
         std::chrono::duration<double, std::milli>(Clock::now() - sent).count();
     if (deadline_ms > 0) {
-      absl::MutexLock lock(&totals->mu);
+      pomcpe::MutexLock lock(&totals->mu);
       totals->lateness_ms.push_back(wall_ms - deadline_ms);
       if (s.error_code() == grpc::StatusCode::DEADLINE_EXCEEDED) {
         ++totals->deadline_missed;
@@ -230,7 +231,7 @@ void RunSession(pomcpe::Connection* client, const pomcpe::Model& world, int inde
       continue;
     }
     {
-      absl::MutexLock lock(&totals->mu);
+      pomcpe::MutexLock lock(&totals->mu);
       const double overshoot_ms = wall_ms - absl::ToDoubleMilliseconds(budget);
       totals->overshoot_ms.push_back(overshoot_ms);
       if (!first_plan) totals->later_overshoot_ms.push_back(overshoot_ms);
@@ -253,7 +254,7 @@ void RunSession(pomcpe::Connection* client, const pomcpe::Model& world, int inde
     if (!s.ok()) {
       totals->Error("Advance", s);
     } else {
-      absl::MutexLock lock(&totals->mu);
+      pomcpe::MutexLock lock(&totals->mu);
       totals->advance_ms.push_back(
           std::chrono::duration<double, std::milli>(Clock::now() - advance_sent).count());
     }
@@ -518,7 +519,7 @@ int main(int argc, char** argv) {
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
   const double rss_after = RssAfterDeletions(pid);
 
-  absl::MutexLock lock(&totals.mu);
+  pomcpe::MutexLock lock(&totals.mu);
   int64_t errors = 0;
   for (const auto& [what, n] : totals.errors) errors += n;
   const double p50 = Percentile(totals.overshoot_ms, 0.5);

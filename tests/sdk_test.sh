@@ -16,15 +16,38 @@ bin=$build_dir/bin
 prefix=$tmp/prefix
 cmake --install "$build_dir" --prefix "$prefix" >"$tmp/install.log" || fail "install: $(cat "$tmp/install.log")"
 for f in include/pomcpe/model.h include/pomcpe/random.h include/pomcpe/plugin.h \
-         lib/cmake/pomcpe/pomcpe-config.cmake bin/pomcpe-server bin/pomcpe; do
+         lib/cmake/pomcpe/pomcpe-config.cmake lib/cmake/pomcpe/pomcpe-config-version.cmake \
+         bin/pomcpe-server bin/pomcpe share/pomcpe/examples/plugins/tag/CMakeLists.txt \
+         share/pomcpe/examples/plugins/laser_tag/laser_tag.cc share/pomcpe/models/tiger.95.pomdp \
+         share/pomcpe/models/SOURCES.md; do
   [ -e "$prefix/$f" ] || fail "the install has no $f"
+done
+
+# The SDK says its version: 3.x answers find_package(pomcpe 3), not 4.
+mkdir -p "$tmp/version"
+for want in 3 4; do
+  printf '%s\n' 'cmake_minimum_required(VERSION 3.25)' 'project(probe LANGUAGES CXX)' \
+    "find_package(pomcpe $want CONFIG REQUIRED)" 'message(STATUS "pomcpe version ${pomcpe_VERSION}")' \
+    >"$tmp/version/CMakeLists.txt"
+  rc=0
+  cmake -S "$tmp/version" -B "$tmp/version/build-$want" -DCMAKE_PREFIX_PATH="$prefix" \
+    >"$tmp/version/$want.log" 2>&1 || rc=$?
+  if [ "$want" = 3 ]; then
+    [ "$rc" -eq 0 ] || fail "find_package(pomcpe 3): $(cat "$tmp/version/$want.log")"
+    grep -q "pomcpe version 3\." "$tmp/version/$want.log" ||
+      fail "no version: $(cat "$tmp/version/$want.log")"
+  else
+    [ "$rc" -ne 0 ] || fail "find_package(pomcpe 4) found the 3.x SDK"
+  fi
 done
 
 # The flags of the build under test (a sanitizer build's), so the plugins
 # match the server that loads them.
 flags=$(sed -n 's/^CMAKE_CXX_FLAGS:[A-Z]*=//p' "$build_dir/CMakeCache.txt")
+# The examples as the prefix holds them, built with no build type, as their
+# READMEs' commands are written: optimised all the same.
 for example in tag laser_tag; do
-  cp -r "$source_dir/examples/plugins/$example" "$tmp/$example-src"
+  cp -r "$prefix/share/pomcpe/examples/plugins/$example" "$tmp/$example-src"
   cmake -S "$tmp/$example-src" -B "$tmp/$example-build" -G Ninja -DCMAKE_PREFIX_PATH="$prefix" \
     -DCMAKE_CXX_FLAGS="$flags" >"$tmp/configure.log" 2>&1 ||
     fail "configure $example: $(cat "$tmp/configure.log")"
@@ -33,6 +56,8 @@ for example in tag laser_tag; do
   [ -f "$tmp/$example-build/$example.so" ] || fail "no $example.so: $(cat "$tmp/build.log")"
   grep -q "$source_dir" "$tmp/$example-build/build.ninja" &&
     fail "the $example plugin's build reads the source tree"
+  grep -q -- "-O2" "$tmp/$example-build/build.ninja" ||
+    fail "the $example plugin built without a build type is not optimised"
 done
 plugin=$tmp/tag-build/tag.so
 laser=$tmp/laser_tag-build/laser_tag.so

@@ -8,6 +8,6 @@ cmake_minimum_required(VERSION 3.16)
 project(pomcpe_laser_tag_plugin LANGUAGES CXX)
 
 if(NOT TARGET pomcpe::model)
-  find_package(pomcpe CONFIG REQUIRED)
+  find_package(pomcpe 3 CONFIG REQUIRED)
 endif()
 pomcpe_add_domain_plugin(laser_tag laser_tag.cc)

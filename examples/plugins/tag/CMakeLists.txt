@@ -7,6 +7,6 @@
 cmake_minimum_required(VERSION 3.16)
 project(pomcpe_tag_plugin LANGUAGES CXX)
 if(NOT TARGET pomcpe::model)
-  find_package(pomcpe CONFIG REQUIRED)
+  find_package(pomcpe 3 CONFIG REQUIRED)
 endif()
 pomcpe_add_domain_plugin(tag tag.cc)
