@@ -11,7 +11,7 @@
 //   pomcpe advance SESSION ACTION OBSERVATION     (names, or numbers as indices)
 //   pomcpe belief SESSION [--top_k=10]
 //   pomcpe tree SESSION [--depth=2 --min_visits=N --max_nodes=200 --format=text|json|dot]
-//   pomcpe sessions [SESSION...]                  (a server lists only the sessions named)
+//   pomcpe sessions SESSION...                    (a server lists only the sessions named)
 //   pomcpe delete SESSION
 //   pomcpe health
 //   pomcpe run --domain=long_hallway --params=k1=1,k2=1 --episodes=100 --parallel=4
@@ -39,6 +39,7 @@
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
+#include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
@@ -52,6 +53,7 @@
 #include "experiment/run_flags.h"
 #include "experiment/runner.h"
 #include "port/mutex.h"
+#include "port/quote.h"
 #include "port/usage.h"
 #include "google/protobuf/util/json_util.h"
 #include "google/protobuf/util/time_util.h"
@@ -446,6 +448,16 @@ int Health(Connection& client) {
   return serving ? 0 : 1;
 }
 
+// Whether the server lists `domain` (false too when it cannot be asked).
+bool ServerServes(Connection& client, const std::string& domain) {
+  v1::ListDomainsResponse listed;
+  if (!client.api().ListDomains(client.Context().get(), {}, &listed).ok()) return false;
+  for (const v1::DomainInfo& d : listed.domains()) {
+    if (d.name() == domain) return true;
+  }
+  return false;
+}
+
 int Run(Connection& client) {
   // `run` plays the world with its own copy of the model: a plugin's domain
   // needs the plugin here as on the server.
@@ -473,7 +485,15 @@ int Run(Connection& client) {
       text.empty() ? pomcpe::MakeModel(config.domain, config.params)
                    : pomcpe::MakePomdpModelFromText(config.params, text,
                                                     absl::GetFlag(FLAGS_model_file));
-  if (!model.ok()) return Fail(model.status());
+  if (!model.ok()) {
+    if (model.status().code() == absl::StatusCode::kNotFound && ServerServes(client, config.domain)) {
+      return Fail(absl::NotFoundError(absl::StrCat(
+          "the server serves domain ", pomcpe::Quote(config.domain),
+          ", but `pomcpe run` simulates the world here with its own copy of the model: load the "
+          "same plugin here too (--domain_plugins=PATH or $POMCPE_DOMAIN_PLUGINS)")));
+    }
+    return Fail(model.status());
+  }
   v1::PlanRequest plan;
   plan.set_max_simulations(config.sims_per_step);
   *plan.mutable_time_budget() =
@@ -551,7 +571,7 @@ int Run(Connection& client) {
 using Arguments = std::vector<std::string>;
 struct Command {
   const char* name;
-  int arguments;       // how many; -1: any number
+  int arguments;       // how many; -1: one or more
   const char* syntax;  // its arguments as the usage shows them
   int (*run)(Connection& client, const Arguments& args);
 };
@@ -564,7 +584,7 @@ constexpr Command kCommands[] = {
      [](Connection& c, const Arguments& a) { return Advance(c, a[0], a[1], a[2]); }},
     {"belief", 1, "SESSION", [](Connection& c, const Arguments& a) { return Belief(c, a[0]); }},
     {"tree", 1, "SESSION", [](Connection& c, const Arguments& a) { return Tree(c, a[0]); }},
-    {"sessions", -1, "[SESSION...]", [](Connection& c, const Arguments& a) { return Sessions(c, a); }},
+    {"sessions", -1, "SESSION...", [](Connection& c, const Arguments& a) { return Sessions(c, a); }},
     {"delete", 1, "SESSION", [](Connection& c, const Arguments& a) { return Delete(c, a[0]); }},
     {"health", 0, "", [](Connection& c, const Arguments&) { return Health(c); }},
     {"run", 0, "(flags only)", [](Connection& c, const Arguments&) { return Run(c); }},
@@ -590,9 +610,28 @@ int main(int argc, char** argv) {
   const Arguments rest(args.begin() + 2, args.end());
   for (const Command& command : kCommands) {
     if (name != command.name) continue;
-    if (command.arguments >= 0 && rest.size() != static_cast<size_t>(command.arguments)) {
+    const bool count_ok = command.arguments >= 0
+                              ? rest.size() == static_cast<size_t>(command.arguments)
+                              : !rest.empty();
+    if (!count_ok) {
       return Usage(absl::StrCat(name, " takes ",
-                                command.arguments == 0 ? "no arguments" : command.syntax));
+                                command.arguments == 0 ? "no arguments" : command.syntax,
+                                absl::StartsWith(command.syntax, "SESSION")
+                                    ? " (the handles ID:TOKEN that `pomcpe create` printed: a "
+                                      "server lists and serves only the sessions whose tokens "
+                                      "a call carries)"
+                                    : ""));
+    }
+    // A SESSION is a handle ID:TOKEN; an id alone would be refused by the
+    // server for want of the token, which says less about what to type.
+    if (absl::StartsWith(command.syntax, "SESSION")) {
+      const size_t handles = command.arguments < 0 ? rest.size() : 1;
+      for (size_t i = 0; i < handles; ++i) {
+        if (SessionHandle::Parse(rest[i]).token.empty()) {
+          return Usage(absl::StrCat("SESSION is the handle ID:TOKEN that `pomcpe create` "
+                                    "printed; ", pomcpe::Quote(rest[i]), " has no token"));
+        }
+      }
     }
     std::unique_ptr<Connection> connection = ConnectOrDie();
     return command.run(*connection, rest);

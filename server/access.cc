@@ -48,7 +48,8 @@ absl::Status CheckSessionToken(const std::vector<std::string>& presented,
                                const std::string& token_sha256) {
   if (presented.empty()) {
     return absl::UnauthenticatedError(absl::StrFormat(
-        "this call needs the session's token (from CreateSession) in metadata '%s'",
+        "this call needs the session's token (from CreateSession) in metadata '%s'; the CLI "
+        "takes the session as the handle ID:TOKEN that `pomcpe create` prints",
         kSessionTokenKey));
   }
   bool match = false;

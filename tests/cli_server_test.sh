@@ -24,8 +24,22 @@ help_names pomcpe server json budget retry_for episodes
 help_names pomcpe-experiment domain episodes grid seed trace tree_dot
 help_names pomcpe-load sessions budget_ms deadline_ms overshoot_samples
 
-start_server --v=1 --models_dir="$models"
+tag=$(dirname "$bin")/examples/plugins/tag/tag.so
+start_server --v=1 --models_dir="$models" --domain_plugins="$tag"
 cli() { timeout 60 "$bin/pomcpe" --server="$address" "$@"; }
+
+# What a newcomer types wrong is answered with what to type instead: a
+# session by its id alone, `sessions` with nothing to list, and `run` on a
+# plugin's domain the client has not loaded (it simulates the world itself).
+out=$(cli plan 0123456789abcdef0123456789abcdef 2>&1) && fail "a session without its token: $out"
+grep -q 'SESSION is the handle ID:TOKEN' <<<"$out" || fail "a session without its token: $out"
+out=$(cli sessions 2>&1) && fail "sessions without a handle: $out"
+grep -q 'sessions takes SESSION... (the handles ID:TOKEN' <<<"$out" || fail "sessions: $out"
+out=$(cli run --domain=tag --episodes=1 --sims_per_step=10 2>&1) && fail "run without the plugin: $out"
+grep -q "the server serves domain 'tag'.*--domain_plugins=PATH" <<<"$out" ||
+  fail "run without the plugin: $out"
+cli run --domain=tag --domain_plugins="$tag" --episodes=1 --sims_per_step=50 --max_steps=5 \
+  >/dev/null || fail "run with the plugin"
 
 [ "$(cli health)" = SERVING ] || fail "health"
 cli domains | grep -q '^long_hallway:' || fail "domains"
@@ -53,16 +67,19 @@ for world in R L; do
   grep -Eq "^ +0\.(4|5)[0-9]{3}  $world/E/west$" <<<"$belief" || fail "belief lacks $world/E/west: $belief"
 done
 cli sessions "$session" | grep -q "${session%%:*}" || fail "sessions"
-[ -z "$(cli sessions | tail -n +2)" ] || fail "sessions without a token listed some"
+# An id without its token is a usage error (exit 2) that says what to pass;
+# the server's own refusal of a call without the token is UNAUTHENTICATED
+# (tests/service_access_test.cc).
 set +e
 cli plan "${session%%:*}" --budget=10ms 2>"$tmp/e0"; rc0=$?
 set -e
-[ $rc0 -eq 1 ] && grep -q UNAUTHENTICATED "$tmp/e0" || fail "an id without its token: $rc0 $(cat "$tmp/e0")"
+[ $rc0 -eq 2 ] && grep -q 'SESSION is the handle ID:TOKEN' "$tmp/e0" ||
+  fail "an id without its token: $rc0 $(cat "$tmp/e0")"
 
 # Errors: status code and message on stderr, exit 1; the session unchanged.
 set +e
 cli advance "$session" jump walls_none 2>"$tmp/e1"; rc1=$?
-cli plan nosuchsession --budget=10ms 2>"$tmp/e2"; rc2=$?
+cli plan nosuchsession:nosuchtoken --budget=10ms 2>"$tmp/e2"; rc2=$?
 cli plan "$session" --budget=-1s 2>"$tmp/e3"; rc3=$?
 cli bogus 2>/dev/null; rc4=$?
 set -e
