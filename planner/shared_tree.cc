@@ -39,7 +39,10 @@ namespace pomcpe {
 
 // The tree's lock. A simulation holds it for a few microseconds, far less
 // than a futex sleep and wake-up cost: a waiter spins (and yields after a
-// while, in case the holder lost its core).
+// while, in case the holder lost its core). The one lock in the project that
+// is not port/mutex.h's Mutex, whose every lock and unlock takes a
+// std::mutex and may sleep; what it guards, the tree, is reached only
+// through TreeSearch's phase functions, each called with it held.
 class TreeLock {
  public:
   void lock() {
