@@ -37,4 +37,27 @@ add_custom_command(
           ${PROJECT_SOURCE_DIR}/proto/pomcpe/v1/summary.proto
   COMMENT "protoc (python) pomcpe/v1"
   VERBATIM)
-add_custom_target(pomcpe_python ALL DEPENDS ${PY_PROTO_OUTPUTS})
+# The package `pomcpe` is assembled in build/python: the client
+# (client/python/pomcpe/) beside the stubs generated into pomcpe/v1/, so that
+# build/python on sys.path, or the installed copy, is the whole package.
+set(PY_PACKAGE_SOURCES
+  ${CMAKE_CURRENT_SOURCE_DIR}/python/pomcpe/__init__.py
+  ${CMAKE_CURRENT_SOURCE_DIR}/python/pomcpe/client.py)
+set(PY_PACKAGE_OUTPUTS ${PY_OUT}/pomcpe/__init__.py ${PY_OUT}/pomcpe/client.py)
+add_custom_command(
+  OUTPUT ${PY_PACKAGE_OUTPUTS}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${PY_OUT}/pomcpe
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${PY_PACKAGE_SOURCES} ${PY_OUT}/pomcpe/
+  DEPENDS ${PY_PACKAGE_SOURCES}
+  COMMENT "python package pomcpe"
+  VERBATIM)
+add_custom_target(pomcpe_python ALL DEPENDS ${PY_PROTO_OUTPUTS} ${PY_PACKAGE_OUTPUTS})
+# Installed where Debian's /usr/bin/python3 looks under a prefix: on its
+# path as it is for the prefix /usr/local; under another prefix, PYTHONPATH
+# names PREFIX/lib/python3.X/dist-packages.
+execute_process(
+  COMMAND /usr/bin/python3 -c "import sys; print('lib/python%d.%d/dist-packages' % sys.version_info[:2])"
+  OUTPUT_VARIABLE POMCPE_PYTHON_DIR OUTPUT_STRIP_TRAILING_WHITESPACE)
+install(DIRECTORY ${PY_OUT}/pomcpe DESTINATION ${POMCPE_PYTHON_DIR}
+  FILES_MATCHING PATTERN "*.py" PATTERN "*.pyi")
+install(PROGRAMS python/examples/agent.py DESTINATION share/pomcpe/examples/python)

@@ -15,11 +15,10 @@ import urllib.request
 BIN, SOURCE = sys.argv[1], sys.argv[2]
 sys.argv = sys.argv[:1]
 sys.path.insert(0, os.path.join(BIN, "..", "python"))
-sys.path.insert(0, os.path.join(SOURCE, "client", "python"))
 
 import grpc  # noqa: E402
 from prometheus_client.parser import text_string_to_metric_families  # noqa: E402
-from pomcpe_client import PomcpeClient  # noqa: E402
+from pomcpe import PomcpeClient  # noqa: E402
 
 
 def scrape(url):

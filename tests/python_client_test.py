@@ -16,13 +16,12 @@ import unittest
 
 BIN, SOURCE = sys.argv[1], sys.argv[2]
 sys.argv = sys.argv[:1]
-sys.path.insert(0, os.path.join(BIN, "..", "python"))
-sys.path.insert(0, os.path.join(SOURCE, "client", "python"))
+sys.path.insert(0, os.path.join(BIN, "..", "python"))  # the package as the build assembles it
 
 import grpc  # noqa: E402
 from grpc_health.v1 import health_pb2, health_pb2_grpc  # noqa: E402
 from grpc_reflection.v1alpha import reflection_pb2, reflection_pb2_grpc  # noqa: E402
-from pomcpe_client import PomcpeClient  # noqa: E402
+from pomcpe import PomcpeClient  # noqa: E402
 
 
 class PythonClientTest(unittest.TestCase):
@@ -89,7 +88,7 @@ class PythonClientTest(unittest.TestCase):
              "--server=" + self.address, "--episodes=2", "--sims=3000", "--start=E",
              "--show_tree"],
             capture_output=True, text=True, timeout=120,
-            env=dict(os.environ, POMCPE_PYTHON_GEN=os.path.join(BIN, "..", "python")))
+            env=dict(os.environ, PYTHONPATH=os.path.join(BIN, "..", "python")))
         self.assertEqual(out.returncode, 0, out.stderr)
         self.assertIn("star in 2/2", out.stdout)
         self.assertIn("sessions left: 0", out.stdout)  # the agent cleaned up

@@ -99,6 +99,18 @@ grep -q 'unknown observation' <<<"$out" || fail "unknown observation message: $o
 cli run --domain=laser_tag --domain_plugins="$laser" --episodes=2 --sims_per_step=200 \
   --max_steps=20 --json >"$tmp/run.json" || fail "run laser_tag: $(cat "$tmp/run.json")"
 grep -q '"episodes":2' "$tmp/run.json" || fail "laser_tag run: $(cat "$tmp/run.json")"
+# The Python package as installed: the example agent from the prefix, in an
+# environment that holds nothing but the package's directory on the path.
+pydir=$(/usr/bin/python3 -c 'import sys; print("lib/python%d.%d/dist-packages" % sys.version_info[:2])')
+[ -f "$prefix/$pydir/pomcpe/__init__.py" ] && [ -f "$prefix/$pydir/pomcpe/v1/planner_service_pb2.py" ] ||
+  fail "the install has no Python package pomcpe in $pydir"
+agent=$(cd "$tmp" && env -i PATH=/usr/bin:/bin PYTHONPATH="$prefix/$pydir" /usr/bin/python3 \
+  "$prefix/share/pomcpe/examples/python/agent.py" --server="$address" --episodes=1 --sims=1000 2>&1) ||
+  fail "the installed agent: $agent"
+grep -q 'sessions left: 0' <<<"$agent" || fail "the installed agent: $agent"
+grep -q "$source_dir" <<<"$(env -i PATH=/usr/bin:/bin PYTHONPATH="$prefix/$pydir" /usr/bin/python3 -c \
+  'import pomcpe, pomcpe.v1.planner_service_pb2 as pb; print(pomcpe.__file__, pb.__file__)')" &&
+  fail "the installed package reads the source tree"
 stop_server
 
 # A plugin that is not there stops the server before it serves.

@@ -31,8 +31,7 @@ cli health --tls_ca=other.pem >/dev/null 2>&1 && fail "a client that does not tr
 import sys, os
 bin_dir, source, address = sys.argv[1:]
 sys.path.insert(0, os.path.join(bin_dir, "..", "python"))
-sys.path.insert(0, os.path.join(source, "client", "python"))
-from pomcpe_client import PomcpeClient
+from pomcpe import PomcpeClient
 client = PomcpeClient(address, timeout_s=10, tls_ca="ca.pem")
 assert [d.name for d in client.list_domains()][0] == "long_hallway"
 client.close()

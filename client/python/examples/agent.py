@@ -15,15 +15,13 @@ import os
 import random
 import sys
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.dirname(HERE))  # pomcpe_client
-for build in (os.environ.get("POMCPE_PYTHON_GEN"),
-              os.path.join(HERE, "..", "..", "..", "build", "python")):
-    if build and os.path.isdir(build):
-        sys.path.insert(0, os.path.abspath(build))
-        break
-
-from pomcpe_client import PomcpeClient  # noqa: E402
+try:
+    from pomcpe import PomcpeClient  # installed: cmake --install
+except ImportError:
+    # In the source tree: the package as the build assembles it.
+    HERE = os.path.dirname(os.path.abspath(__file__))
+    sys.path.insert(0, os.path.join(HERE, "..", "..", "..", "build", "python"))
+    from pomcpe import PomcpeClient  # noqa: E402
 
 NORTH, EAST, SOUTH, WEST = range(4)
 DX = (0, 1, 0, -1)
