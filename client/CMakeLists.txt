@@ -43,15 +43,31 @@ add_custom_command(
 set(PY_PACKAGE_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/python/pomcpe/__init__.py
   ${CMAKE_CURRENT_SOURCE_DIR}/python/pomcpe/client.py)
-set(PY_PACKAGE_OUTPUTS ${PY_OUT}/pomcpe/__init__.py ${PY_OUT}/pomcpe/client.py)
+set(PY_PACKAGE_OUTPUTS ${PY_OUT}/pomcpe/__init__.py ${PY_OUT}/pomcpe/client.py
+  ${PY_OUT}/pomcpe/v1/__init__.py ${PY_OUT}/pyproject.toml)
 add_custom_command(
   OUTPUT ${PY_PACKAGE_OUTPUTS}
   COMMAND ${CMAKE_COMMAND} -E make_directory ${PY_OUT}/pomcpe
   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${PY_PACKAGE_SOURCES} ${PY_OUT}/pomcpe/
-  DEPENDS ${PY_PACKAGE_SOURCES}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${PY_OUT}/pomcpe/v1
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/python/pomcpe/v1/__init__.py
+          ${PY_OUT}/pomcpe/v1/__init__.py
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/python/pyproject.toml
+          ${PY_OUT}/pyproject.toml
+  DEPENDS ${PY_PACKAGE_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/python/pomcpe/v1/__init__.py
+          ${CMAKE_CURRENT_SOURCE_DIR}/python/pyproject.toml
   COMMENT "python package pomcpe"
   VERBATIM)
 add_custom_target(pomcpe_python ALL DEPENDS ${PY_PROTO_OUTPUTS} ${PY_PACKAGE_OUTPUTS})
+# The wheel, on request (PEP 517's build_wheel hook of setuptools, called
+# directly: no pip, nothing downloaded).
+add_custom_target(pomcpe_python_wheel
+  COMMAND /usr/bin/python3 -c
+          "from setuptools import build_meta; print(build_meta.build_wheel('dist'))"
+  WORKING_DIRECTORY ${PY_OUT}
+  DEPENDS pomcpe_python
+  COMMENT "python wheel pomcpe"
+  VERBATIM)
 # Installed where Debian's /usr/bin/python3 looks under a prefix: on its
 # path as it is for the prefix /usr/local; under another prefix, PYTHONPATH
 # names PREFIX/lib/python3.X/dist-packages.

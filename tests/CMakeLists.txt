@@ -56,6 +56,10 @@ add_test(NAME CliAndServer.EndToEndThroughTheBinaries
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_server_test.sh ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(CliAndServer.EndToEndThroughTheBinaries PROPERTIES TIMEOUT 300)
 
+add_test(NAME PythonClient.TheWheelAloneHoldsThePackageAndPlaysAStep
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python_wheel_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(PythonClient.TheWheelAloneHoldsThePackageAndPlaysAStep PROPERTIES TIMEOUT 300)
+
 add_test(NAME Results.TheTablesAndTheirPassRuleGiveWhatTheRowsSay
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/results_test.py ${PROJECT_SOURCE_DIR})
 
