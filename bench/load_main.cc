@@ -41,7 +41,7 @@
 #include "absl/strings/str_join.h"
 #include "absl/base/thread_annotations.h"
 #include "bench/sample_stats.h"
-#include "client/connection.h"
+#include "pomcpe/client/connection.h"
 #include "domains/registry.h"
 #include "grpcpp/grpcpp.h"
 #include "planner/planner.h"

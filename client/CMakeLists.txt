@@ -1,8 +1,23 @@
-# What C++ clients share (client/connection.h): the CLI, pomcpe-load, tests.
-add_library(pomcpe_client connection.cc)
-target_include_directories(pomcpe_client PUBLIC ${PROJECT_SOURCE_DIR})
+# What C++ clients share (include/pomcpe/client/: the connection and a
+# session's calls): the CLI, pomcpe-load, the tests, and a remote agent,
+# to which cmake --install gives it as pomcpe::client with the generated
+# stubs as pomcpe::proto (find_package(pomcpe 3 CONFIG COMPONENTS client)).
+add_library(pomcpe_client connection.cc session.cc)
+target_include_directories(pomcpe_client PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(pomcpe_client PUBLIC pomcpe_proto gRPC::grpc++ absl::statusor absl::time
   absl::strings)
+set_target_properties(pomcpe_client PROPERTIES EXPORT_NAME client)
+set_target_properties(pomcpe_proto PROPERTIES EXPORT_NAME proto)
+install(TARGETS pomcpe_client pomcpe_proto EXPORT pomcpe-client ARCHIVE DESTINATION lib)
+install(EXPORT pomcpe-client NAMESPACE pomcpe:: DESTINATION lib/cmake/pomcpe
+  FILE pomcpe-client-targets.cmake)
+install(FILES ${PROJECT_SOURCE_DIR}/include/pomcpe/client/connection.h
+  ${PROJECT_SOURCE_DIR}/include/pomcpe/client/session.h DESTINATION include/pomcpe/client)
+install(DIRECTORY ${PROTO_GEN_DIR}/pomcpe/v1 DESTINATION include/pomcpe
+  FILES_MATCHING PATTERN "*.pb.h")
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/examples/agents/cpp
+  DESTINATION share/pomcpe/examples/agents)
 
 add_library(pomcpe_remote_planner remote_planner.cc)
 target_link_libraries(pomcpe_remote_planner PUBLIC pomcpe_client pomcpe_experiment)

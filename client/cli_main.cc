@@ -45,7 +45,7 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "absl/time/time.h"
-#include "client/connection.h"
+#include "pomcpe/client/connection.h"
 #include "client/remote_planner.h"
 #include "domains/plugins.h"
 #include "domains/registry.h"
@@ -494,11 +494,6 @@ int Run(Connection& client) {
     }
     return Fail(model.status());
   }
-  v1::PlanRequest plan;
-  plan.set_max_simulations(config.sims_per_step);
-  *plan.mutable_time_budget() =
-      TimeUtil::NanosecondsToDuration(absl::ToInt64Nanoseconds(config.time_per_step));
-
   std::unique_ptr<pomcpe::HistoryFile> history;
   if (const std::string path = absl::GetFlag(FLAGS_history_out); !path.empty()) {
     history = std::make_unique<pomcpe::HistoryFile>(path);
@@ -523,25 +518,20 @@ int Run(Connection& client) {
         request.set_params(config.params);
         request.set_model_text(text);
         *request.mutable_planner() = pomcpe::ConfigFromOptions(options, config.variant);
-        v1::Session session;
-        // Retried too: an answer lost with a replica leaves a session that
-        // nobody uses, which the idle timeout removes.
-        grpc::Status s = client.Retry({}, [&](grpc::ClientContext* context) {
-          return client.api().CreateSession(context, request, &session);
-        });
-        if (!s.ok()) {
-          return absl::Status(static_cast<absl::StatusCode>(s.error_code()),
-                              absl::StrCat("CreateSession: ", s.error_message()));
+        absl::StatusOr<pomcpe::RemoteSession> session = pomcpe::RemoteSession::Create(client, request);
+        if (!session.ok()) {
+          return absl::Status(session.status().code(),
+                              absl::StrCat("CreateSession: ", session.status().message()));
         }
         {
           pomcpe::MutexLock lock(&resolved.mu);
-          if (!resolved.planner.has_value()) resolved.planner = session.planner();
+          if (!resolved.planner.has_value()) resolved.planner = session->created().planner();
         }
         pomcpe::RemotePlannerOptions remote_options;
         remote_options.keep_session = absl::GetFlag(FLAGS_keep_sessions);
         remote_options.history = history.get();
-        pomcpe::RemotePlanner remote(client, SessionHandle::Of(session).ToString(), plan,
-                                     remote_options);
+        pomcpe::RemotePlanner remote(client, *std::move(session), config.time_per_step,
+                                     config.sims_per_step, remote_options);
         return pomcpe::PlayEpisode(**model, remote, config.max_steps,
                                    pomcpe::WorldSeed(config.seed, i));
       },

@@ -1,6 +1,6 @@
 // Copyright 2026 The pomcpe Authors.
 
-#include "client/connection.h"
+#include "pomcpe/client/connection.h"
 
 #include <algorithm>
 #include <atomic>

@@ -12,10 +12,6 @@ namespace {
 
 using google::protobuf::util::TimeUtil;
 
-absl::Status ToAbsl(const grpc::Status& s) {
-  return absl::Status(static_cast<absl::StatusCode>(s.error_code()), s.error_message());
-}
-
 }  // namespace
 
 void HistoryFile::Write(const std::string& id, const std::vector<std::string>& steps) {
@@ -32,53 +28,40 @@ void DeleteQuietly(Connection& client, const SessionHandle& session) {
   (void)client.api().DeleteSession(client.Context({session.token}).get(), request, &r);
 }
 
-RemotePlanner::RemotePlanner(Connection& client, std::string session, v1::PlanRequest plan,
+RemotePlanner::RemotePlanner(Connection& client, RemoteSession session,
+                             absl::Duration time_budget, int64_t max_simulations,
                              RemotePlannerOptions options)
     : client_(client),
-      session_(SessionHandle::Parse(session)),
-      plan_(std::move(plan)),
-      options_(options) {
-  plan_.set_session_id(session_.id);
-}
+      session_(std::move(session)),
+      time_budget_(time_budget),
+      max_simulations_(max_simulations),
+      options_(options) {}
 
 RemotePlanner::~RemotePlanner() {
-  if (options_.history != nullptr) options_.history->Write(session_.id, steps_taken_);
-  if (!options_.keep_session) DeleteQuietly(client_, session_);
+  if (options_.history != nullptr) options_.history->Write(session_.handle().id, steps_taken_);
+  if (!options_.keep_session) DeleteQuietly(client_, session_.handle());
 }
 
 absl::StatusOr<PlanResult> RemotePlanner::Plan() {
-  v1::PlanResponse r;
-  grpc::Status s = client_.Retry({session_.token}, [&](grpc::ClientContext* context) {
-    return client_.api().Plan(context, plan_, &r);
-  });
-  if (!s.ok()) return ToAbsl(s);
+  absl::StatusOr<v1::PlanResponse> r = session_.Plan(time_budget_, max_simulations_);
+  if (!r.ok()) return r.status();
   PlanResult out;
-  out.best_action = r.best_action();
-  out.simulations = r.simulations();
-  out.elapsed = absl::Nanoseconds(TimeUtil::DurationToNanoseconds(r.elapsed()));
-  out.nodes = r.nodes();
-  out.max_depth = r.max_depth();
-  for (const v1::ActionStatistics& a : r.actions()) {
+  out.best_action = r->best_action();
+  out.simulations = r->simulations();
+  out.elapsed = absl::Nanoseconds(TimeUtil::DurationToNanoseconds(r->elapsed()));
+  out.nodes = r->nodes();
+  out.max_depth = r->max_depth();
+  for (const v1::ActionStatistics& a : r->actions()) {
     out.actions.push_back({a.action(), a.visits(), a.q(), a.dh(), a.max_dh()});
   }
   return out;
 }
 
 absl::Status RemotePlanner::Advance(int action, int observation) {
-  v1::AdvanceRequest request;
-  request.set_session_id(session_.id);
-  request.set_action_index(action);
-  request.set_observation_index(observation);
-  request.set_step(steps_);
-  v1::AdvanceResponse r;
-  absl::Status s = ToAbsl(client_.Retry({session_.token}, [&](grpc::ClientContext* context) {
-    return client_.api().Advance(context, request, &r);
-  }));
-  if (s.ok()) {
-    steps_ = r.steps();
-    steps_taken_.push_back(absl::StrCat(action, ":", observation));
-  }
-  return s;
+  absl::StatusOr<v1::AdvanceResponse> r = session_.Advance(action, observation);
+  if (!r.ok()) return r.status();
+  steps_taken_.push_back(absl::StrCat(action, ":", observation));
+  return absl::OkStatus();
 }
 
 }  // namespace pomcpe

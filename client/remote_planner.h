@@ -15,7 +15,8 @@
 #include "absl/base/thread_annotations.h"
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
-#include "client/connection.h"
+#include "pomcpe/client/connection.h"
+#include "pomcpe/client/session.h"
 #include "experiment/runner.h"
 #include "port/mutex.h"
 #include "pomcpe/v1/planner_service.pb.h"
@@ -49,11 +50,10 @@ struct RemotePlannerOptions {
 
 class RemotePlanner final : public EpisodePlanner {
  public:
-  // `session` is the handle ID:TOKEN that CreateSession's answer makes
-  // (SessionHandle); `plan` the request of every Plan (its session id is
-  // set here). Calls go through `client`'s retries.
-  RemotePlanner(Connection& client, std::string session, pomcpe::v1::PlanRequest plan,
-                RemotePlannerOptions options);
+  // `session` is the one to plan with; every Plan asks for `time_budget`
+  // and/or `max_simulations`. Calls go through `client`'s retries.
+  RemotePlanner(Connection& client, RemoteSession session, absl::Duration time_budget,
+                int64_t max_simulations, RemotePlannerOptions options);
   ~RemotePlanner() override;
 
   absl::StatusOr<PlanResult> Plan() override;
@@ -64,10 +64,10 @@ class RemotePlanner final : public EpisodePlanner {
 
  private:
   Connection& client_;
-  SessionHandle session_;
-  pomcpe::v1::PlanRequest plan_;
+  RemoteSession session_;
+  absl::Duration time_budget_;
+  int64_t max_simulations_;
   RemotePlannerOptions options_;
-  int steps_ = 0;                         // Advance calls applied so far
   std::vector<std::string> steps_taken_;  // "action:observation" per step
 };
 

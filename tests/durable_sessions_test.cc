@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
-#include "client/connection.h"
+#include "pomcpe/client/connection.h"
 #include "domains/registry.h"
 #include "grpcpp/grpcpp.h"
 #include "gtest/gtest.h"

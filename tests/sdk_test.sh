@@ -99,6 +99,19 @@ grep -q 'unknown observation' <<<"$out" || fail "unknown observation message: $o
 cli run --domain=laser_tag --domain_plugins="$laser" --episodes=2 --sims_per_step=200 \
   --max_steps=20 --json >"$tmp/run.json" || fail "run laser_tag: $(cat "$tmp/run.json")"
 grep -q '"episodes":2' "$tmp/run.json" || fail "laser_tag run: $(cat "$tmp/run.json")"
+# The C++ client library as installed (pomcpe::client): the example agent
+# built from the prefix alone plays Tiger against the server.
+cp -r "$prefix/share/pomcpe/examples/agents/cpp" "$tmp/agent-src"
+cmake -S "$tmp/agent-src" -B "$tmp/agent-build" -G Ninja -DCMAKE_PREFIX_PATH="$prefix" \
+  -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags" >"$tmp/agent.log" 2>&1 ||
+  fail "configure the C++ agent: $(cat "$tmp/agent.log")"
+cmake --build "$tmp/agent-build" >"$tmp/agent.log" 2>&1 || fail "build the C++ agent: $(cat "$tmp/agent.log")"
+grep -q "$source_dir" "$tmp/agent-build/build.ninja" && fail "the C++ agent's build reads the source tree"
+played=$("$tmp/agent-build/tiger_agent" --server="$address" --episodes=2 --steps=8 --sims=500) ||
+  fail "the C++ agent: $played"
+grep -q '^episode 1: return .* in 8 steps$' <<<"$played" || fail "the C++ agent: $played"
+grep -q '^doors: ' <<<"$played" || fail "the C++ agent: $played"
+
 # The Python package as installed: the example agent from the prefix, in an
 # environment that holds nothing but the package's directory on the path.
 pydir=$(/usr/bin/python3 -c 'import sys; print("lib/python%d.%d/dist-packages" % sys.version_info[:2])')

@@ -1,10 +1,11 @@
 // Copyright 2026 The pomcpe Authors.
 //
 // What every C++ client of pomcpe-server needs (the CLI, the load
-// generator, the tests): a channel with its credentials, call contexts that
-// carry the server's auth token and session tokens, session handles
-// ("ID:TOKEN"), and retries of UNAVAILABLE, so that a client rides through
-// a replica's death or a store that is briefly away.
+// generator, the tests, and a remote agent through the installed library
+// pomcpe::client, with pomcpe/client/session.h): a channel with its
+// credentials, call contexts that carry the server's auth token and session
+// tokens, session handles ("ID:TOKEN"), and retries of UNAVAILABLE, so that
+// a client rides through a replica's death or a store that is briefly away.
 
 #ifndef POMCPE_CLIENT_CONNECTION_H_
 #define POMCPE_CLIENT_CONNECTION_H_
