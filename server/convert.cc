@@ -25,10 +25,6 @@ absl::Duration DurationOf(const google::protobuf::Duration& d) {
   return absl::Seconds(d.seconds()) + absl::Nanoseconds(d.nanos());
 }
 
-google::protobuf::Duration ProtoDuration(absl::Duration d) {
-  return TimeUtil::NanosecondsToDuration(absl::ToInt64Nanoseconds(d));
-}
-
 std::string NameList(const Model& model, bool actions) {
   const int n = actions ? model.num_actions() : model.num_observations();
   std::vector<std::string> names;
@@ -181,6 +177,10 @@ void FillBelief(const Planner& planner, int top_k, v1::Belief* out) {
     s->set_name(e.name);
     s->set_probability(e.probability);
   }
+}
+
+google::protobuf::Duration ProtoDuration(absl::Duration d) {
+  return TimeUtil::NanosecondsToDuration(absl::ToInt64Nanoseconds(d));
 }
 
 void FillPlan(const Model& model, const PlanResult& r, v1::PlanResponse* out) {

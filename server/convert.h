@@ -58,6 +58,8 @@ void ListDomains(pomcpe::v1::ListDomainsResponse* out);
 void FillBelief(const Planner& planner, int top_k, pomcpe::v1::Belief* out);
 // A search's result: recommendation, per-action statistics, counts.
 void FillPlan(const Model& model, const PlanResult& result, pomcpe::v1::PlanResponse* out);
+// A duration as the messages carry it.
+google::protobuf::Duration ProtoDuration(absl::Duration d);
 
 }  // namespace pomcpe
 

@@ -13,7 +13,6 @@
 #include <thread>
 
 #include "absl/strings/str_cat.h"
-#include "google/protobuf/util/time_util.h"
 #include "port/quote.h"
 #include "port/status_reason.h"
 #include "server/access.h"
@@ -27,17 +26,11 @@
 namespace pomcpe {
 namespace {
 
-using google::protobuf::util::TimeUtil;
-
 // The status as the client receives it: its message bounded (a message
 // built from a client's text must not outgrow what the client accepts).
 grpc::Status ToGrpc(const absl::Status& s) {
   if (s.ok()) return grpc::Status::OK;
   return grpc::Status(static_cast<grpc::StatusCode>(s.code()), BoundForClient(s.message()));
-}
-
-google::protobuf::Duration ProtoDuration(absl::Duration d) {
-  return TimeUtil::NanosecondsToDuration(absl::ToInt64Nanoseconds(d));
 }
 
 // Takes the session's lock for a call. While another call holds it, waits
