@@ -530,7 +530,7 @@ int Run(Connection& client) {
         pomcpe::RemotePlannerOptions remote_options;
         remote_options.keep_session = absl::GetFlag(FLAGS_keep_sessions);
         remote_options.history = history.get();
-        pomcpe::RemotePlanner remote(client, *std::move(session), config.time_per_step,
+        pomcpe::RemotePlanner remote(*std::move(session), config.time_per_step,
                                      config.sims_per_step, remote_options);
         return pomcpe::PlayEpisode(**model, remote, config.max_steps,
                                    pomcpe::WorldSeed(config.seed, i));

@@ -21,25 +21,18 @@ void HistoryFile::Write(const std::string& id, const std::vector<std::string>& s
   out_ << std::endl;
 }
 
-void DeleteQuietly(Connection& client, const SessionHandle& session) {
-  v1::DeleteSessionRequest request;
-  request.set_session_id(session.id);
-  v1::DeleteSessionResponse r;
-  (void)client.api().DeleteSession(client.Context({session.token}).get(), request, &r);
-}
-
-RemotePlanner::RemotePlanner(Connection& client, RemoteSession session,
-                             absl::Duration time_budget, int64_t max_simulations,
-                             RemotePlannerOptions options)
-    : client_(client),
-      session_(std::move(session)),
+RemotePlanner::RemotePlanner(RemoteSession session, absl::Duration time_budget,
+                             int64_t max_simulations, RemotePlannerOptions options)
+    : session_(std::move(session)),
       time_budget_(time_budget),
       max_simulations_(max_simulations),
       options_(options) {}
 
 RemotePlanner::~RemotePlanner() {
   if (options_.history != nullptr) options_.history->Write(session_.handle().id, steps_taken_);
-  if (!options_.keep_session) DeleteQuietly(client_, session_.handle());
+  // A delete that fails is ignored: a session left behind expires after
+  // the server's idle timeout.
+  if (!options_.keep_session) (void)session_.Delete();
 }
 
 absl::StatusOr<PlanResult> RemotePlanner::Plan() {

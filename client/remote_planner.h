@@ -51,9 +51,9 @@ struct RemotePlannerOptions {
 class RemotePlanner final : public EpisodePlanner {
  public:
   // `session` is the one to plan with; every Plan asks for `time_budget`
-  // and/or `max_simulations`. Calls go through `client`'s retries.
-  RemotePlanner(Connection& client, RemoteSession session, absl::Duration time_budget,
-                int64_t max_simulations, RemotePlannerOptions options);
+  // and/or `max_simulations`. Calls go through its connection's retries.
+  RemotePlanner(RemoteSession session, absl::Duration time_budget, int64_t max_simulations,
+                RemotePlannerOptions options);
   ~RemotePlanner() override;
 
   absl::StatusOr<PlanResult> Plan() override;
@@ -63,17 +63,12 @@ class RemotePlanner final : public EpisodePlanner {
   absl::Status Advance(int action, int observation) override;
 
  private:
-  Connection& client_;
   RemoteSession session_;
   absl::Duration time_budget_;
   int64_t max_simulations_;
   RemotePlannerOptions options_;
   std::vector<std::string> steps_taken_;  // "action:observation" per step
 };
-
-// Deletes `session` (a handle ID:TOKEN), ignoring the answer: a session left
-// behind expires after the server's idle timeout.
-void DeleteQuietly(Connection& client, const SessionHandle& session);
 
 }  // namespace pomcpe
 
