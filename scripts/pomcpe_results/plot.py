@@ -1,9 +1,10 @@
 """The PNG figures of the README and docs/ from the results (scripts/plot lists them)."""
 
+import contextlib
+import io
 import json
 import math
 import os
-import subprocess
 import sys
 
 import matplotlib
@@ -11,7 +12,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (after the backend is chosen)
 
-from pomcpe_results import read  # noqa: E402
+from pomcpe_results import before_after, read  # noqa: E402
 
 
 def main(argv):
@@ -187,9 +188,11 @@ def main(argv):
         skip("search-threads.png", "no bench/parallel.jsonl naming search_threads (scripts/bench parallel)")
 
     # scripts/before-after chooses the rows; this draws them.
-    table = [json.loads(l) for l in subprocess.run(
-        ["scripts/before-after", results, "--json"], check=True, capture_output=True,
-        text=True).stdout.splitlines() if l.strip()]
+    # before_after's JSON lines, from the module itself.
+    printed = io.StringIO()
+    with contextlib.redirect_stdout(printed):
+        before_after.main(["before_after", results, "--json"])
+    table = [json.loads(l) for l in printed.getvalue().splitlines() if l.strip()]
     # A share of a negative reference reads backwards (tagavoid): the table has it.
     table = [t for t in table if t["reference"] and t["reference"] > 0]
     if table and any(t[k] for t in table for k in ("pomcp_after", "pomcpe_after")):
