@@ -4,6 +4,8 @@
 
 #include <algorithm>
 
+#include "absl/strings/str_cat.h"
+
 namespace pomcpe {
 
 absl::Time CallEnd(std::chrono::system_clock::time_point deadline) {
@@ -23,12 +25,15 @@ absl::Time SearchDeadline(const grpc::ServerContext& context, absl::Duration mar
   return SearchDeadline(CallEnd(context), absl::Now(), margin);
 }
 
-absl::Status Late(const grpc::ServerContext& context) {
+absl::Status Late(const grpc::ServerContext& context, absl::string_view during,
+                  absl::string_view outcome) {
   if (context.deadline() <= std::chrono::system_clock::now()) {
     return absl::DeadlineExceededError(
-        "the call's deadline passed while it waited for the session; nothing was done");
+        absl::StrCat("the call's deadline passed ", during, "; ", outcome));
   }
-  if (context.IsCancelled()) return absl::CancelledError("the caller cancelled the call");
+  if (context.IsCancelled()) {
+    return absl::CancelledError(absl::StrCat("the caller cancelled the call ", during));
+  }
   return absl::OkStatus();
 }
 

@@ -13,6 +13,7 @@
 #include <chrono>
 
 #include "absl/status/status.h"
+#include "absl/strings/string_view.h"
 #include "absl/time/time.h"
 #include "grpcpp/server_context.h"
 
@@ -33,10 +34,14 @@ absl::Time SearchDeadline(absl::Time call_end, absl::Time now, absl::Duration ma
 absl::Time SearchDeadline(const grpc::ServerContext& context, absl::Duration margin);
 
 // DEADLINE_EXCEEDED (or CANCELLED) when the caller can no longer get an
-// answer: a call that waited that long for its session does nothing, so a
-// client that gave up can retry without its first try landing late. A
-// passed deadline cancels the call too: it is named first.
-absl::Status Late(const grpc::ServerContext& context);
+// answer: a call that waited that long (for its session, for its model)
+// does nothing, so a client that gave up can retry without its first try
+// landing late. A passed deadline cancels the call too: it is named first.
+// The message says what the call was doing (`during`) and what came of it
+// (`outcome`).
+absl::Status Late(const grpc::ServerContext& context,
+                  absl::string_view during = "while it waited for the session",
+                  absl::string_view outcome = "nothing was done");
 
 // A search with a time budget that had a core for less than half of it was
 // starved (more searches than cores): it says so, as one the deadline cut.

@@ -67,12 +67,9 @@ class LoadGuard {
     } else {
       core_->Yield();
     }
-    if (context_.deadline() <= std::chrono::system_clock::now()) {
-      return absl::DeadlineExceededError(
-          "the call's deadline passed while its model loaded; nothing was created");
-    }
-    if (context_.IsCancelled()) {
-      return absl::CancelledError("the call was cancelled while its model loaded");
+    if (absl::Status late = Late(context_, "while its model loaded", "nothing was created");
+        !late.ok()) {
+      return late;
     }
     if (absl::Now() >= end) {
       return absl::ResourceExhaustedError(absl::StrCat(
