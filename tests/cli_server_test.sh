@@ -35,10 +35,12 @@ out=$(cli plan 0123456789abcdef0123456789abcdef 2>&1) && fail "a session without
 grep -q 'SESSION is the handle ID:TOKEN' <<<"$out" || fail "a session without its token: $out"
 out=$(cli sessions 2>&1) && fail "sessions without a handle: $out"
 grep -q 'sessions takes SESSION... (the handles ID:TOKEN' <<<"$out" || fail "sessions: $out"
-out=$(cli run --domain=tag --episodes=1 --sims_per_step=10 2>&1) && fail "run without the plugin: $out"
+out=$(cli run --domain=tag --episodes=1 --sims_per_step=10 --leaf_value=rollout 2>&1) && fail "run without the plugin: $out"
 grep -q "the server serves domain 'tag'.*--domain_plugins=PATH" <<<"$out" ||
   fail "run without the plugin: $out"
-cli run --domain=tag --domain_plugins="$tag" --episodes=1 --sims_per_step=50 --max_steps=5 \
+# Rollouts: this checks the plugin, not Tag's belief bound, whose build can
+# outlast --max_model_load_time in a sanitizer build.
+cli run --domain=tag --domain_plugins="$tag" --episodes=1 --sims_per_step=50 --max_steps=5 --leaf_value=rollout \
   >/dev/null || fail "run with the plugin"
 
 [ "$(cli health)" = SERVING ] || fail "health"
