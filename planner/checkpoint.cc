@@ -8,6 +8,7 @@
 #include "absl/strings/str_cat.h"
 #include "planner/planner.h"
 #include "planner/search.h"
+#include "port/model_fault.h"
 
 namespace pomcpe {
 
@@ -20,6 +21,15 @@ absl::Status Planner::Restore(const RootCheckpoint& checkpoint, uint64_t stream)
   if (!Rng::ValidState(checkpoint.rng)) {
     return absl::InvalidArgumentError("the checkpoint's generator state is all zero");
   }
+  try {
+    return RestoreChecked(checkpoint, stream);
+  } catch (...) {
+    return CaughtModelFault("restoring the planner from its checkpoint",
+                            "the planner is as it was");
+  }
+}
+
+absl::Status Planner::RestoreChecked(const RootCheckpoint& checkpoint, uint64_t stream) {
   ParticleCounts particles;
   int64_t total = 0;
   for (const ParticleCounts::Entry& e : checkpoint.particles) {
@@ -43,9 +53,9 @@ absl::Status Planner::Restore(const RootCheckpoint& checkpoint, uint64_t stream)
 }
 
 void Planner::DiscardTree(uint64_t stream) {
-  // A planner's own checkpoint is always valid.
-  const absl::Status restored = Restore(Checkpoint(), stream);
-  (void)restored;
+  // A planner's own checkpoint is always valid; only its model may fail
+  // it, by throwing. Then each tree keeps its root, without the reseeding.
+  if (!Restore(Checkpoint(), stream).ok()) search_->DropTrees();
 }
 
 }  // namespace pomcpe

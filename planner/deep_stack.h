@@ -18,7 +18,8 @@ namespace pomcpe {
 
 // Runs `work` on a new thread whose stack holds `stack_bytes`, and waits for
 // it to finish. False, with `work` not run, when the thread cannot be made
-// (the address space or the thread count is exhausted).
+// (the address space or the thread count is exhausted). What `work` throws
+// is rethrown here, on the caller's thread.
 bool RunOnStack(size_t stack_bytes, absl::FunctionRef<void()> work);
 
 }  // namespace pomcpe

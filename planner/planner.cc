@@ -9,6 +9,7 @@
 #include "planner/belief_bound_cache.h"
 #include "planner/search.h"
 #include "planner/tree_search.h"
+#include "port/model_fault.h"
 
 namespace pomcpe {
 
@@ -37,6 +38,16 @@ absl::StatusOr<std::unique_ptr<Planner>> Planner::Create(
     std::shared_ptr<const Model> model, const PlannerOptions& options,
     const std::function<absl::Status()>& interrupted) {
   if (model == nullptr) return absl::InvalidArgumentError("no model");
+  try {
+    return CreateForModel(std::move(model), options, interrupted);
+  } catch (...) {
+    return CaughtModelFault("making the planner (its initial belief, or its leaves' bound)");
+  }
+}
+
+absl::StatusOr<std::unique_ptr<Planner>> Planner::CreateForModel(
+    std::shared_ptr<const Model> model, const PlannerOptions& options,
+    const std::function<absl::Status()>& interrupted) {
   PlannerOptions o = options;
   if (std::isnan(o.c)) o.c = DefaultExploration(*model, o.value_scale);
   if (std::isnan(o.gamma)) o.gamma = model->discount();
@@ -99,11 +110,25 @@ absl::StatusOr<PlanResult> Planner::Plan(const Budget& budget) {
     return absl::InvalidArgumentError(
         "budget needs a positive simulation count, a time or a deadline");
   }
-  return search_->Plan(budget);
+  try {
+    return search_->Plan(budget);
+  } catch (...) {
+    const absl::Status fault = CaughtModelFault(
+        "a search", "the search tree was dropped (the belief and the step are as they were)");
+    // The search stopped part-way: visits counted without their returns,
+    // particles without their visits. The root's belief is as it was (a
+    // search adds particles below the root only), so only the tree goes.
+    search_->DropTrees();
+    return fault;
+  }
 }
 
 absl::StatusOr<PendingAdvance> Planner::PrepareAdvance(int action, int observation) const {
-  return search_->PrepareAdvance(action, observation);
+  try {
+    return search_->PrepareAdvance(action, observation);
+  } catch (...) {
+    return CaughtModelFault("preparing the real step");
+  }
 }
 
 void Planner::CommitAdvance(PendingAdvance pending) { search_->CommitAdvance(std::move(pending)); }

@@ -56,6 +56,16 @@
 // PlannerOptions::seed; with a simulation-count budget its results are the
 // same bit for bit on every run.
 //
+// A model is its user's code and may throw. Create, Plan, PrepareAdvance,
+// Advance and Restore turn a C++ exception from it, on any of the search's
+// threads, into INTERNAL (port/model_fault.h: the exception's type and
+// what(), marked as a model fault) and leave the planner as the call found
+// it, except that a Plan's tree is dropped (the root's belief, the step
+// and the generator stay). CommitAdvance calls no model, and DiscardTree
+// cannot fail.
+// Belief and Tree name states with the model's names and change nothing:
+// what the model throws there goes through to the caller.
+//
 // Thread safety: a Planner is not thread-safe; one caller at a time. Budget's
 // `cancel` flag may be set from any thread.
 
@@ -191,6 +201,12 @@ class Planner {
  private:
   Planner(std::shared_ptr<const Model> model, const PlannerOptions& options,
           std::unique_ptr<Search> search);
+  // Restore after its cheap checks; may throw what the model does.
+  absl::Status RestoreChecked(const RootCheckpoint& checkpoint, uint64_t stream);
+  // Create once `model` is known to be there; may throw what the model does.
+  static absl::StatusOr<std::unique_ptr<Planner>> CreateForModel(
+      std::shared_ptr<const Model> model, const PlannerOptions& options,
+      const std::function<absl::Status()>& interrupted);
 
   std::shared_ptr<const Model> model_;
   PlannerOptions options_;  // resolved; max_nodes is each tree's share

@@ -80,6 +80,9 @@ struct PendingAdvance {
   uint64_t memory = 0;
   Rng rng{0};
   bool terminal = false;  // every new particle is terminal: the episode ends
+  // The non-terminal particles, flat, found while preparing, so that
+  // committing needs no call into the model.
+  std::vector<State> live;
 
   RootCheckpoint Checkpoint() const;
 };

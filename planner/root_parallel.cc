@@ -12,12 +12,12 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <thread>
 #include <utility>
 #include <vector>
 
 #include "planner/search.h"
 #include "planner/tree_search.h"
+#include "port/worker_threads.h"
 
 namespace pomcpe {
 
@@ -40,6 +40,11 @@ PlanResult RootParallelSearch::Plan(const Budget& budget) {
   // locks: it is not for other threads) and stops the others when it stops.
   std::atomic<bool> stop{false};
   Budget mine = budget;
+  // When another tree's model throws, this one stops too (within the
+  // millisecond should_stop is polled in).
+  mine.should_stop = [&stop, &budget] {
+    return stop.load(std::memory_order_relaxed) || (budget.should_stop && budget.should_stop());
+  };
   Budget theirs = budget;
   theirs.should_stop = nullptr;
   theirs.cancel = &stop;
@@ -49,13 +54,13 @@ PlanResult RootParallelSearch::Plan(const Budget& budget) {
   }
   std::vector<PlanResult> parts(others_.size() + 1);
   std::vector<bool> searched(others_.size(), false);
-  std::vector<std::thread> threads;
+  // A tree whose model throws stops the others (WorkerThreads raises
+  // `stop`), and the exception goes on to the Planner once all have ended.
+  WorkerThreads threads(&stop);
   for (size_t i = 0; i < others_.size(); ++i) {
     if (others_[i]->terminal()) continue;
     searched[i] = true;
-    threads.emplace_back([this, i, &theirs, &parts] {
-      parts[i + 1] = others_[i]->Plan(theirs);
-    });
+    threads.Start([this, i, &theirs, &parts] { parts[i + 1] = others_[i]->Plan(theirs); });
   }
   parts[0] = mutable_first().Plan(mine);
   // A tree that ran its share of a simulation budget leaves the others to
@@ -63,7 +68,7 @@ PlanResult RootParallelSearch::Plan(const Budget& budget) {
   // stopped for time or a cancellation stops them too.
   const bool ran_its_share = mine.simulations > 0 && parts[0].simulations >= mine.simulations;
   if (!ran_its_share) stop.store(true, std::memory_order_relaxed);
-  for (std::thread& t : threads) t.join();
+  threads.Join();
   std::vector<PlanResult> done = {parts[0]};
   for (size_t i = 0; i < others_.size(); ++i) {
     if (searched[i]) done.push_back(parts[i + 1]);
@@ -116,21 +121,28 @@ void RootParallelSearch::CommitAdvance(PendingAdvance pending) {
   // One flag per tree, written by that tree's thread only and read after
   // the join.
   std::vector<char> lost(others_.size(), 0);
-  std::vector<std::thread> threads;
-  for (size_t i = 0; i < others_.size(); ++i) {
-    TreeSearch* worker = others_[i].get();
-    char* lost_i = &lost[i];
-    threads.emplace_back([worker, lost_i, action, observation] {
-      *lost_i = worker->Advance(action, observation).ok() ? 0 : 1;
-    });
+  {
+    WorkerThreads threads;
+    for (size_t i = 0; i < others_.size(); ++i) {
+      TreeSearch* worker = others_[i].get();
+      char* lost_i = &lost[i];
+      threads.Start([worker, lost_i, action, observation] {
+        // The first tree's step is made already: a tree whose model throws
+        // now loses its own tree, like one that cannot explain the step.
+        try {
+          *lost_i = worker->Advance(action, observation).ok() ? 0 : 1;
+        } catch (...) {
+          *lost_i = 1;
+        }
+      });
+    }
+    mutable_first().Commit(std::move(pending));
+    threads.Join();
   }
-  mutable_first().Commit(std::move(pending));
-  for (std::thread& t : threads) t.join();
   // A failed Advance changes nothing, so restarting after it is the same as
   // restarting instead of it.
-  const SearchTree::BeliefNode& root = first().root();
   for (size_t i = 0; i < others_.size(); ++i) {
-    if (lost[i]) others_[i]->Restart(root.particles, root.memory);
+    if (lost[i]) others_[i]->RestartFrom(first());
   }
 }
 
@@ -145,8 +157,13 @@ void RootParallelSearch::Restore(const ParticleCounts& particles, uint64_t memor
   Search::Restore(particles, memory, rng, stream);
   for (size_t i = 0; i < others_.size(); ++i) {
     others_[i]->Reseed(Rng(RestoredSeed(first().options().seed, i, stream)));
-    others_[i]->Restart(particles, memory);
+    others_[i]->RestartFrom(first());
   }
+}
+
+void RootParallelSearch::DropTrees() {
+  Search::DropTrees();
+  for (const auto& w : others_) w->DropTree();
 }
 
 int64_t RootParallelSearch::node_count() const {

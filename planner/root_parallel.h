@@ -38,6 +38,7 @@ class RootParallelSearch final : public Search {
   void CommitAdvance(PendingAdvance pending) override;
   void Restore(const ParticleCounts& particles, uint64_t memory, const Rng& rng,
                uint64_t stream) override;
+  void DropTrees() override;
   PlanResult Statistics() const override;
   MemoryReport Memory() const override;
   int64_t node_count() const override;

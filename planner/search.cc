@@ -33,9 +33,13 @@ void Search::CommitAdvance(PendingAdvance pending) { first_->Commit(std::move(pe
 
 void Search::Restore(const ParticleCounts& particles, uint64_t memory, const Rng& rng,
                      uint64_t /*stream*/) {
-  first_->Reseed(rng);
+  // Restart first: it asks the model, which may throw, before it changes
+  // anything.
   first_->Restart(particles, memory);
+  first_->Reseed(rng);
 }
+
+void Search::DropTrees() { first_->DropTree(); }
 
 PlanResult Search::Statistics() const { return first_->Statistics(); }
 

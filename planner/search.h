@@ -54,6 +54,9 @@ class Search {
   // thread with a generator from RestoredSeed(seed, i, stream).
   virtual void Restore(const ParticleCounts& particles, uint64_t memory, const Rng& rng,
                        uint64_t stream);
+  // Drops every tree and keeps each root's belief and generator: after a
+  // Plan that a model's exception stopped part-way. Calls no model.
+  virtual void DropTrees();
   // The root's action statistics and recommendation, over every tree.
   virtual PlanResult Statistics() const;
   virtual MemoryReport Memory() const;

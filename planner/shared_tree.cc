@@ -34,6 +34,7 @@
 #include "planner/budget_loop.h"
 #include "planner/search.h"
 #include "planner/tree_search.h"
+#include "port/worker_threads.h"
 
 namespace pomcpe {
 
@@ -71,10 +72,10 @@ SharedTreeSearch::SharedTreeSearch(std::unique_ptr<TreeSearch> tree, int threads
 
 void SharedTreeSearch::Restore(const ParticleCounts& particles, uint64_t memory, const Rng& rng,
                                uint64_t stream) {
+  Search::Restore(particles, memory, rng, stream);
   for (size_t i = 0; i < helpers_.size(); ++i) {
     helpers_[i].rng = Rng(RestoredSeed(first().options().seed, i, stream));
   }
-  Search::Restore(particles, memory, rng, stream);
 }
 
 PlanResult SharedTreeSearch::Plan(const Budget& budget) {
@@ -99,13 +100,15 @@ PlanResult SharedTreeSearch::PlanWith(const Evaluator& leaves, const Budget& bud
   const std::vector<State>& samples = p.root_samples();
   const uint32_t n = static_cast<uint32_t>(samples.size());
 
-  std::vector<std::thread> threads;
+  // A thread whose model throws stops the others (WorkerThreads raises
+  // `stop`); the exception goes on to the Planner once all have ended.
+  WorkerThreads threads(&stop);
   for (SearchThread& helper : helpers_) {
     helper.simulations = helper.steps = 0;
     helper.max_depth = 0;
     helper.tree_full = false;
     SearchThread* const self = &helper;
-    threads.emplace_back([&, self, n] {
+    threads.Start([&, self, n] {
       SearchThread& helper = *self;
       typename Evaluator::Path path;
       while (!stop.load(std::memory_order_relaxed) &&
@@ -126,13 +129,14 @@ PlanResult SharedTreeSearch::PlanWith(const Evaluator& leaves, const Budget& bud
   mine.simulations = RunWithinBudget(
       counted_by_claims, start,
       [&] {
-        if (!claim()) return false;
+        // `stop` is raised here only when another thread's model threw.
+        if (stop.load(std::memory_order_relaxed) || !claim()) return false;
         Simulate(leaves, my_path, samples[mine.rng.Uniform(n)], mine, tree_lock);
         return true;
       },
       &result.stopped_early);
   stop.store(true, std::memory_order_relaxed);
-  for (std::thread& t : threads) t.join();
+  threads.Join();
   p.rng() = mine.rng;
 
   result.simulations = mine.simulations;

@@ -37,7 +37,8 @@ TreeSearch::TreeSearch(std::shared_ptr<const Model> model, const PlannerOptions&
   for (int i = 0; i < options_.particles; ++i) {
     initial.Add(model_->SampleInitialState(rng_), /*track_entropy=*/false);
   }
-  SetRoot(0, std::move(initial), model_->InitialMemory());
+  std::vector<State> live = LiveSamples(initial);
+  InstallRoot(0, std::move(initial), model_->InitialMemory(), std::move(live));
 }
 
 TreeSearch::ModelStepResult TreeSearch::ModelStep(State s, uint64_t memory, int a, Rng& rng,
@@ -128,9 +129,27 @@ RootCheckpoint TreeSearch::Checkpoint() const {
 }
 
 void TreeSearch::Restart(const ParticleCounts& particles, uint64_t memory) {
+  std::vector<State> live = LiveSamples(particles);
   tree_.Clear();
   ForgetValueRange();
-  SetRoot(0, particles, memory);
+  InstallRoot(0, particles, memory, std::move(live));
+}
+
+void TreeSearch::RestartFrom(const TreeSearch& other) {
+  const BeliefNode& root = other.root();
+  ParticleCounts particles = root.particles;
+  tree_.Clear();
+  ForgetValueRange();
+  InstallRoot(0, std::move(particles), root.memory, other.root_samples_);
+}
+
+void TreeSearch::DropTree() {
+  ParticleCounts particles = root().particles;
+  const uint64_t memory = root().memory;
+  std::vector<State> live = std::move(root_samples_);
+  tree_.Clear();
+  ForgetValueRange();
+  InstallRoot(0, std::move(particles), memory, std::move(live));
 }
 
 PlanResult TreeSearch::Statistics() const {
@@ -187,13 +206,19 @@ PlanResult TreeSearch::SearchOnThisStack(const Budget& budget) {
   return result;
 }
 
-void TreeSearch::SetRoot(int32_t child, ParticleCounts particles, uint64_t memory) {
-  tree_.SetRoot(child, std::move(particles), memory);
-  root_samples_.clear();
-  for (const ParticleCounts::Entry& e : tree_.belief(0).particles.entries()) {
+std::vector<State> TreeSearch::LiveSamples(const ParticleCounts& particles) const {
+  std::vector<State> live;
+  for (const ParticleCounts::Entry& e : particles.entries()) {
     if (model_->IsTerminal(e.state)) continue;
-    root_samples_.insert(root_samples_.end(), static_cast<size_t>(e.count), e.state);
+    live.insert(live.end(), static_cast<size_t>(e.count), e.state);
   }
+  return live;
+}
+
+void TreeSearch::InstallRoot(int32_t child, ParticleCounts particles, uint64_t memory,
+                             std::vector<State> samples) {
+  tree_.SetRoot(child, std::move(particles), memory);
+  root_samples_ = std::move(samples);
   terminal_ = root_samples_.empty();
   WithEvaluator([&](auto& leaves) { leaves.SetRoot(root_samples_); });
 }
@@ -276,25 +301,21 @@ absl::StatusOr<PendingAdvance> TreeSearch::PrepareAdvance(int action, int observ
   pending.memory = pending.child >= 0
                        ? tree_.belief(pending.child).memory
                        : model_->UpdateMemory(root.memory, action, observation);
-  pending.terminal = true;
-  for (const ParticleCounts::Entry& e : particles.entries()) {
-    if (!model_->IsTerminal(e.state)) {
-      pending.terminal = false;
-      break;
-    }
-  }
+  pending.live = LiveSamples(particles);
+  pending.terminal = pending.live.empty();
   return pending;
 }
 
 void TreeSearch::Commit(PendingAdvance pending) {
   rng_ = pending.rng;
   if (pending.child >= 0) {
-    SetRoot(pending.child, std::move(pending.particles), pending.memory);
+    InstallRoot(pending.child, std::move(pending.particles), pending.memory,
+                std::move(pending.live));
   } else {
     // Nothing of the tree is kept: a new tree, as Restart begins one.
     tree_.Clear();
     ForgetValueRange();
-    SetRoot(0, std::move(pending.particles), pending.memory);
+    InstallRoot(0, std::move(pending.particles), pending.memory, std::move(pending.live));
   }
 }
 

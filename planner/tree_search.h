@@ -68,9 +68,18 @@ class TreeSearch {
   absl::StatusOr<PendingAdvance> PrepareAdvance(int action, int observation) const;
   void Commit(PendingAdvance pending);
   absl::Status Advance(int action, int observation);
-  // Drops the tree and continues from `particles` and `memory` (a tree
-  // whose own particles cannot explain a real step takes another's).
+  // Drops the tree and continues from `particles` and `memory`. Asks the
+  // model which particles are terminal before it changes anything, so a
+  // model that throws leaves the tree as it was.
   void Restart(const ParticleCounts& particles, uint64_t memory);
+  // Drops the tree and continues from `other`'s root belief (a tree whose
+  // own particles cannot explain a real step takes another's). Calls no
+  // model.
+  void RestartFrom(const TreeSearch& other);
+  // Drops the tree and keeps the root's belief and the generator: after a
+  // search that stopped part-way (the model threw), whose statistics and
+  // visit counts no longer agree. Calls no model.
+  void DropTree();
   // The generator the next search draws from (a restore sets it).
   void Reseed(const Rng& rng) { rng_ = rng; }
 
@@ -206,8 +215,13 @@ class TreeSearch {
   static constexpr size_t kStackBytesPerLevel = 2048;
   void TopUpByLikelihood(int action, int observation, int64_t target, int64_t candidates,
                          Rng& rng, ParticleCounts& particles) const;
-  // tree_.SetRoot, the root's flat samples, and the evaluator's root.
-  void SetRoot(int32_t child, ParticleCounts particles, uint64_t memory);
+  // The non-terminal particles of `particles`, flat: what a search samples
+  // its simulations' start states from.
+  std::vector<State> LiveSamples(const ParticleCounts& particles) const;
+  // tree_.SetRoot, the root's flat samples, and the evaluator's root. Calls
+  // no model: every call into the model a new root needs is made before.
+  void InstallRoot(int32_t child, ParticleCounts particles, uint64_t memory,
+                   std::vector<State> samples);
 
   std::shared_ptr<const Model> model_;
   PlannerOptions options_;
