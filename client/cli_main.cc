@@ -52,6 +52,7 @@
 #include "experiment/progress.h"
 #include "experiment/run_flags.h"
 #include "experiment/runner.h"
+#include "port/model_fault.h"
 #include "port/mutex.h"
 #include "port/quote.h"
 #include "port/usage.h"
@@ -536,7 +537,9 @@ int Run(Connection& client) {
                                    pomcpe::WorldSeed(config.seed, i));
       },
       [&](int done, const pomcpe::EpisodeResult& last) { progress.Finished(done, last); });
-  if (!results.ok()) return Fail(results.status());
+  // The world here is the CLI's own copy of the model: what it throws
+  // is named by its domain, as the server names its own.
+  if (!results.ok()) return Fail(pomcpe::NameDomain(results.status(), config.domain));
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   {
@@ -547,7 +550,13 @@ int Run(Connection& client) {
       if (in_force.ok()) config.planner = *in_force;
     }
   }
-  const v1::ExperimentSummary summary = pomcpe::Summarize(config, **model, *results, wall);
+  v1::ExperimentSummary summary;
+  if (absl::Status named = pomcpe::GuardModelCall(
+          "the model, asked for the summary's names,",
+          [&] { summary = pomcpe::Summarize(config, **model, *results, wall); });
+      !named.ok()) {
+    return Fail(pomcpe::NameDomain(named, config.domain));
+  }
   if (absl::GetFlag(FLAGS_json)) {
     std::cout << pomcpe::ToJson(summary) << "\n";
   } else {

@@ -48,7 +48,9 @@ ABSL_FLAG(std::string, grid, "",
 namespace {
 
 int Fail(const absl::Status& status) {
-  std::cerr << "pomcpe-experiment: " << status << "\n";
+  // The code and the message: a status's payloads are for the program.
+  std::cerr << "pomcpe-experiment: " << absl::StatusCodeToString(status.code()) << ": "
+            << status.message() << "\n";
   return 2;
 }
 

@@ -15,6 +15,7 @@
 #include "domains/registry.h"
 #include "google/protobuf/util/json_util.h"
 #include "planner/planner.h"
+#include "port/model_fault.h"
 #include "port/mutex.h"
 #include "port/provenance.h"
 
@@ -66,9 +67,12 @@ class LocalPlanner final : public EpisodePlanner {
 
 }  // namespace
 
-absl::StatusOr<EpisodeResult> PlayEpisode(const Model& model, EpisodePlanner& planner,
-                                          int max_steps, uint64_t world_seed,
-                                          const StepObserver& observer) {
+namespace {
+
+// PlayEpisode, letting what the model throws through.
+absl::StatusOr<EpisodeResult> PlayEpisodeOrThrow(const Model& model, EpisodePlanner& planner,
+                                                 int max_steps, uint64_t world_seed,
+                                                 const StepObserver& observer) {
   Rng world(world_seed);
   State state = model.SampleInitialState(world);
   EpisodeResult out;
@@ -98,6 +102,19 @@ absl::StatusOr<EpisodeResult> PlayEpisode(const Model& model, EpisodePlanner& pl
   }
   out.hit_step_limit = true;
   return out;
+}
+
+}  // namespace
+
+absl::StatusOr<EpisodeResult> PlayEpisode(const Model& model, EpisodePlanner& planner,
+                                          int max_steps, uint64_t world_seed,
+                                          const StepObserver& observer) {
+  absl::StatusOr<EpisodeResult> played;
+  const absl::Status thrown = GuardModelCall("the world (the model, stepping the episode)", [&] {
+    played = PlayEpisodeOrThrow(model, planner, max_steps, world_seed, observer);
+  });
+  if (!thrown.ok()) return thrown;
+  return played;
 }
 
 absl::StatusOr<EpisodeResult> RunEpisode(std::shared_ptr<const Model> model,
@@ -326,7 +343,25 @@ pomcpe::v1::ExperimentSummary Summarize(const ExperimentConfig& config, const Mo
   return s;
 }
 
+// RunExperiment and TraceEpisode, letting what the model throws through.
+absl::StatusOr<pomcpe::v1::ExperimentSummary> RunExperimentOrThrow(
+    const ExperimentConfig& config, const std::function<void(int, const EpisodeResult&)>& progress);
+absl::StatusOr<EpisodeResult> TraceEpisodeOrThrow(const ExperimentConfig& config, int episode,
+                                                  std::ostream& out, const TreeInspector& inspect);
+
 absl::StatusOr<pomcpe::v1::ExperimentSummary> RunExperiment(
+    const ExperimentConfig& config,
+    const std::function<void(int, const EpisodeResult&)>& progress) {
+  absl::StatusOr<pomcpe::v1::ExperimentSummary> summary;
+  const absl::Status thrown = GuardModelCall("the model, asked for the summary's names,", [&] {
+    summary = RunExperimentOrThrow(config, progress);
+  });
+  const absl::Status status = thrown.ok() ? summary.status() : thrown;
+  if (!status.ok()) return NameDomain(status, config.domain);
+  return summary;
+}
+
+absl::StatusOr<pomcpe::v1::ExperimentSummary> RunExperimentOrThrow(
     const ExperimentConfig& config,
     const std::function<void(int, const EpisodeResult&)>& progress) {
   if (absl::Status s = ValidateRun(config); !s.ok()) return s;
@@ -361,6 +396,18 @@ absl::StatusOr<pomcpe::v1::ExperimentSummary> RunExperiment(
 
 absl::StatusOr<EpisodeResult> TraceEpisode(const ExperimentConfig& config, int episode,
                                            std::ostream& out, const TreeInspector& inspect) {
+  absl::StatusOr<EpisodeResult> traced;
+  const absl::Status thrown = GuardModelCall("the model, asked for the trace's names,", [&] {
+    traced = TraceEpisodeOrThrow(config, episode, out, inspect);
+  });
+  const absl::Status status = thrown.ok() ? traced.status() : thrown;
+  if (!status.ok()) return NameDomain(status, config.domain);
+  return traced;
+}
+
+absl::StatusOr<EpisodeResult> TraceEpisodeOrThrow(const ExperimentConfig& config, int episode,
+                                                  std::ostream& out,
+                                                  const TreeInspector& inspect) {
   absl::StatusOr<std::unique_ptr<Model>> made = MakeModel(config.domain, config.params);
   if (!made.ok()) return made.status();
   std::shared_ptr<const Model> model = *std::move(made);

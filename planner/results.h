@@ -56,6 +56,12 @@ struct BeliefSummary {
   std::vector<Entry> top;  // most probable first
 };
 
+// The summary of `particles`, whose entropy is `entropy`: its `top_k` most
+// probable states (ties in the particles' order) named by `model`. Throws
+// what model.StateToString throws.
+BeliefSummary SummarizeBelief(const Model& model, const ParticleCounts& particles, double entropy,
+                              int top_k);
+
 // What a planner's state is without its search tree: the root's particles,
 // the model's rollout memory at the root, and the generator. A session
 // store keeps this; Planner::Restore turns it back into a planner whose next
@@ -85,6 +91,9 @@ struct PendingAdvance {
   std::vector<State> live;
 
   RootCheckpoint Checkpoint() const;
+  // The summary of the root this step makes (Planner::Belief after the
+  // commit, the same to the bit). Throws what model.StateToString throws.
+  BeliefSummary Summary(const Model& model, int top_k) const;
 };
 
 // Which part of the tree Planner::Tree shows: breadth first from the root,

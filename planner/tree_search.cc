@@ -328,19 +328,7 @@ absl::Status TreeSearch::Advance(int action, int observation) {
 
 BeliefSummary TreeSearch::Belief(int top_k) const {
   const ParticleCounts& p = tree_.belief(tree_.root()).particles;
-  BeliefSummary summary;
-  summary.entropy = p.entropy();
-  summary.particles = p.total();
-  summary.distinct_states = p.distinct();
-  std::vector<ParticleCounts::Entry> entries(p.entries().begin(), p.entries().end());
-  std::stable_sort(entries.begin(), entries.end(),
-                   [](const auto& x, const auto& y) { return x.count > y.count; });
-  const double total = static_cast<double>(std::max<int64_t>(p.total(), 1));
-  for (size_t i = 0; i < entries.size() && static_cast<int>(i) < top_k; ++i) {
-    summary.top.push_back({entries[i].state, model_->StateToString(entries[i].state),
-                           static_cast<double>(entries[i].count) / total});
-  }
-  return summary;
+  return SummarizeBelief(*model_, p, p.entropy(), top_k);
 }
 
 std::vector<RootChild> TreeSearch::TEST_RootChildren(int action) const {

@@ -90,7 +90,7 @@ inline bool IsModelFault(const absl::Status& status) {
 inline absl::Status NameDomain(const absl::Status& status, absl::string_view domain) {
   if (!IsModelFault(status) || domain.empty()) return status;
   const std::string prefix = absl::StrCat("domain ", Quote(domain), ": ");
-  if (absl::StartsWith(status.message(), prefix)) return status;
+  if (absl::StrContains(status.message(), prefix)) return status;
   return Rewrapped(status.code(), prefix, status);
 }
 

@@ -167,7 +167,10 @@ void ListDomains(v1::ListDomainsResponse* out) {
 }
 
 void FillBelief(const Planner& planner, int top_k, v1::Belief* out) {
-  const BeliefSummary b = planner.Belief(top_k);
+  FillBelief(planner.Belief(top_k), out);
+}
+
+void FillBelief(const BeliefSummary& b, v1::Belief* out) {
   out->set_entropy(b.entropy);
   out->set_particles(b.particles);
   out->set_distinct_states(b.distinct_states);

@@ -56,6 +56,7 @@ void Describe(const Model& model, const std::string& domain, const std::string& 
 void ListDomains(pomcpe::v1::ListDomainsResponse* out);
 // The root belief: entropy, particles and the `top_k` most probable states.
 void FillBelief(const Planner& planner, int top_k, pomcpe::v1::Belief* out);
+void FillBelief(const BeliefSummary& belief, pomcpe::v1::Belief* out);
 // A search's result: recommendation, per-action statistics, counts.
 void FillPlan(const Model& model, const PlanResult& result, pomcpe::v1::PlanResponse* out);
 // A duration as the messages carry it.

@@ -7,6 +7,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "google/protobuf/util/time_util.h"
+#include "port/model_fault.h"
 #include "port/quote.h"
 #include "port/status_reason.h"
 #include "server/access.h"
@@ -145,7 +146,7 @@ absl::StatusOr<std::shared_ptr<Session>> DurableSessions::Restore(
     if (code == absl::StatusCode::kCancelled || code == absl::StatusCode::kDeadlineExceeded) {
       return built.status();
     }
-    return CannotRestore(id, built.status());
+    return CannotRestore(id, NameDomain(built.status(), spec.request().domain()));
   }
   if (built->model_file_sha256 != spec.model_file_sha256()) {
     return CannotRestore(id, absl::FailedPreconditionError(
@@ -153,6 +154,9 @@ absl::StatusOr<std::shared_ptr<Session>> DurableSessions::Restore(
                                  "session was created"));
   }
   if (absl::Status s = built->planner->Restore(*checkpoint, state.steps()); !s.ok()) {
+    // A model that throws says nothing of the stored belief, which stays
+    // for the next try.
+    if (IsModelFault(s)) return CannotRestore(id, NameDomain(s, spec.request().domain()));
     return CannotRestore(
         id, absl::DataLossError(absl::StrCat("its stored belief does not fit its model: ",
                                              s.message())));
@@ -184,6 +188,7 @@ absl::Status DurableSessions::Reload(Session& s) {
   absl::StatusOr<RootCheckpoint> checkpoint = CheckpointOf(state, what);
   if (!checkpoint.ok()) return MarkSessionStore(checkpoint.status());
   if (absl::Status r = s.planner->Restore(*checkpoint, state.steps()); !r.ok()) {
+    if (IsModelFault(r)) return r;
     return SessionStoreError(absl::StatusCode::kDataLoss,
                              absl::StrCat(what, " does not fit the session's model: ", r.message()));
   }
@@ -220,7 +225,9 @@ absl::Status DurableSessions::Sync(Session& s) {
 
 absl::StatusOr<DurableSessions::Applied> DurableSessions::Advance(Session& s, int action,
                                                                   int observation,
-                                                                  std::optional<int> step) {
+                                                                  std::optional<int> step,
+                                                                  BeliefSummary* belief,
+                                                                  int top_k) {
   s.last_used = absl::Now();
   // The compare-and-swap finds a stale copy by itself, so the usual step
   // costs one store call; only an answer other than "applied" (a step
@@ -241,6 +248,7 @@ absl::StatusOr<DurableSessions::Applied> DurableSessions::Advance(Session& s, in
       }
       if (*step == s.steps - 1 && !s.history.empty() &&
           s.history.back() == std::pair{action, observation}) {
+        if (belief != nullptr) *belief = s.planner->Belief(top_k);
         return Applied::kAlready;
       }
       return absl::FailedPreconditionError(absl::StrFormat(
@@ -255,6 +263,7 @@ absl::StatusOr<DurableSessions::Applied> DurableSessions::Advance(Session& s, in
       }
       return pending.status();
     }
+    if (belief != nullptr) *belief = pending->Summary(*s.model, top_k);
     if (store_ != nullptr) {
       const absl::Time now = absl::Now();
       s.history.emplace_back(action, observation);

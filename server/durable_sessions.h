@@ -93,11 +93,15 @@ class DurableSessions {
   // last step applied with the same action and observation returns
   // kAlreadyApplied and changes nothing; another step is
   // FAILED_PRECONDITION naming both. The planner's errors (an impossible
-  // observation, an ended episode) change nothing.
+  // observation, an ended episode, a model that threw) change nothing.
+  // `belief` (may be null) receives the summary of the root the step leads
+  // to, its `top_k` states named before anything changes: what the model
+  // throws while it names them goes through to the caller, the step not
+  // taken.
   enum class Applied { kNow, kAlready };
   absl::StatusOr<Applied> Advance(Session& session, int action, int observation,
-                                  std::optional<int> step)
-      ABSL_EXCLUSIVE_LOCKS_REQUIRED(session.mu);
+                                  std::optional<int> step, BeliefSummary* belief = nullptr,
+                                  int top_k = 10) ABSL_EXCLUSIVE_LOCKS_REQUIRED(session.mu);
 
   // Deletes the session from the store, then from memory.
   absl::Status Delete(const std::string& id);

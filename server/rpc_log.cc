@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "absl/strings/escaping.h"
+#include "port/model_fault.h"
 #include "port/quote.h"
 #include "port/status_reason.h"
 
@@ -28,7 +29,7 @@ const absl::Status& RpcLog::Done(const absl::Status& status) {
     std::fprintf(out_, "session store error: %s: %s\n", store_name_.c_str(),
                  absl::CHexEscape(status.message()).c_str());
   }
-  if (verbosity_ > 0 || RefusedAtALimit(status)) {
+  if (verbosity_ > 0 || RefusedAtALimit(status) || IsModelFault(status)) {
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start_)
             .count();

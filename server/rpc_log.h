@@ -7,7 +7,8 @@
 //   rpc method=Plan session="ID" code=3 duration_ms=0.210 error=...
 //
 // and at any verbosity for every refusal at one of the server's limits (an
-// operator sees what clients ask beyond them) and every failure of the
+// operator sees what clients ask beyond them), every exception a model
+// threw (port/model_fault.h: a plugin's bug), and every failure of the
 // session store (named by its path or address, which the client's message
 // never holds). What a client sent is quoted or escaped, so that it cannot
 // forge a line.

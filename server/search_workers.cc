@@ -33,6 +33,7 @@ void SearchWorkers::Run(const std::function<void()>& work) {
   // The caller's own completion flag and condition: a worker is parked, and
   // may be handed more work, before its caller has seen it finish.
   bool done = false;
+  std::exception_ptr thrown;
   CondVar finished;
   {
     mu_.Lock();
@@ -56,12 +57,14 @@ void SearchWorkers::Run(const std::function<void()>& work) {
     }
     w->work = &work;
     w->done = &done;
+    w->thrown = &thrown;
     w->finished = &finished;
     w->wake.Signal();
     while (!done) finished.Wait(&mu_);
     mu_.Unlock();
   }
   JoinExited();
+  if (thrown != nullptr) std::rethrow_exception(thrown);
 }
 
 void SearchWorkers::Loop(Worker* worker) {
@@ -97,12 +100,19 @@ void SearchWorkers::Loop(Worker* worker) {
     }
     const std::function<void()>* work = worker->work;
     mu_.Unlock();
-    (*work)();
+    std::exception_ptr thrown;
+    try {
+      (*work)();
+    } catch (...) {
+      thrown = std::current_exception();
+    }
     mu_.Lock();
     worker->work = nullptr;
+    *worker->thrown = thrown;
     *worker->done = true;
     worker->finished->Signal();
     worker->done = nullptr;
+    worker->thrown = nullptr;
     worker->finished = nullptr;
     parked_.push_back(worker);
   }

@@ -22,6 +22,7 @@
 #ifndef POMCPE_SERVER_SEARCH_WORKERS_H_
 #define POMCPE_SERVER_SEARCH_WORKERS_H_
 
+#include <exception>
 #include <functional>
 #include <thread>
 #include <vector>
@@ -46,7 +47,8 @@ class SearchWorkers {
   // Runs `work` on a worker (a parked one, or a new one when all are busy)
   // and returns when it has returned. Threads that `work` starts inherit the
   // background priority. When no thread can be made, runs `work` on the
-  // calling thread.
+  // calling thread. What `work` throws is rethrown here, on the caller's
+  // thread (an exception leaving a worker's thread would end the process).
   void Run(const std::function<void()>& work);
 
   // Workers alive, busy or parked.
@@ -63,6 +65,7 @@ class SearchWorkers {
   struct Worker {
     const std::function<void()>* work = nullptr;
     bool* done = nullptr;
+    std::exception_ptr* thrown = nullptr;  // what the work threw
     CondVar* finished = nullptr;
     CondVar wake;  // work came, or the pool is ending
   };

@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "absl/strings/str_cat.h"
+#include "port/model_fault.h"
 #include "port/quote.h"
 #include "port/status_reason.h"
 #include "server/access.h"
@@ -122,12 +123,21 @@ PlannerService::PlannerService(ServiceLimits limits)
 
 grpc::Status PlannerService::Serve(const grpc::ServerContext& context, const char* method,
                                    const std::string& session,
-                                   absl::FunctionRef<absl::Status()> handler) {
+                                   absl::FunctionRef<absl::Status(Call&)> handler) {
   const absl::Time began = absl::Now();
   const SessionStore* store = sessions_.store();
   RpcLog log(limits_.verbosity, method, session, store != nullptr ? store->name() : "");
+  Call call;
   absl::Status status = CheckServerToken(context, limits_.auth_token);
-  if (status.ok()) status = handler();
+  if (status.ok()) {
+    // gRPC would answer a handler's exception with UNKNOWN and no message.
+    // What reaches here changed no session's step, belief or history: the
+    // planner catches what it calls itself, and the handlers ask the model
+    // for names before they change anything.
+    status = GuardModelCall("the model, asked for this call's answer,",
+                            [&] { return handler(call); });
+    status = NameDomain(status, call.domain);
+  }
   metrics_->Rpc(method, static_cast<grpc::StatusCode>(status.code()),
                 absl::ToDoubleSeconds(absl::Now() - began));
   return ToGrpc(log.Done(status));
@@ -173,7 +183,7 @@ absl::StatusOr<SearchTurnsResult> PlannerService::Search(Session& session, const
 
 grpc::Status PlannerService::ListDomains(grpc::ServerContext* context, const v1::ListDomainsRequest*,
                                          v1::ListDomainsResponse* response) {
-  return Serve(*context, "ListDomains", "", [&] {
+  return Serve(*context, "ListDomains", "", [&](Call&) {
     pomcpe::ListDomains(response);
     return absl::OkStatus();
   });
@@ -182,7 +192,8 @@ grpc::Status PlannerService::ListDomains(grpc::ServerContext* context, const v1:
 grpc::Status PlannerService::DescribeDomain(grpc::ServerContext* context,
                                             const v1::DescribeDomainRequest* request,
                                             v1::DomainDescription* response) {
-  return Serve(*context, "DescribeDomain", "", [&]() -> absl::Status {
+  return Serve(*context, "DescribeDomain", "", [&](Call& call) -> absl::Status {
+    call.domain = request->domain();
     LoadGuard guard(*context, search_slots_.get(), limits_.max_model_load_time);
     absl::StatusOr<std::shared_ptr<const Model>> model = models_.Load(
         request->domain(), request->params(), request->model_text(), guard.Function());
@@ -220,8 +231,16 @@ absl::StatusOr<DurableSessions::Built> PlannerService::Build(
 grpc::Status PlannerService::CreateSession(grpc::ServerContext* context,
                                            const v1::CreateSessionRequest* request,
                                            v1::Session* response) {
-  return Serve(*context, "CreateSession", "", [&]() -> absl::Status {
+  return Serve(*context, "CreateSession", "", [&](Call& call) -> absl::Status {
+    call.domain = request->domain();
     LoadGuard guard(*context, search_slots_.get(), limits_.max_model_load_time);
+    // The description first, while nothing exists: a model that throws
+    // there leaves no session behind. The model stays loaded for the
+    // session's Build, which finds it (SharedModels).
+    absl::StatusOr<std::shared_ptr<const Model>> model = models_.Load(
+        request->domain(), request->params(), request->model_text(), guard.Function());
+    if (!model.ok()) return model.status();
+    Describe(**model, request->domain(), request->params(), response->mutable_domain());
     absl::StatusOr<DurableSessions::Created> created =
         sessions_.Create(*request, guard.Function());
     if (!created.ok()) return created.status();
@@ -229,7 +248,6 @@ grpc::Status PlannerService::CreateSession(grpc::ServerContext* context,
     MutexLock lock(&s.mu);
     response->set_session_id(s.id);
     response->set_session_token(created->token);
-    Describe(*s.model, request->domain(), request->params(), response->mutable_domain());
     *response->mutable_planner() =
         ConfigFromOptions(s.planner->options(), request->planner().variant());
     response->set_steps(0);
@@ -241,9 +259,12 @@ grpc::Status PlannerService::CreateSession(grpc::ServerContext* context,
 }
 
 absl::StatusOr<std::shared_ptr<Session>> PlannerService::FindForCaller(
-    const grpc::ServerContext& context, const std::string& id) {
+    Call& call, const grpc::ServerContext& context, const std::string& id) {
   LoadGuard guard(context, search_slots_.get(), limits_.max_model_load_time);
-  return sessions_.Find(id, SessionTokens(context), guard.Function());
+  absl::StatusOr<std::shared_ptr<Session>> found =
+      sessions_.Find(id, SessionTokens(context), guard.Function());
+  if (found.ok()) call.domain = (*found)->domain;
+  return found;
 }
 
 grpc::Status PlannerService::Plan(grpc::ServerContext* context, const v1::PlanRequest* request,
@@ -251,10 +272,10 @@ grpc::Status PlannerService::Plan(grpc::ServerContext* context, const v1::PlanRe
   // The budget counts from here: time spent waiting for the session or for
   // a core is the caller's time too.
   const absl::Time arrived = absl::Now();
-  return Serve(*context, "Plan", request->session_id(), [&]() -> absl::Status {
+  return Serve(*context, "Plan", request->session_id(), [&](Call& call) -> absl::Status {
     absl::StatusOr<Budget> budget = BudgetOf(*request, budget_limits());
     if (!budget.ok()) return budget.status();
-    absl::StatusOr<std::shared_ptr<Session>> session = FindForCaller(*context, request->session_id());
+    absl::StatusOr<std::shared_ptr<Session>> session = FindForCaller(call, *context, request->session_id());
     if (!session.ok()) return session.status();
     Session& s = **session;
     absl::Status why;
@@ -287,12 +308,12 @@ grpc::Status PlannerService::Plan(grpc::ServerContext* context, const v1::PlanRe
 grpc::Status PlannerService::PlanStream(grpc::ServerContext* context,
                                         const v1::PlanStreamRequest* request,
                                         grpc::ServerWriter<v1::PlanResponse>* writer) {
-  return Serve(*context, "PlanStream", request->plan().session_id(), [&]() -> absl::Status {
+  return Serve(*context, "PlanStream", request->plan().session_id(), [&](Call& call) -> absl::Status {
     absl::StatusOr<Budget> total = BudgetOf(request->plan(), budget_limits());
     if (!total.ok()) return total.status();
     absl::StatusOr<absl::Duration> interval = ReportIntervalOf(*request);
     if (!interval.ok()) return interval.status();
-    absl::StatusOr<std::shared_ptr<Session>> session = FindForCaller(*context, request->plan().session_id());
+    absl::StatusOr<std::shared_ptr<Session>> session = FindForCaller(call, *context, request->plan().session_id());
     if (!session.ok()) return session.status();
     Session& s = **session;
     absl::Status why;
@@ -355,8 +376,8 @@ grpc::Status PlannerService::PlanStream(grpc::ServerContext* context,
 
 grpc::Status PlannerService::Advance(grpc::ServerContext* context, const v1::AdvanceRequest* request,
                                      v1::AdvanceResponse* response) {
-  return Serve(*context, "Advance", request->session_id(), [&]() -> absl::Status {
-    absl::StatusOr<std::shared_ptr<Session>> session = FindForCaller(*context, request->session_id());
+  return Serve(*context, "Advance", request->session_id(), [&](Call& call) -> absl::Status {
+    absl::StatusOr<std::shared_ptr<Session>> session = FindForCaller(call, *context, request->session_id());
     if (!session.ok()) return session.status();
     Session& s = **session;
     absl::StatusOr<int> action = ActionOf(*s.model, *request);
@@ -374,14 +395,15 @@ grpc::Status PlannerService::Advance(grpc::ServerContext* context, const v1::Adv
     // (docs/decisions/0004-deadline-experiments.md measures it).
     CpuSlots::Hold core(search_slots_.get(), SearchDeadline(*context, limits_.deadline_margin),
                         /*urgent=*/true, s.planner->options().search_threads);
+    BeliefSummary belief;
     absl::StatusOr<DurableSessions::Applied> applied = sessions_.Advance(
         s, *action, *observation,
-        request->has_step() ? std::optional<int>(request->step()) : std::nullopt);
+        request->has_step() ? std::optional<int>(request->step()) : std::nullopt, &belief);
     s.nodes.store(s.planner->node_count(), std::memory_order_relaxed);
     if (!applied.ok()) return applied.status();
     // A retry of the step last applied answers from the same root, which no
     // Plan changes: the same answer as the first time.
-    FillBelief(*s.planner, 10, response->mutable_belief());
+    FillBelief(belief, response->mutable_belief());
     response->set_steps(s.steps);
     response->set_terminal(s.planner->terminal());
     return absl::OkStatus();
@@ -390,12 +412,12 @@ grpc::Status PlannerService::Advance(grpc::ServerContext* context, const v1::Adv
 
 grpc::Status PlannerService::GetBelief(grpc::ServerContext* context, const v1::GetBeliefRequest* request,
                                        v1::Belief* response) {
-  return Serve(*context, "GetBelief", request->session_id(), [&]() -> absl::Status {
+  return Serve(*context, "GetBelief", request->session_id(), [&](Call& call) -> absl::Status {
     if (request->top_k() < 0 || request->top_k() > 1000) {
       return absl::InvalidArgumentError(
           absl::StrCat("top_k must be in [0, 1000], got ", request->top_k()));
     }
-    absl::StatusOr<std::shared_ptr<Session>> session = FindForCaller(*context, request->session_id());
+    absl::StatusOr<std::shared_ptr<Session>> session = FindForCaller(call, *context, request->session_id());
     if (!session.ok()) return session.status();
     Session& s = **session;
     absl::Status why;
@@ -408,10 +430,10 @@ grpc::Status PlannerService::GetBelief(grpc::ServerContext* context, const v1::G
 
 grpc::Status PlannerService::GetTree(grpc::ServerContext* context,
                                      const v1::GetTreeRequest* request, v1::Tree* response) {
-  return Serve(*context, "GetTree", request->session_id(), [&]() -> absl::Status {
+  return Serve(*context, "GetTree", request->session_id(), [&](Call& call) -> absl::Status {
     absl::StatusOr<TreeQuery> query = TreeQueryOf(*request);
     if (!query.ok()) return query.status();
-    absl::StatusOr<std::shared_ptr<Session>> session = FindForCaller(*context, request->session_id());
+    absl::StatusOr<std::shared_ptr<Session>> session = FindForCaller(call, *context, request->session_id());
     if (!session.ok()) return session.status();
     Session& s = **session;
     absl::Status why;
@@ -425,9 +447,9 @@ grpc::Status PlannerService::GetTree(grpc::ServerContext* context,
 grpc::Status PlannerService::DeleteSession(grpc::ServerContext* context,
                                            const v1::DeleteSessionRequest* request,
                                            v1::DeleteSessionResponse*) {
-  return Serve(*context, "DeleteSession", request->session_id(), [&]() -> absl::Status {
+  return Serve(*context, "DeleteSession", request->session_id(), [&](Call& call) -> absl::Status {
     absl::StatusOr<std::shared_ptr<Session>> session =
-        FindForCaller(*context, request->session_id());
+        FindForCaller(call, *context, request->session_id());
     if (!session.ok()) return session.status();
     return sessions_.Delete(request->session_id());
   });
@@ -435,7 +457,7 @@ grpc::Status PlannerService::DeleteSession(grpc::ServerContext* context,
 
 grpc::Status PlannerService::ListSessions(grpc::ServerContext* context, const v1::ListSessionsRequest*,
                                           v1::ListSessionsResponse* response) {
-  return Serve(*context, "ListSessions", "", [&] {
+  return Serve(*context, "ListSessions", "", [&](Call&) {
     // Listing may load sessions from the store; their idle time starts then.
     const std::vector<std::shared_ptr<Session>> listed = sessions_.List(SessionTokens(*context));
     const absl::Time now = absl::Now();

@@ -115,17 +115,25 @@ class PlannerService final : public pomcpe::v1::Planner::Service {
   SessionManager& sessions() { return sessions_.memory(); }
 
  private:
+  // What a handler tells Serve about its call as it goes.
+  struct Call {
+    std::string domain;  // the domain whose model the call uses, once known
+  };
   // What every call shares: the server-wide token (--auth_token_file)
   // checked before the handler runs, the call's metrics, the operator's log
-  // line (server/rpc_log.h), and the status as gRPC's.
+  // line (server/rpc_log.h), and the status as gRPC's. What a model throws
+  // and the handler did not catch (a name for the answer, a description)
+  // becomes INTERNAL here (port/model_fault.h); every model fault is named
+  // with the call's domain.
   grpc::Status Serve(const grpc::ServerContext& context, const char* method,
-                     const std::string& session, absl::FunctionRef<absl::Status()> handler);
+                     const std::string& session, absl::FunctionRef<absl::Status(Call&)> handler);
 
   // The session `id` when the call carries its token: NOT_FOUND,
   // UNAUTHENTICATED (no token) or PERMISSION_DENIED (wrong token) otherwise.
   // A session restored from the store loads its model as CreateSession does
-  // (see LoadGuard in service.cc).
-  absl::StatusOr<std::shared_ptr<Session>> FindForCaller(const grpc::ServerContext& context,
+  // (see LoadGuard in service.cc). Sets call.domain.
+  absl::StatusOr<std::shared_ptr<Session>> FindForCaller(Call& call,
+                                                         const grpc::ServerContext& context,
                                                          const std::string& id);
   // With the session's lock just taken: DEADLINE_EXCEEDED when the caller's
   // deadline passed while it waited for it, else the session brought up to

@@ -152,3 +152,16 @@ add_test(NAME Golden.ResultsAtASimulationBudgetAreBitIdenticalToTheRecordedOnes
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/golden_test.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
 set_tests_properties(Golden.ResultsAtASimulationBudgetAreBitIdenticalToTheRecordedOnes
   PROPERTIES TIMEOUT 600)
+
+# A model that throws, on every path that calls one (tests/plugins/faulty_plugin.cc).
+pomcpe_add_domain_plugin(faulty_plugin plugins/faulty_plugin.cc)
+add_executable(model_faults_test model_faults_test.cc)
+target_link_libraries(model_faults_test PRIVATE pomcpe_service pomcpe_experiment GTest::gtest_main
+  GTest::gmock)
+target_compile_definitions(model_faults_test PRIVATE FAULTY_PLUGIN="$<TARGET_FILE:faulty_plugin>")
+add_dependencies(model_faults_test faulty_plugin)
+gtest_discover_tests(model_faults_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+add_test(NAME ModelFaults.ThroughTheBinariesAThrowIsAnErrorNotACrash
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/model_faults_cli_test.sh ${CMAKE_BINARY_DIR}/bin
+          $<TARGET_FILE:faulty_plugin>)
+set_tests_properties(ModelFaults.ThroughTheBinariesAThrowIsAnErrorNotACrash PROPERTIES TIMEOUT 300)

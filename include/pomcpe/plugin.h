@@ -46,6 +46,16 @@
 //    becomes an INTERNAL error of the call, never a crash;
 //  - the Model keeps pomcpe/model.h's contract (immutable, thread-safe,
 //    deterministic given the Rng).
+// What a Model's function throws (a C++ exception of any type, on any of a
+// search's threads) becomes an INTERNAL error of the call that met it,
+// naming the domain, the exception's type and its what(); the session is
+// left as it was before the call (a Plan's search tree may be dropped,
+// and the message then says so), and works again once the model stops
+// throwing. Not caught: abort(), a failed assert, a segfault, a stack
+// overflow, a function that never returns. These end (or hang) the whole
+// server process, every session with it; run a server under a supervisor
+// that restarts it, with a session store to restore from, and an untrusted
+// plugin in a server of its own (docs/plugins.md, "When a model fails").
 // A plugin is never unloaded: its models may live as long as the process.
 
 #ifndef POMCPE_PLUGIN_H_
