@@ -37,8 +37,9 @@ absl::Status Late(const grpc::ServerContext& context, absl::string_view during,
   return absl::OkStatus();
 }
 
-bool Starved(absl::Duration budget_time, absl::Duration on_core) {
-  return budget_time > absl::ZeroDuration() && on_core < budget_time / 2;
+bool Starved(const Budget& budget, int64_t simulations, absl::Duration on_core) {
+  if (budget.simulations > 0 && simulations >= budget.simulations) return false;
+  return budget.time > absl::ZeroDuration() && on_core < budget.time / 2;
 }
 
 }  // namespace pomcpe

@@ -16,6 +16,7 @@
 #include "absl/strings/string_view.h"
 #include "absl/time/time.h"
 #include "grpcpp/server_context.h"
+#include "planner/options.h"
 
 namespace pomcpe {
 
@@ -45,7 +46,9 @@ absl::Status Late(const grpc::ServerContext& context,
 
 // A search with a time budget that had a core for less than half of it was
 // starved (more searches than cores): it says so, as one the deadline cut.
-bool Starved(absl::Duration budget_time, absl::Duration on_core);
+// One that ran all of `budget`'s simulations (`simulations`) was not,
+// whatever its time.
+bool Starved(const Budget& budget, int64_t simulations, absl::Duration on_core);
 
 }  // namespace pomcpe
 

@@ -58,6 +58,9 @@ absl::StatusOr<SearchTurnsResult> SearchInTurns(Planner& planner, Budget budget,
     if (!core.Requeue() || absl::Now() >= end) break;
     if (simulations > 0 && search.simulations >= simulations) break;
   }
+  // A search that ran all its simulations did not stop early, though a
+  // turn handed over on the way said so.
+  if (simulations > 0 && search.simulations >= simulations) search.stopped_early = false;
   search.elapsed = absl::Now() - started;
   return out;
 }

@@ -293,7 +293,7 @@ grpc::Status PlannerService::Plan(grpc::ServerContext* context, const v1::PlanRe
     absl::StatusOr<SearchTurnsResult> searched = Search(s, *budget, context, core);
     if (!searched.ok()) return searched.status();
     PlanResult& result = searched->plan;
-    result.stopped_early |= Starved(budget->time, searched->on_core);
+    result.stopped_early |= Starved(*budget, result.simulations, searched->on_core);
     if (budget->time > absl::ZeroDuration()) {
       metrics_->PlanOvershoot(absl::ToDoubleSeconds(absl::Now() - (arrived + budget->time)));
     }
@@ -345,7 +345,7 @@ grpc::Status PlannerService::PlanStream(grpc::ServerContext* context,
       on_core += searched->on_core;
       done = last.stopped_early || absl::Now() >= end ||
              (total->simulations > 0 && simulations >= total->simulations);
-      if (done) last.stopped_early |= Starved(total->time, on_core);
+      if (done) last.stopped_early |= Starved(*total, simulations, on_core);
       v1::PlanResponse message;
       FillPlan(*s.model, last, &message);
       message.set_simulations(simulations);

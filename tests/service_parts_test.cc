@@ -135,9 +135,19 @@ TEST(CallDeadline, ACallWithoutADeadlineHasNoEndAndAShortOneKeepsFourFifths) {
 }
 
 TEST(CallDeadline, ASearchWithLessThanHalfItsTimeOnACoreWasStarved) {
-  EXPECT_TRUE(Starved(absl::Milliseconds(100), absl::Milliseconds(49)));
-  EXPECT_FALSE(Starved(absl::Milliseconds(100), absl::Milliseconds(50)));
-  EXPECT_FALSE(Starved(absl::ZeroDuration(), absl::ZeroDuration()));
+  Budget timed;
+  timed.time = absl::Milliseconds(100);
+  EXPECT_TRUE(Starved(timed, 10, absl::Milliseconds(49)));
+  EXPECT_FALSE(Starved(timed, 10, absl::Milliseconds(50)));
+  EXPECT_FALSE(Starved(Budget(), 10, absl::ZeroDuration()));
+}
+
+TEST(CallDeadline, ASearchThatRanAllItsSimulationsWasNotStarvedWhateverItsTime) {
+  Budget both;
+  both.time = absl::Milliseconds(200);
+  both.simulations = 5000;
+  EXPECT_FALSE(Starved(both, 5000, absl::Milliseconds(10)));
+  EXPECT_TRUE(Starved(both, 4999, absl::Milliseconds(10)));
 }
 
 TEST(SearchTurns, ATurnAddsItsCountsAndLeavesTheTreesStatistics) {

@@ -283,6 +283,37 @@ TEST_F(ServiceTest, SessionLimitIsResourceExhaustedAndSparesTheOthers) {
   EXPECT_TRUE(Plan(b, 100, &plan).ok());
 }
 
+TEST_F(ServiceTest, APlanThatRanAllItsSimulationsDidNotStopEarlyWhateverItsTime) {
+  // What `pomcpe plan S --sims=5000` sends: a simulation count that ends
+  // long before its (default) time. On both RPCs, with admission control's
+  // turns (one slot, handed over every millisecond) and without.
+  for (int slots : {0, 1}) {
+    SCOPED_TRACE(slots);
+    ServiceLimits limits;
+    limits.search_slots = slots == 0 ? -1 : slots;
+    limits.search_slice = absl::Milliseconds(1);
+    Start(limits);
+    const std::string id = Create("k1=2,k2=2");
+    v1::PlanResponse plan;
+    ASSERT_TRUE(Plan(id, 5000, &plan, absl::Seconds(2)).ok());
+    EXPECT_EQ(plan.simulations(), 5000);
+    EXPECT_FALSE(plan.stopped_early());
+    v1::PlanStreamRequest request;
+    request.mutable_plan()->set_session_id(id);
+    request.mutable_plan()->set_max_simulations(5000);
+    request.mutable_plan()->mutable_time_budget()->set_seconds(2);
+    auto context = Context();
+    auto reader = stub_->PlanStream(context.get(), request);
+    v1::PlanResponse last;
+    while (reader->Read(&last)) {
+    }
+    ASSERT_TRUE(reader->Finish().ok());
+    EXPECT_EQ(last.simulations(), 5000);
+    EXPECT_TRUE(last.final());
+    EXPECT_FALSE(last.stopped_early());
+  }
+}
+
 TEST_F(ServiceTest, TimeBudgetAndShorterDeadlineAreHonoured) {
   // A margin far above the default: a loaded CI machine can hold a thread
   // off the core for tens of milliseconds, and the test is about the rule,
