@@ -60,11 +60,13 @@ std::string DurableSessions::SealedState(int steps, const History& history,
 
 absl::StatusOr<DurableSessions::Created> DurableSessions::Create(
     const v1::CreateSessionRequest& request, const Interrupted& interrupted) {
-  // Refuse before building a planner (its particles cost time); Add checks
-  // again. With a store, memory holds the sessions in use and the store the
-  // rest: the least recently used leaves memory to make room.
-  if (store_ != nullptr) memory_.MakeRoom();
-  if (absl::Status full = memory_.CheckCapacity(); !full.ok()) return full;
+  // Without a store, refuse before building a planner (its particles cost
+  // time); Add checks again. With a store, memory holds the sessions in use
+  // and the store the rest: Add makes room by sending the least recently
+  // used one back to the store.
+  if (store_ == nullptr) {
+    if (absl::Status full = memory_.CheckCapacity(); !full.ok()) return full;
+  }
   absl::StatusOr<Built> built = build_(request, interrupted);
   if (!built.ok()) return built.status();
   Created created;
@@ -90,7 +92,8 @@ absl::StatusOr<DurableSessions::Created> DurableSessions::Create(
         SealedState(0, {}, planner.Checkpoint(), planner.terminal()), now);
     if (!stored.ok()) return stored;
   }
-  absl::StatusOr<std::shared_ptr<Session>> held = memory_.Add(session);
+  absl::StatusOr<std::shared_ptr<Session>> held =
+      memory_.Add(session, /*make_room=*/store_ != nullptr);
   if (!held.ok()) {
     if (store_ != nullptr) (void)store_->Delete(session->id);
     return held.status();
@@ -172,8 +175,7 @@ absl::StatusOr<std::shared_ptr<Session>> DurableSessions::Restore(
     session->last_used = absl::Now();
     session->store_touched = record->last_write;
   }
-  memory_.MakeRoom();
-  return memory_.Add(std::move(session));
+  return memory_.Add(std::move(session), /*make_room=*/true);
 }
 
 absl::Status DurableSessions::Reload(Session& s) {

@@ -70,10 +70,33 @@ absl::Status SessionManager::CheckCapacity() const {
   return absl::OkStatus();
 }
 
-absl::StatusOr<std::shared_ptr<Session>> SessionManager::Add(std::shared_ptr<Session> session) {
+absl::StatusOr<std::shared_ptr<Session>> SessionManager::Add(std::shared_ptr<Session> session,
+                                                             bool make_room) {
+  // Freed after the lock is released: a tree can take milliseconds to free.
+  std::shared_ptr<Session> evicted;
   MutexLock lock(&mu_);
   if (auto it = sessions_.find(session->id); it != sessions_.end()) return it->second;
-  if (static_cast<int>(sessions_.size()) >= limits_.max_sessions) return Full(limits_.max_sessions);
+  if (static_cast<int>(sessions_.size()) >= limits_.max_sessions) {
+    if (!make_room) return Full(limits_.max_sessions);
+    auto oldest = sessions_.end();
+    absl::Time oldest_use = absl::InfiniteFuture();
+    for (auto it = sessions_.begin(); it != sessions_.end(); ++it) {
+      // A session in a call holds its lock and stays. TryLock never waits,
+      // so taking it under mu_ cannot deadlock with a call that holds it
+      // and asks the manager for something.
+      Session& s = *it->second;
+      if (!s.mu.TryLock()) continue;
+      if (s.last_used < oldest_use) {
+        oldest_use = s.last_used;
+        oldest = it;
+      }
+      s.mu.Unlock();
+    }
+    if (oldest == sessions_.end()) return Full(limits_.max_sessions);
+    evicted = std::move(oldest->second);
+    sessions_.erase(oldest);
+    ScheduleTrim();
+  }
   sessions_.emplace(session->id, session);
   return session;
 }
@@ -91,6 +114,15 @@ absl::Status SessionManager::Remove(const std::string& id) { return Drop(id, /*d
 
 absl::Status SessionManager::Evict(const std::string& id) { return Drop(id, /*deleted=*/false); }
 
+void SessionManager::ScheduleTrim() {
+  if (!trim_pending_) {
+    trim_pending_ = true;
+    trim_after_ = std::chrono::steady_clock::now() +
+                  absl::ToChronoNanoseconds(limits_.trim_interval / 10);
+  }
+  housekeeping_cv_.SignalAll();
+}
+
 absl::Status SessionManager::Drop(const std::string& id, bool deleted) {
   std::shared_ptr<Session> removed;
   {
@@ -104,33 +136,9 @@ absl::Status SessionManager::Drop(const std::string& id, bool deleted) {
   // The tree is freed here, outside the lock (unless a call still holds the
   // session; then when that call ends), and the heap trimmed later.
   removed.reset();
-  {
-    MutexLock lock(&mu_);
-    if (!trim_pending_) {
-      trim_pending_ = true;
-      trim_after_ = std::chrono::steady_clock::now() +
-                    absl::ToChronoNanoseconds(limits_.trim_interval / 10);
-    }
-  }
-  housekeeping_cv_.SignalAll();
+  MutexLock lock(&mu_);
+  ScheduleTrim();
   return absl::OkStatus();
-}
-
-bool SessionManager::MakeRoom() {
-  if (size() < static_cast<size_t>(limits_.max_sessions)) return true;
-  std::shared_ptr<Session> oldest;
-  absl::Time oldest_use = absl::InfiniteFuture();
-  for (const std::shared_ptr<Session>& s : List()) {
-    // A session in a call holds its lock and stays.
-    if (!s->mu.TryLock()) continue;
-    if (s->last_used < oldest_use) {
-      oldest_use = s->last_used;
-      oldest = s;
-    }
-    s->mu.Unlock();
-  }
-  if (oldest != nullptr) (void)Evict(oldest->id);
-  return size() < static_cast<size_t>(limits_.max_sessions);
 }
 
 std::vector<std::shared_ptr<Session>> SessionManager::List() const {

@@ -82,18 +82,20 @@ class SessionManager {
   SessionManager& operator=(const SessionManager&) = delete;
 
   // RESOURCE_EXHAUSTED when max_sessions sessions exist (a hint for callers
-  // that want to refuse before building a planner; Add checks again).
+  // that hold every session in memory and want to refuse before building a
+  // planner; Add checks again).
   absl::Status CheckCapacity() const;
 
   // Holds `session`, or the session of the same id already held (a restore
-  // that raced another): returns the one held. RESOURCE_EXHAUSTED at
-  // max_sessions.
-  absl::StatusOr<std::shared_ptr<Session>> Add(std::shared_ptr<Session> session);
-  // When max_sessions sessions are held, removes the least recently used one
-  // that no call holds, to make room for another (for sessions that a store
-  // keeps: the one removed is loaded again on its next call). Returns whether
-  // there is room now.
-  bool MakeRoom();
+  // that raced another): returns the one held. At max_sessions, with
+  // `make_room` (for sessions that a store keeps: the one removed is loaded
+  // again on its next call), first removes the least recently used session
+  // that no call holds, in the same hold of the manager's lock as the
+  // insertion, so that concurrent Adds cannot take each other's room;
+  // RESOURCE_EXHAUSTED when every session is in a call, or without
+  // `make_room`.
+  absl::StatusOr<std::shared_ptr<Session>> Add(std::shared_ptr<Session> session,
+                                               bool make_room = false);
 
   // NOT_FOUND for an unknown id. The session stays valid while the caller
   // holds it, even if it is deleted meanwhile.
@@ -121,6 +123,8 @@ class SessionManager {
 
  private:
   absl::Status Drop(const std::string& id, bool deleted);
+  // Asks the manager's thread to trim the heap soon: a session left memory.
+  void ScheduleTrim() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   // The manager's thread: expires idle sessions every second and trims the
   // heap when Remove asked for it.
   void HousekeepingLoop();
