@@ -62,6 +62,14 @@ inline absl::Status Rewrapped(absl::StatusCode code, absl::string_view prefix,
   return out;
 }
 
+// `why` with `suffix` after its message, its code and reasons kept.
+inline absl::Status Extended(const absl::Status& why, absl::string_view suffix) {
+  absl::Status out(why.code(), absl::StrCat(why.message(), suffix));
+  why.ForEachPayload(
+      [&](absl::string_view url, const absl::Cord& payload) { out.SetPayload(url, payload); });
+  return out;
+}
+
 }  // namespace pomcpe
 
 #endif  // POMCPE_PORT_STATUS_REASON_H_

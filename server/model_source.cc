@@ -2,6 +2,7 @@
 
 #include "server/model_source.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -15,6 +16,7 @@
 #include "domains/registry.h"
 #include "port/heap.h"
 #include "port/quote.h"
+#include "port/status_reason.h"
 #include "server/digest.h"
 
 namespace pomcpe {
@@ -138,10 +140,22 @@ absl::StatusOr<std::unique_ptr<Model>> BuildModel(
     const ModelRecipe& recipe, const ModelSourceOptions& options,
     const std::function<absl::Status()>& interrupted) {
   if (recipe.domain != "pomdp_file") return MakeModel(recipe.domain, recipe.params);
-  PomdpLimits limits = PomdpLimits::ForModelBytes(options.max_model_bytes);
+  // The limits of the text at hand, not of the largest one the server
+  // takes: what a model may cost grows with the bytes that describe it
+  // (docs/hardening.md), so a text of 100 bytes cannot ask for the memory
+  // of one of 8 MiB. Every classic file loads under its own size's limits.
+  PomdpLimits limits = PomdpLimits::ForModelBytes(
+      std::min<int64_t>(static_cast<int64_t>(recipe.text.size()), options.max_model_bytes));
   limits.interrupted = interrupted;
   absl::StatusOr<std::unique_ptr<Model>> model =
       MakePomdpModelFromText(recipe.params, recipe.text, recipe.name, limits);
+  if (!model.ok() && IsAtServerLimit(model.status())) {
+    return Extended(model.status(),
+                    absl::StrCat(" (the limits grow with the model's text: this one's ",
+                                 recipe.text.size(), " bytes allow ", limits.max_states,
+                                 " states, ", limits.max_rows, " rows of T or O and ",
+                                 limits.max_nonzeros, " non-zero entries; docs/hardening.md)"));
+  }
   // Parsing a file builds its matrices in scratch structures and frees them:
   // from a big file, hundreds of MB that glibc would keep from the system.
   ReleaseFreeHeapMemory();

@@ -27,19 +27,22 @@ namespace {
 using ::google::protobuf::util::TimeUtil;
 using ::testing::HasSubstr;
 
-// About 145 bytes that expand to ten rows of T and O for each of 100 000
-// states, with value iteration at a discount of 0.9999 where the MDP
-// rollout is asked for. The default limits cap value iteration's work, so
-// that this loads in about a second, inside the windows these tests time;
-// their servers take kSlowModelLimit, under which value iteration runs to
-// convergence (about 2 000 sweeps) and the load takes several seconds.
-// Most of it is value iteration, which stops within milliseconds of being
-// asked; a parse stopped half-way frees what it built first, which takes
-// longer. Each test checks the code it gets, so a model refused at once
-// cannot pass for one whose load was stopped.
+// About 145 bytes of model that expand to ten rows of T and O for each of
+// 100 000 states, with value iteration at a discount of 0.9999 where the
+// MDP rollout is asked for, after 32 MiB of comment: what a model may cost
+// grows with its text's size (docs/hardening.md), and the padding buys the
+// limits under which value iteration runs to convergence (about 2 000
+// sweeps) and the load takes several seconds. The servers take
+// kSlowModelLimit. Most of the load is value iteration, which stops within
+// milliseconds of being asked; a parse stopped half-way frees what it built
+// first, which takes longer. Each test checks the code it gets, so a model
+// refused at once cannot pass for one whose load was stopped.
 constexpr char kSlowModelLimit[] = "--max_model_bytes=134217728";
 std::string SlowModel() {
-  return Preamble(100000, 10, 2, 0.9999) +
+  std::string padding;
+  const std::string line = "#" + std::string(1022, '.') + "\n";
+  for (int i = 0; i < 32 * 1024; ++i) padding += line;
+  return padding + Preamble(100000, 10, 2, 0.9999) +
          "T: * : * : 0 0.5\nT: * : * : 1 0.5\nO: * : * : 0 1.0\nR: * : 0 : * : * 1\n";
 }
 
@@ -134,7 +137,9 @@ TEST(HostileDeadlines, AModelLoadStopsAtItsCallersDeadlineAndUsesNoCpuAfter) {
   // Had the load gone on, it would have used 1.8 s of CPU by now.
   EXPECT_LT(server.cpu_seconds() - cpu_before, 1.2);
   const double ms = LoggedDuration(server.Log(), "CreateSession", kGaveUp);
-  EXPECT_GT(ms, 250);
+  // The server's part of the 300 ms: the 32 MiB text's transfer takes the
+  // rest (up to about 150 ms).
+  EXPECT_GT(ms, 100);
   EXPECT_LT(ms, 900);
   EXPECT_TRUE(server.Answers());
 }
@@ -154,7 +159,9 @@ TEST(HostileDeadlines, AModelLoadStopsWhenItsCallerCancels) {
   EXPECT_EQ(status.error_code(), grpc::StatusCode::CANCELLED);
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   const double ms = LoggedDuration(server.Log(), "CreateSession", "1");
-  EXPECT_GT(ms, 250);
+  // The server's part of the 300 ms: the 32 MiB text's transfer takes the
+  // rest (up to about 150 ms).
+  EXPECT_GT(ms, 100);
   EXPECT_LT(ms, 900);
 }
 
