@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "absl/strings/escaping.h"
+#include "absl/strings/str_cat.h"
 #include "port/model_fault.h"
 #include "port/quote.h"
 #include "port/status_reason.h"
@@ -26,8 +27,17 @@ RpcLog::RpcLog(int verbosity, const char* method, std::string session, std::stri
 
 const absl::Status& RpcLog::Done(const absl::Status& status) {
   if (IsSessionStoreError(status)) {
-    std::fprintf(out_, "session store error: %s: %s\n", store_name_.c_str(),
-                 absl::CHexEscape(status.message()).c_str());
+    // The client's message names the store by its role; the operator's
+    // names it by its path or address, in the same place.
+    std::string message(status.message());
+    const std::string role = "the server's session store";
+    const std::string named = absl::StrCat("the session store ", store_name_);
+    if (const size_t at = message.find(role); at != std::string::npos) {
+      message.replace(at, role.size(), named);
+    } else {
+      message = absl::StrCat(named, ": ", message);
+    }
+    std::fprintf(out_, "store error: %s\n", absl::CHexEscape(message).c_str());
   }
   if (verbosity_ > 0 || RefusedAtALimit(status) || IsModelFault(status)) {
     const double ms =

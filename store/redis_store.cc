@@ -10,6 +10,7 @@
 
 #include "absl/base/thread_annotations.h"
 #include "absl/strings/numbers.h"
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "port/mutex.h"
@@ -257,6 +258,12 @@ class RedisStore final : public SessionStore {
     if (reply->type == REDIS_REPLY_ERROR) {
       const std::string error(reply->str, reply->len);
       Give(*std::move(c));
+      // Redis at its maxmemory refuses writes until memory is freed: as a
+      // full disk, RESOURCE_EXHAUSTED, which clients do not retry.
+      if (absl::StartsWith(error, "OOM")) {
+        return SessionStoreError(absl::StatusCode::kResourceExhausted,
+                                 absl::StrCat("the server's session store is out of space: ", error));
+      }
       return SessionStoreError(absl::StatusCode::kUnavailable, absl::StrCat("the server's session store: ", error));
     }
     Give(*std::move(c));

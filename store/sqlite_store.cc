@@ -252,9 +252,17 @@ class SqliteStore final : public SessionStore {
   }
 
   absl::Status Failure(absl::string_view what) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
+    // A full disk (or file system quota) is RESOURCE_EXHAUSTED, as gRPC
+    // defines it: retrying does not help until someone frees space, so a
+    // client must not retry it as it would UNAVAILABLE.
+    if (sqlite3_errcode(db_) == SQLITE_FULL) {
+      return SessionStoreError(absl::StatusCode::kResourceExhausted,
+                               absl::StrCat("the server's session store is out of space: its ",
+                                            what, " failed (", sqlite3_errmsg(db_), ")"));
+    }
     return SessionStoreError(
         absl::StatusCode::kUnavailable,
-        absl::StrCat("the server's session store: ", what, " failed: ", sqlite3_errmsg(db_)));
+        absl::StrCat("the server's session store failed to ", what, ": ", sqlite3_errmsg(db_)));
   }
   absl::Status Missing(absl::string_view id) const {
     return absl::NotFoundError(absl::StrCat("no session ", Quote(id)));

@@ -165,3 +165,10 @@ add_test(NAME ModelFaults.ThroughTheBinariesAThrowIsAnErrorNotACrash
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/model_faults_cli_test.sh ${CMAKE_BINARY_DIR}/bin
           $<TARGET_FILE:faulty_plugin>)
 set_tests_properties(ModelFaults.ThroughTheBinariesAThrowIsAnErrorNotACrash PROPERTIES TIMEOUT 300)
+
+# The disk fills under the SQLite store: a tmpfs of its own, in a mount
+# namespace (skipped, code 77, where the kernel refuses one).
+add_test(NAME DiskFull.AFullStoreIsResourceExhaustedLosesNothingAndRecovers
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/disk_full_test.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(DiskFull.AFullStoreIsResourceExhaustedLosesNothingAndRecovers PROPERTIES
+  TIMEOUT 120 SKIP_RETURN_CODE 77)

@@ -343,7 +343,7 @@ TEST(SqliteStore, CorruptOrTruncatedRecordsAreRefusedForTheirSessionAlone) {
   std::ifstream log(dir / "log2");
   std::stringstream logged;
   logged << log.rdbuf();
-  EXPECT_NE(logged.str().find("session store error: "), std::string::npos);
+  EXPECT_NE(logged.str().find("the session store sqlite:"), std::string::npos);
   // The others work, and go on.
   Play(again, good, world, 1, 1);
 }

@@ -242,9 +242,9 @@ TEST(RpcLog, AStoreFailureIsLoggedWithTheStoresNameWhichTheStatusLacks) {
   const absl::Status failed =
       SessionStoreError(absl::StatusCode::kUnavailable, "the server's session store: locked");
   const std::string log = LogOf(0, failed);
-  // The message escaped as every logged message is (its quote too).
-  EXPECT_THAT(log, HasSubstr("session store error: sqlite:/secret/path.db: the server\\'s "
-                             "session store: locked"));
+  // The store named where the message names its role, and escaped as
+  // every logged message is.
+  EXPECT_THAT(log, HasSubstr("store error: the session store sqlite:/secret/path.db: locked"));
   EXPECT_EQ(LogOf(0, absl::UnavailableError("other")), "");
 }
 
