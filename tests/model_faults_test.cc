@@ -90,13 +90,15 @@ TEST(ModelFaults, APlanWhoseModelThrowsOnAnyThreadIsInternalAndKeepsTheBeliefOnE
     ASSERT_TRUE(planner.ok()) << planner.status();
     const RootCheckpoint before = (*planner)->Checkpoint();
     const auto start = std::chrono::steady_clock::now();
-    absl::StatusOr<PlanResult> plan = (*planner)->Plan(Sims(100000));
+    Budget long_search;
+    long_search.time = absl::Seconds(30);
+    absl::StatusOr<PlanResult> plan = (*planner)->Plan(long_search);
     ASSERT_EQ(plan.status().code(), absl::StatusCode::kInternal) << plan.status();
     EXPECT_THAT(plan.status().message(),
                 AllOf(HasSubstr("a search threw std::runtime_error 'injected fault'"),
                       HasSubstr("the search tree was dropped")));
     EXPECT_TRUE(IsModelFault(plan.status()));
-    // The search ended at the throw, not at its budget.
+    // The search ended at the throw, on every thread, not at its 30 s.
     EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(5));
     ExpectSameBelief(before, (*planner)->Checkpoint());
     EXPECT_EQ((*planner)->root_visits(), 0);
