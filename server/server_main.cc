@@ -75,8 +75,16 @@ ABSL_FLAG(std::string, metrics_address, "",
           "HOST:PORT to serve Prometheus metrics on, at /metrics (port 0 picks one); "
           "empty: no metrics");
 ABSL_FLAG(std::string, session_store, "",
-          "where sessions outlive the process: memory (not at all), sqlite:PATH, or "
-          "redis://HOST:PORT[/DB] (shared by replicas); empty: sqlite:STATE_DIR/sessions.db");
+          "where sessions outlive the process: memory (not at all), sqlite:PATH, "
+          "redis://HOST:PORT[/DB] (shared by replicas), or "
+          "redis-sentinel://HOST:PORT[,HOST:PORT...]/MASTER_NAME[/DB] (the primary Redis "
+          "Sentinel names, followed through failovers); empty: sqlite:STATE_DIR/sessions.db");
+ABSL_FLAG(int, session_store_replicas, -1,
+          "Redis: replicas that must confirm each CreateSession, Advance and DeleteSession "
+          "write (WAIT) before it is acknowledged, else the call fails UNAVAILABLE; -1: 1 with "
+          "redis-sentinel://, 0 with redis://");
+ABSL_FLAG(absl::Duration, session_store_replica_timeout, absl::Seconds(1),
+          "Redis: how long a write waits for --session_store_replicas to confirm it");
 ABSL_FLAG(std::string, state_dir, "pomcpe-state",
           "directory of the default SQLite session store (created mode 0700)");
 ABSL_FLAG(std::string, session_store_password_file, "",
@@ -106,6 +114,13 @@ absl::StatusOr<std::shared_ptr<pomcpe::SessionStore>> OpenStore(
   }
   pomcpe::SessionStoreOptions options;
   options.idle_timeout = limits.sessions.idle_timeout;
+  options.replicas = absl::GetFlag(FLAGS_session_store_replicas);
+  options.replica_timeout = absl::GetFlag(FLAGS_session_store_replica_timeout);
+  if (options.replicas < -1 || options.replica_timeout <= absl::ZeroDuration()) {
+    return absl::InvalidArgumentError(
+        "--session_store_replicas must be -1 (the store's default) or >= 0, and "
+        "--session_store_replica_timeout positive");
+  }
   if (const std::string path = absl::GetFlag(FLAGS_session_store_password_file); !path.empty()) {
     std::ifstream in(path);
     if (!std::getline(in, options.password) || options.password.empty()) {

@@ -14,10 +14,13 @@ absl::StatusOr<std::unique_ptr<SessionStore>> OpenSessionStore(
   if (absl::StartsWith(spec, "sqlite:") && spec.size() > 7) {
     return OpenSqliteStore(std::string(spec.substr(7)), options);
   }
-  if (absl::StartsWith(spec, "redis://")) return OpenRedisStore(std::string(spec), options);
-  return absl::InvalidArgumentError(
-      absl::StrCat("--session_store must be memory, sqlite:PATH or redis://HOST:PORT[/DB], got '",
-                   spec, "'"));
+  if (absl::StartsWith(spec, "redis://") || absl::StartsWith(spec, "redis-sentinel://")) {
+    return OpenRedisStore(std::string(spec), options);
+  }
+  return absl::InvalidArgumentError(absl::StrCat(
+      "--session_store must be memory, sqlite:PATH, redis://HOST:PORT[/DB] or "
+      "redis-sentinel://HOST:PORT[,HOST:PORT...]/MASTER_NAME[/DB], got '",
+      spec, "'"));
 }
 
 }  // namespace pomcpe

@@ -4,6 +4,9 @@
 
 #include <hiredis/hiredis.h>
 
+#include <cerrno>
+#include <cstring>
+
 #include <string>
 #include <utility>
 #include <vector>
@@ -16,6 +19,7 @@
 #include "port/mutex.h"
 #include "port/quote.h"
 #include "port/status_reason.h"
+#include "store/redis_primary.h"
 
 namespace pomcpe {
 namespace {
@@ -89,10 +93,19 @@ std::string Hex(absl::string_view bytes) {
   return out;
 }
 
+// A pooled connection, and the primary it was made to.
+struct Pooled {
+  Connection connection;
+  uint64_t generation = 0;
+};
+
 class RedisStore final : public SessionStore {
  public:
-  RedisStore(std::string name, std::string host, int port, int db, SessionStoreOptions options)
-      : name_(std::move(name)), host_(std::move(host)), port_(port), db_(db),
+  // `replicas`: how many replicas must confirm each write (WAIT) before it
+  // is acknowledged; 0: none.
+  RedisStore(std::string name, std::unique_ptr<RedisPrimary> primary, int db, int replicas,
+             SessionStoreOptions options)
+      : name_(std::move(name)), primary_(std::move(primary)), db_(db), replicas_(replicas),
         options_(std::move(options)) {}
 
   const std::string& name() const override { return name_; }
@@ -100,8 +113,8 @@ class RedisStore final : public SessionStore {
   absl::Status Insert(absl::string_view id, absl::string_view token_hash, absl::string_view spec,
                       absl::string_view state, absl::Time now) override {
     const std::string now_us = absl::StrCat(absl::ToUnixMicros(now));
-    absl::StatusOr<Reply> r = Run({"EVAL", kInsert, "2", SessionKey(id), TokenKey(token_hash), id,
-                                   Hex(token_hash), spec, state, now_us, Ttl()});
+    absl::StatusOr<Reply> r = RunWrite({"EVAL", kInsert, "2", SessionKey(id), TokenKey(token_hash),
+                                        id, Hex(token_hash), spec, state, now_us, Ttl()});
     if (!r.ok()) return r.status();
     if ((*r)->type != REDIS_REPLY_INTEGER) return Unexpected("insert");
     if ((*r)->integer == 0) {
@@ -132,9 +145,9 @@ class RedisStore final : public SessionStore {
   absl::Status CompareAndSwap(absl::string_view id, absl::string_view token_hash,
                               int64_t expected_version, absl::string_view state,
                               absl::Time now) override {
-    absl::StatusOr<Reply> r =
-        Run({"EVAL", kSwap, "2", SessionKey(id), TokenKey(token_hash),
-             absl::StrCat(expected_version), state, absl::StrCat(absl::ToUnixMicros(now)), Ttl()});
+    absl::StatusOr<Reply> r = RunWrite(
+        {"EVAL", kSwap, "2", SessionKey(id), TokenKey(token_hash),
+         absl::StrCat(expected_version), state, absl::StrCat(absl::ToUnixMicros(now)), Ttl()});
     if (!r.ok()) return r.status();
     if ((*r)->type != REDIS_REPLY_INTEGER) return Unexpected("write");
     const long long result = (*r)->integer;
@@ -154,7 +167,7 @@ class RedisStore final : public SessionStore {
   }
 
   absl::Status Delete(absl::string_view id) override {
-    absl::StatusOr<Reply> r = Run({"EVAL", kDelete, "1", SessionKey(id), kTokenPrefix});
+    absl::StatusOr<Reply> r = RunWrite({"EVAL", kDelete, "1", SessionKey(id), kTokenPrefix});
     if (!r.ok()) return r.status();
     if ((*r)->type != REDIS_REPLY_INTEGER) return Unexpected("delete");
     return (*r)->integer == 1 ? absl::OkStatus() : Missing(id);
@@ -239,24 +252,32 @@ class RedisStore final : public SessionStore {
   }
 
   // Runs one command on a pooled connection (a new one if none is idle).
-  // A connection that fails is dropped, so the next call connects anew.
+  // A connection that fails is dropped, so the next call connects anew;
+  // with Sentinel the primary is asked for again too.
   absl::StatusOr<Reply> Run(std::initializer_list<absl::string_view> args) {
-    return Run(std::vector<absl::string_view>(args));
+    return Run(std::vector<absl::string_view>(args), /*confirm=*/false);
   }
-  absl::StatusOr<Reply> Run(const std::vector<absl::string_view>& args) {
-    absl::StatusOr<Connection> c = Take();
+  // Run, then, on the same connection, WAIT for replicas_ replicas to hold
+  // the write: what a failover promotes then has it.
+  absl::StatusOr<Reply> RunWrite(std::initializer_list<absl::string_view> args) {
+    return Run(std::vector<absl::string_view>(args), /*confirm=*/replicas_ > 0);
+  }
+  absl::StatusOr<Reply> Run(const std::vector<absl::string_view>& args, bool confirm = false) {
+    absl::StatusOr<Pooled> c = Take();
     if (!c.ok()) return c.status();
-    std::vector<const char*> argv;
-    std::vector<size_t> lengths;
-    for (absl::string_view a : args) {
-      argv.push_back(a.data());
-      lengths.push_back(a.size());
-    }
-    Reply reply(static_cast<redisReply*>(redisCommandArgv(
-        c->get(), static_cast<int>(argv.size()), argv.data(), lengths.data())));
-    if (reply == nullptr) return Broken(**c);  // the connection is dropped with c
+    Reply reply = Command(*c, args);
+    if (reply == nullptr) return Broken(*c);  // the connection is dropped with c
     if (reply->type == REDIS_REPLY_ERROR) {
       const std::string error(reply->str, reply->len);
+      // A primary that a failover demoted answers writes READONLY: the
+      // sentinels know the new one.
+      if (absl::StartsWith(error, "READONLY")) {
+        primary_->Forget(c->generation);
+        return SessionStoreError(
+            absl::StatusCode::kUnavailable,
+            absl::StrCat("the server's session store's primary is a replica now (a failover): ",
+                         error));
+      }
       Give(*std::move(c));
       // Redis at its maxmemory refuses writes until memory is freed: as a
       // full disk, RESOURCE_EXHAUSTED, which clients do not retry.
@@ -266,40 +287,94 @@ class RedisStore final : public SessionStore {
       }
       return SessionStoreError(absl::StatusCode::kUnavailable, absl::StrCat("the server's session store: ", error));
     }
+    if (confirm) {
+      const std::string count = absl::StrCat(replicas_);
+      const std::string wait_ms =
+          absl::StrCat(std::max<int64_t>(1, absl::ToInt64Milliseconds(options_.replica_timeout)));
+      // WAIT answers after up to replica_timeout: the connection's read
+      // timeout must not cut it short.
+      redisSetTimeout(c->connection.get(),
+                      ToTimeval(options_.timeout + options_.replica_timeout));
+      Reply waited = Command(*c, {"WAIT", count, wait_ms});
+      if (waited == nullptr) return Broken(*c);
+      redisSetTimeout(c->connection.get(), ToTimeval(options_.timeout));
+      if (waited->type != REDIS_REPLY_INTEGER) return Unexpected("WAIT");
+      if (waited->integer < replicas_) {
+        // The primary has the write, but a failover now could lose it: the
+        // caller must not count on it (its memory does not run ahead).
+        Give(*std::move(c));
+        return SessionStoreError(
+            absl::StatusCode::kUnavailable,
+            absl::StrCat("the server's session store: ", waited->integer, " of ", replicas_,
+                         " replicas confirmed the write within ",
+                         absl::FormatDuration(options_.replica_timeout),
+                         " (--session_store_replicas)"));
+      }
+    }
     Give(*std::move(c));
     return reply;
   }
 
-  absl::StatusOr<Connection> Take() {
+  Reply Command(Pooled& c, const std::vector<absl::string_view>& args) {
+    std::vector<const char*> argv;
+    std::vector<size_t> lengths;
+    for (absl::string_view a : args) {
+      argv.push_back(a.data());
+      lengths.push_back(a.size());
+    }
+    return Reply(static_cast<redisReply*>(redisCommandArgv(
+        c.connection.get(), static_cast<int>(argv.size()), argv.data(), lengths.data())));
+  }
+
+  absl::StatusOr<Pooled> Take() {
+    absl::StatusOr<RedisPrimary::Current> primary = primary_->Get();
+    if (!primary.ok()) return primary.status();
     {
       MutexLock lock(&mu_);
-      if (!idle_.empty()) {
-        Connection c = std::move(idle_.back());
+      // Connections to a primary that is no longer the one are dropped.
+      while (!idle_.empty()) {
+        Pooled c = std::move(idle_.back());
         idle_.pop_back();
-        return c;
+        if (c.generation == primary->generation) return c;
       }
     }
     const timeval timeout = ToTimeval(options_.timeout);
-    Connection c(redisConnectWithTimeout(host_.c_str(), port_, timeout));
-    if (c == nullptr) {
+    Pooled c{Connection(redisConnectWithTimeout(primary->address.host.c_str(),
+                                                primary->address.port, timeout)),
+             primary->generation};
+    if (c.connection == nullptr) {
       return SessionStoreError(absl::StatusCode::kUnavailable, absl::StrCat("the server's session store: out of memory"));
     }
-    if (c->err != 0) return Broken(*c);
-    redisSetTimeout(c.get(), timeout);
+    if (c.connection->err != 0) return Broken(c);
+    redisSetTimeout(c.connection.get(), timeout);
     if (!options_.password.empty()) {
-      const char* argv[] = {"AUTH", options_.password.data()};
-      const size_t lengths[] = {4, options_.password.size()};
-      Reply r(static_cast<redisReply*>(redisCommandArgv(c.get(), 2, argv, lengths)));
-      if (r == nullptr) return Broken(*c);
+      Reply r = Command(c, {"AUTH", options_.password});
+      if (r == nullptr) return Broken(c);
       if (r->type == REDIS_REPLY_ERROR) {
         return SessionStoreError(
             absl::StatusCode::kUnavailable,
             absl::StrCat("the server's session store: authentication failed: ", r->str));
       }
     }
+    if (primary_->from_sentinel()) {
+      // A sentinel's answer can be a beat behind a failover: take only a
+      // server that says it is the primary.
+      Reply r = Command(c, {"ROLE"});
+      if (r == nullptr) return Broken(c);
+      if (r->type != REDIS_REPLY_ARRAY || r->elements == 0 ||
+          r->element[0]->type != REDIS_REPLY_STRING ||
+          absl::string_view(r->element[0]->str, r->element[0]->len) != "master") {
+        primary_->Forget(c.generation);
+        return SessionStoreError(
+            absl::StatusCode::kUnavailable,
+            absl::StrCat("the server's session store has no primary now: the sentinels name ",
+                         primary->address.ToString(), ", a replica (a failover is under way)"));
+      }
+    }
     if (db_ != 0) {
-      Reply r(static_cast<redisReply*>(redisCommand(c.get(), "SELECT %d", db_)));
-      if (r == nullptr) return Broken(*c);
+      const std::string db = absl::StrCat(db_);
+      Reply r = Command(c, {"SELECT", db});
+      if (r == nullptr) return Broken(c);
       if (r->type == REDIS_REPLY_ERROR) {
         return SessionStoreError(absl::StatusCode::kUnavailable, absl::StrCat("the server's session store: ", r->str));
       }
@@ -307,16 +382,27 @@ class RedisStore final : public SessionStore {
     return c;
   }
 
-  void Give(Connection c) {
+  void Give(Pooled c) {
     MutexLock lock(&mu_);
     // More idle connections than this are not worth keeping: each is a
     // client on the Redis server.
     if (idle_.size() < 16) idle_.push_back(std::move(c));
   }
 
+  // A connection that failed: with Sentinel, its primary may be gone.
+  absl::Status Broken(const Pooled& c) {
+    primary_->Forget(c.generation);
+    return Broken(*c.connection);
+  }
   absl::Status Broken(const redisContext& c) const {
-    return SessionStoreError(absl::StatusCode::kUnavailable, absl::StrCat("the server's session store: ",
-                                               c.err != 0 ? c.errstr : "connection lost"));
+    // hiredis reports a read that timed out as the errno it saw (EAGAIN on
+    // a blocking socket with a timeout): say what that means.
+    const bool timed_out = c.err == REDIS_ERR_IO && std::strcmp(c.errstr, std::strerror(EAGAIN)) == 0;
+    return SessionStoreError(
+        absl::StatusCode::kUnavailable,
+        absl::StrCat("the server's session store: ",
+                     timed_out ? absl::StrCat("no answer within ", absl::FormatDuration(options_.timeout))
+                     : c.err != 0 ? std::string(c.errstr) : std::string("connection lost")));
   }
   absl::Status Unexpected(absl::string_view what) const {
     return SessionStoreError(absl::StatusCode::kUnavailable,
@@ -331,12 +417,12 @@ class RedisStore final : public SessionStore {
   }
 
   const std::string name_;
-  const std::string host_;
-  const int port_;
+  const std::unique_ptr<RedisPrimary> primary_;
   const int db_;
+  const int replicas_;
   const SessionStoreOptions options_;
   Mutex mu_;
-  std::vector<Connection> idle_ ABSL_GUARDED_BY(mu_);
+  std::vector<Pooled> idle_ ABSL_GUARDED_BY(mu_);
 };
 
 }  // namespace
@@ -344,25 +430,38 @@ class RedisStore final : public SessionStore {
 absl::StatusOr<std::unique_ptr<SessionStore>> OpenRedisStore(const std::string& url,
                                                              const SessionStoreOptions& options) {
   constexpr absl::string_view kScheme = "redis://";
+  constexpr absl::string_view kSentinelScheme = "redis-sentinel://";
+  const bool sentinel = absl::StartsWith(url, kSentinelScheme);
   const auto invalid = [&] {
     return absl::InvalidArgumentError(absl::StrCat(
-        "--session_store: a Redis store is redis://HOST:PORT[/DB], got ", Quote(url)));
+        "--session_store: a Redis store is redis://HOST:PORT[/DB] or "
+        "redis-sentinel://HOST:PORT[,HOST:PORT...]/MASTER_NAME[/DB], got ",
+        Quote(url)));
   };
-  if (!absl::StartsWith(url, kScheme)) return invalid();
-  absl::string_view rest = absl::string_view(url).substr(kScheme.size());
+  if (!sentinel && !absl::StartsWith(url, kScheme)) return invalid();
+  const std::vector<absl::string_view> parts = absl::StrSplit(
+      absl::string_view(url).substr(sentinel ? kSentinelScheme.size() : kScheme.size()), '/');
+  // redis: ADDRESS[/DB]; redis-sentinel: ADDRESSES/NAME[/DB].
+  const size_t fixed_parts = sentinel ? 2 : 1;
+  if (parts.size() < fixed_parts || parts.size() > fixed_parts + 1) return invalid();
   int db = 0;
-  if (const size_t slash = rest.find('/'); slash != absl::string_view::npos) {
-    if (!absl::SimpleAtoi(rest.substr(slash + 1), &db) || db < 0) return invalid();
-    rest = rest.substr(0, slash);
-  }
-  const size_t colon = rest.rfind(':');
-  int port = 0;
-  if (colon == absl::string_view::npos || colon == 0 ||
-      !absl::SimpleAtoi(rest.substr(colon + 1), &port) || port < 1 || port > 65535) {
+  if (parts.size() == fixed_parts + 1 && (!absl::SimpleAtoi(parts.back(), &db) || db < 0)) {
     return invalid();
   }
-  std::string host(rest.substr(0, colon));
-  return std::make_unique<RedisStore>(url, std::move(host), port, db, options);
+  std::vector<RedisAddress> addresses;
+  for (absl::string_view a : absl::StrSplit(parts[0], ',')) {
+    absl::StatusOr<RedisAddress> address = ParseRedisAddress(a);
+    if (!address.ok()) return invalid();
+    addresses.push_back(*std::move(address));
+  }
+  if (addresses.empty() || (!sentinel && addresses.size() != 1)) return invalid();
+  if (sentinel && parts[1].empty()) return invalid();
+  const int replicas = options.replicas >= 0 ? options.replicas : (sentinel ? 1 : 0);
+  std::unique_ptr<RedisPrimary> primary =
+      sentinel ? std::make_unique<RedisPrimary>(std::move(addresses), std::string(parts[1]),
+                                                options.timeout)
+               : std::make_unique<RedisPrimary>(std::move(addresses[0]));
+  return std::make_unique<RedisStore>(url, std::move(primary), db, replicas, options);
 }
 
 }  // namespace pomcpe

@@ -9,8 +9,13 @@
 //
 // Connections are pooled; one that fails is dropped, the call returns
 // UNAVAILABLE naming the store, and the next call connects anew, so the
-// server recovers by itself when Redis is back. Durability is Redis's own:
-// run it with appendonly yes.
+// server recovers by itself when Redis is back. With Sentinel
+// (redis-sentinel://) the primary is the one the sentinels name, asked for
+// again when it stops answering or answers READONLY (store/redis_primary.h).
+// Each write is acknowledged only once SessionStoreOptions::replicas
+// replicas hold it (WAIT), so a failover that promotes one of them loses no
+// acknowledged write. Durability on one machine is Redis's own: run it with
+// appendonly yes.
 
 #ifndef POMCPE_STORE_REDIS_STORE_H_
 #define POMCPE_STORE_REDIS_STORE_H_
@@ -23,8 +28,10 @@
 
 namespace pomcpe {
 
-// `url` is redis://HOST:PORT[/DB]. INVALID_ARGUMENT for another form. Does
-// not connect: the first call does (a replica may start before Redis).
+// `url` is redis://HOST:PORT[/DB] or
+// redis-sentinel://HOST:PORT[,HOST:PORT...]/MASTER_NAME[/DB].
+// INVALID_ARGUMENT for another form. Does not connect: the first call does
+// (a replica may start before Redis).
 absl::StatusOr<std::unique_ptr<SessionStore>> OpenRedisStore(const std::string& url,
                                                              const SessionStoreOptions& options);
 

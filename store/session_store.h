@@ -97,12 +97,20 @@ struct SessionStoreOptions {
   absl::Duration idle_timeout = absl::ZeroDuration();
   // How long one call may wait for the store.
   absl::Duration timeout = absl::Seconds(2);
+  // Redis: replicas that must hold each write (CreateSession's, Advance's,
+  // DeleteSession's) before it is acknowledged, asked with WAIT for at
+  // most `replica_timeout`. -1: 1 with Sentinel, 0 with a single Redis.
+  int replicas = -1;
+  absl::Duration replica_timeout = absl::Seconds(1);
 };
 
 // Opens the store `spec` names:
 //   memory                  no store: sessions live in the process only (null)
 //   sqlite:PATH             an SQLite file (created mode 0600), WAL mode
 //   redis://HOST:PORT[/DB]  a Redis server shared by every replica
+//   redis-sentinel://HOST:PORT[,HOST:PORT...]/MASTER_NAME[/DB]
+//                           the Redis primary that these sentinels name,
+//                           followed through failovers (store/redis_primary.h)
 // INVALID_ARGUMENT for a spec of no known form, UNAVAILABLE when the store
 // cannot be opened or reached (the message names it).
 absl::StatusOr<std::unique_ptr<SessionStore>> OpenSessionStore(

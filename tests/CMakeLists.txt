@@ -96,7 +96,7 @@ target_link_libraries(pomcpe-soak PRIVATE pomcpe_proto pomcpe_model gRPC::grpc++
 
 add_executable(session_store_test session_store_test.cc)
 target_link_libraries(session_store_test PRIVATE pomcpe_store GTest::gtest_main)
-gtest_discover_tests(session_store_test DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(session_store_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 
 # Real pomcpe-server processes, SQLite files and a redis-server, each started
 # and stopped by the test.

@@ -1,25 +1,32 @@
 // Copyright 2026 The pomcpe Authors.
 //
-// Failover end to end, every part real and on loopback: a redis-server,
+// Failover end to end, every part real and on loopback: a session store
+// (one redis-server, or a Redis primary, its replica and three sentinels),
 // three pomcpe-server replicas on it, nginx in front with the project's
-// docker/nginx/pomcpe.conf, and `pomcpe run` through nginx. One replica
-// that holds sessions is SIGKILLed while episodes are in flight: every
-// episode completes, every session's stored history is exactly what the
-// client sent (no step lost, none applied twice), and the returns match a
-// run without the kill within their standard errors.
+// docker/nginx/pomcpe.conf, and `pomcpe run` through nginx. A process is
+// SIGKILLed while episodes are in flight (a pomcpe replica that holds
+// sessions, the store's primary, or both): every episode completes, every
+// session's stored history is exactly what the client sent (no step lost,
+// none applied twice), and the returns match a run without the kill within
+// their standard errors.
 
 #include <signal.h>
 
+#include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <memory>
 #include <regex>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
+#include "absl/time/time.h"
 #include "google/protobuf/util/json_util.h"
 #include "gtest/gtest.h"
 #include "pomcpe/v1/session_record.pb.h"
@@ -27,6 +34,7 @@
 #include "server/session_record.h"
 #include "store/session_store.h"
 #include "tests/local_process.h"
+#include "tests/local_sentinel.h"
 
 namespace pomcpe {
 namespace {
@@ -45,11 +53,17 @@ class Failover : public ::testing::Test {
   void SetUp() override {
     char dir[] = "/tmp/pomcpe-failover-XXXXXX";
     dir_ = ::mkdtemp(dir);
-    ASSERT_TRUE(redis_.Start()) << "redis-server did not start (scripts/setup installs it)";
     std::string error;
+    if (Replicated()) {
+      ASSERT_TRUE(sentinels_.Start(&error)) << error;
+      store_url_ = sentinels_.url();
+    } else {
+      ASSERT_TRUE(redis_.Start()) << "redis-server did not start (scripts/setup installs it)";
+      store_url_ = redis_.url();
+    }
     for (int i = 0; i < 3; ++i) {
       ASSERT_TRUE(replicas_[i].Start(Bin("pomcpe-server"),
-                                     {"--session_store=" + redis_.url(), "--v=1"},
+                                     {"--session_store=" + store_url_, "--v=1"},
                                      Log(i), &error))
           << error;
     }
@@ -60,6 +74,9 @@ class Failover : public ::testing::Test {
     std::error_code ignored;
     std::filesystem::remove_all(dir_, ignored);
   }
+
+  // A replicated store (Sentinel) rather than one redis-server.
+  virtual bool Replicated() const { return false; }
 
   std::string Log(int replica) const { return absl::StrCat(dir_, "/replica", replica, ".log"); }
 
@@ -93,14 +110,72 @@ class Failover : public ::testing::Test {
     ASSERT_TRUE(Listening(nginx_port_)) << Read(d + "/nginx.out") << Read(d + "/error.log");
   }
 
-  // `pomcpe run` through nginx, started (not waited for).
+  // `pomcpe run` through nginx, started (not waited for), with the CLI's
+  // own retry: a failover must fit in its default.
   void StartRun(ChildProcess& run, const std::string& name) {
     ASSERT_TRUE(run.Start({Bin("pomcpe"), absl::StrCat("--server=127.0.0.1:", nginx_port_),
                            "run", "--domain=long_hallway", "--params=k1=1,k2=1",
-                           "--episodes=16", "--parallel=4", "--sims_per_step=4000", "--seed=3",
-                           "--json", "--keep_sessions", "--retry_for=30s",
+                           absl::StrCat("--episodes=", kEpisodes), "--parallel=4",
+                           "--sims_per_step=4000", "--seed=3", "--json", "--keep_sessions",
                            "--history_out=" + dir_ + "/" + name + ".history"},
                           dir_ + "/" + name + ".out"));
+  }
+
+  // The calm run every other is compared with: all its episodes, each
+  // stored as sent, spread over more than one replica.
+  v1::ExperimentSummary RunCalm() {
+    ChildProcess calm;
+    StartRun(calm, "calm");
+    EXPECT_EQ(calm.Wait(), 0) << Read(dir_ + "/calm.out");
+    const v1::ExperimentSummary baseline = Summary("calm");
+    EXPECT_EQ(baseline.episodes(), kEpisodes);
+    ExpectStoredHistories("calm", kEpisodes);
+    int serving = 0;
+    for (int i = 0; i < 3; ++i) serving += PlansServed(Log(i)) > 0;
+    EXPECT_GE(serving, 2) << "the hash did not spread the sessions";
+    return baseline;
+  }
+
+  // Waits until `plans` more Plans than `before` were served; the index of
+  // the replica that served the most of them.
+  int WhenUnderWay(const std::vector<int>& before, int plans) {
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    int busiest = 0, served = 0;
+    while (std::chrono::steady_clock::now() < give_up) {
+      served = 0;
+      for (int i = 0; i < 3; ++i) {
+        const int n = PlansServed(Log(i)) - before[i];
+        served += n;
+        if (n > PlansServed(Log(busiest)) - before[busiest]) busiest = i;
+      }
+      if (served >= plans) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    EXPECT_GE(served, plans) << "the run did not get going";
+    return busiest;
+  }
+
+  std::vector<int> PlansServedNow() {
+    std::vector<int> served(3);
+    for (int i = 0; i < 3; ++i) served[i] = PlansServed(Log(i));
+    return served;
+  }
+  int AdvancesApplied() {
+    int n = 0;
+    for (int i = 0; i < 3; ++i) n += Count(Log(i), "method=Advance session=", " code=0 ");
+    return n;
+  }
+
+  // A restored session replans from a fresh root, so the episodes need not
+  // be the same; their returns must agree within the standard errors (and
+  // a step's worth of discounting when both runs are near deterministic).
+  static void ExpectSameReturns(const v1::ExperimentSummary& calm,
+                                const v1::ExperimentSummary& other) {
+    const double spread = std::sqrt(calm.se_discounted() * calm.se_discounted() +
+                                    other.se_discounted() * other.se_discounted());
+    EXPECT_LE(std::abs(calm.mean_discounted() - other.mean_discounted()), 3 * spread + 1.0)
+        << "calm " << calm.mean_discounted() << " +- " << calm.se_discounted() << ", other "
+        << other.mean_discounted() << " +- " << other.se_discounted();
   }
 
   v1::ExperimentSummary Summary(const std::string& name) {
@@ -119,7 +194,7 @@ class Failover : public ::testing::Test {
   // Every episode's session holds in the store exactly the steps the client
   // sent, in order.
   void ExpectStoredHistories(const std::string& name, int episodes) {
-    absl::StatusOr<std::unique_ptr<SessionStore>> store = OpenSessionStore(redis_.url(), {});
+    absl::StatusOr<std::unique_ptr<SessionStore>> store = OpenSessionStore(store_url_, {});
     ASSERT_TRUE(store.ok());
     std::vector<std::string> lines =
         absl::StrSplit(Read(dir_ + "/" + name + ".history"), '\n', absl::SkipEmpty());
@@ -141,72 +216,116 @@ class Failover : public ::testing::Test {
     }
   }
 
-  static int PlansServed(const std::string& log) {
-    const std::string text = Read(log);
+  static int PlansServed(const std::string& log) { return Count(log, "method=Plan ", ""); }
+  // Lines of `log` holding `what` and, after it, `and_then`.
+  static int Count(const std::string& log, const std::string& what, const std::string& and_then) {
     int n = 0;
-    for (size_t at = 0; (at = text.find("method=Plan ", at)) != std::string::npos; ++at) ++n;
+    for (absl::string_view line : absl::StrSplit(Read(log), '\n')) {
+      const size_t at = line.find(what);
+      n += at != absl::string_view::npos && line.find(and_then, at) != absl::string_view::npos;
+    }
     return n;
   }
 
+  static constexpr int kEpisodes = 16;
   std::string dir_;
   LocalRedis redis_;
+  LocalSentinels sentinels_;
+  std::string store_url_;
   ServerProcess replicas_[3];
   ChildProcess nginx_;
   int nginx_port_ = 0;
 };
 
 TEST_F(Failover, EpisodesRideThroughAReplicaSigkilledMidRun) {
-  ChildProcess calm;
-  StartRun(calm, "calm");
-  ASSERT_EQ(calm.Wait(), 0) << Read(dir_ + "/calm.out");
-  const v1::ExperimentSummary baseline = Summary("calm");
-  ASSERT_EQ(baseline.episodes(), 16);
-  ExpectStoredHistories("calm", 16);
-  // The hash spreads sessions: more than one replica served Plans.
-  int serving = 0;
-  for (int i = 0; i < 3; ++i) serving += PlansServed(Log(i)) > 0;
-  EXPECT_GE(serving, 2);
-
-  std::vector<int> before(3);
-  for (int i = 0; i < 3; ++i) before[i] = PlansServed(Log(i));
+  const v1::ExperimentSummary baseline = RunCalm();
+  const std::vector<int> before = PlansServedNow();
   ChildProcess run;
   StartRun(run, "killed");
-  // Once the run is well under way, kill the replica serving the most.
-  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  int busiest = 0, served = 0;
-  while (std::chrono::steady_clock::now() < give_up) {
-    served = 0;
-    for (int i = 0; i < 3; ++i) {
-      const int n = PlansServed(Log(i)) - before[i];
-      served += n;
-      if (n > PlansServed(Log(busiest)) - before[busiest]) busiest = i;
-    }
-    if (served >= 60) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  ASSERT_GE(served, 60) << "the run did not get going";
+  const int busiest = WhenUnderWay(before, 60);
   replicas_[busiest].Kill(SIGKILL);
   ASSERT_EQ(run.Wait(), 0) << Read(dir_ + "/killed.out");
   const v1::ExperimentSummary killed = Summary("killed");
-  ASSERT_EQ(killed.episodes(), 16);
-  ExpectStoredHistories("killed", 16);
+  ASSERT_EQ(killed.episodes(), kEpisodes);
+  ExpectStoredHistories("killed", kEpisodes);
   // The survivors served the rest.
   int after_kill = 0;
   for (int i = 0; i < 3; ++i) {
     if (i != busiest) after_kill += PlansServed(Log(i));
   }
   EXPECT_GT(after_kill, 0);
-  // A restored session replans from a fresh root, so the episodes need not
-  // be the same; their returns must agree within the standard errors (and
-  // a step's worth of discounting when both runs are near deterministic).
-  const double spread = std::sqrt(baseline.se_discounted() * baseline.se_discounted() +
-                                  killed.se_discounted() * killed.se_discounted());
-  EXPECT_LE(std::abs(baseline.mean_discounted() - killed.mean_discounted()), 3 * spread + 1.0)
-      << "calm " << baseline.mean_discounted() << " +- " << baseline.se_discounted()
-      << ", killed " << killed.mean_discounted() << " +- " << killed.se_discounted();
-  std::cerr << "replica " << busiest << " killed after " << served << " Plans; discounted return "
+  ExpectSameReturns(baseline, killed);
+  std::cerr << "replica " << busiest << " killed; discounted return "
             << baseline.mean_discounted() << " +- " << baseline.se_discounted() << " calm, "
             << killed.mean_discounted() << " +- " << killed.se_discounted() << " with the kill\n";
+}
+
+// The same deployment on a Redis primary, its replica and three sentinels:
+// the primary's death is a failover, not an outage.
+class StoreFailover : public Failover {
+ protected:
+  bool Replicated() const override { return true; }
+
+  // Kills the store's primary once the run is under way, and (when
+  // `replica_too`) the busiest pomcpe replica `replica_after` later, while
+  // the sentinels are still electing; then checks the run as a calm one.
+  void RunThroughAPrimaryKill(bool replica_too, absl::Duration replica_after) {
+    const v1::ExperimentSummary baseline = RunCalm();
+    const std::vector<int> before = PlansServedNow();
+    ChildProcess run;
+    StartRun(run, "killed");
+    const int busiest = WhenUnderWay(before, 60);
+    const int applied = AdvancesApplied();
+    const int old_primary = sentinels_.primary().port();
+    sentinels_.primary().Kill();
+    const auto killed_at = std::chrono::steady_clock::now();
+    if (replica_too) {
+      std::this_thread::sleep_for(absl::ToChronoMilliseconds(replica_after));
+      replicas_[busiest].Kill(SIGKILL);
+    }
+    // The first Advance any replica applies after the kill went to the
+    // promoted replica.
+    double served_again = -1;
+    while (run.running() && served_again < 0) {
+      if (AdvancesApplied() > applied) {
+        served_again =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - killed_at).count();
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    ASSERT_EQ(run.Wait(), 0) << Read(dir_ + "/killed.out");
+    EXPECT_GT(served_again, 0) << "the run ended before the store had a primary again";
+    // The replicas felt the kill: some call failed on the store meanwhile
+    // (and the client's retry carried the episode through).
+    int store_errors = 0;
+    for (int i = 0; i < 3; ++i) store_errors += Count(Log(i), "store error:", "");
+    EXPECT_GT(store_errors, 0);
+    EXPECT_NE(sentinels_.NamedPrimary(), old_primary) << "no failover happened";
+    EXPECT_TRUE(sentinels_.IsReplicaPort(sentinels_.NamedPrimary())) << sentinels_.NamedPrimary();
+    const v1::ExperimentSummary killed = Summary("killed");
+    ASSERT_EQ(killed.episodes(), kEpisodes);
+    ExpectStoredHistories("killed", kEpisodes);
+    ExpectSameReturns(baseline, killed);
+    std::fprintf(stderr,
+                 "store primary killed%s; the first Advance applied after it %.1f s later; "
+                 "discounted return %.2f +- %.2f calm, %.2f +- %.2f with the kill\n",
+                 replica_too ? absl::StrCat(" and pomcpe replica ", busiest, " ",
+                                            absl::FormatDuration(replica_after), " after it")
+                                   .c_str()
+                             : "",
+                 served_again, baseline.mean_discounted(), baseline.se_discounted(),
+                 killed.mean_discounted(), killed.se_discounted());
+  }
+};
+
+TEST_F(StoreFailover, EpisodesRideThroughTheStorePrimarySigkilledMidRun) {
+  RunThroughAPrimaryKill(/*replica_too=*/false, absl::ZeroDuration());
+}
+
+// The sentinels take at least their down-after-milliseconds (1 s) to agree
+// the primary is gone: half a second after its death no replica is promoted.
+TEST_F(StoreFailover, EpisodesRideThroughAPomcpeReplicaKilledDuringTheStoreFailover) {
+  RunThroughAPrimaryKill(/*replica_too=*/true, absl::Milliseconds(500));
 }
 
 }  // namespace

@@ -140,6 +140,7 @@ class LocalRedis {
                                      "127.0.0.1", "--dir", dir_.path(), "--save", "",
                                      "--appendonly", "yes", "--daemonize", "no"};
     argv.insert(argv.end(), extra_.begin(), extra_.end());
+    argv.insert(argv.end(), args_.begin(), args_.end());
     if (!process_.Start(argv, dir_ / "redis.log")) return false;
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
     while (std::chrono::steady_clock::now() < deadline) {
@@ -165,6 +166,11 @@ class LocalRedis {
   // SIGTERM: Redis writes its append-only file and exits.
   void Stop() { process_.Kill(SIGTERM); }
   void set_password(std::string p) { password_ = std::move(p); }
+  // More redis-server arguments for the next Start (--replicaof HOST PORT).
+  void set_args(std::vector<std::string> args) { args_ = std::move(args); }
+  // SIGKILL: what a machine's death looks like to the others.
+  void Kill() { process_.Kill(SIGKILL); }
+  bool running() const { return process_.running(); }
 
   std::string url() const { return absl::StrCat("redis://127.0.0.1:", port_); }
   int port() const { return port_; }
@@ -174,6 +180,7 @@ class LocalRedis {
   int port_ = 0;
   std::string password_;
   std::vector<std::string> extra_;
+  std::vector<std::string> args_;
   ChildProcess process_;
 };
 

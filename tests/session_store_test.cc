@@ -1,9 +1,10 @@
 // Copyright 2026 The pomcpe Authors.
 //
 // The SessionStore contract (store/session_store.h), the same cases on an
-// SQLite file and on a real redis-server started by the test: versions and
-// compare-and-swap, deletes, the token index, idle expiry, and a Redis that
-// goes away and comes back.
+// SQLite file, on a real redis-server and on a Redis primary, replica and
+// three sentinels started by the test: versions and compare-and-swap,
+// deletes, the token index, idle expiry, a Redis that goes away and comes
+// back, and a primary killed under Sentinel.
 
 #include <sys/stat.h>
 
@@ -20,6 +21,7 @@
 #include "port/status_reason.h"
 #include "store/session_store.h"
 #include "tests/local_process.h"
+#include "tests/local_sentinel.h"
 
 namespace pomcpe {
 namespace {
@@ -32,6 +34,10 @@ class SessionStoreContract : public ::testing::TestWithParam<std::string> {
     if (GetParam() == "redis") {
       ASSERT_TRUE(redis_.Start()) << "redis-server did not start (scripts/setup installs it)";
       spec_ = redis_.url();
+    } else if (GetParam() == "redis_sentinel") {
+      std::string error;
+      ASSERT_TRUE(sentinels_.Start(&error)) << error;
+      spec_ = sentinels_.url();
     } else {
       spec_ = absl::StrCat("sqlite:", dir_.path(), "/sessions.db");
     }
@@ -42,6 +48,7 @@ class SessionStoreContract : public ::testing::TestWithParam<std::string> {
 
   TempDir dir_;
   LocalRedis redis_;
+  LocalSentinels sentinels_;
   std::string spec_;
   std::unique_ptr<SessionStore> store_;
 };
@@ -126,7 +133,8 @@ TEST_P(SessionStoreContract, MeasuresRecordsAndBytes) {
   EXPECT_LT(usage->bytes, 5 * 4000);
 }
 
-INSTANTIATE_TEST_SUITE_P(Stores, SessionStoreContract, ::testing::Values("sqlite", "redis"));
+INSTANTIATE_TEST_SUITE_P(Stores, SessionStoreContract,
+                         ::testing::Values("sqlite", "redis", "redis_sentinel"));
 
 TEST(SqliteStore, CreatesItsFileForTheOwnerOnlyAndDeletesIdleRecords) {
   TempDir dir;
@@ -220,6 +228,75 @@ TEST(RedisStore, KeysExpireAfterTheIdleTimeout) {
   EXPECT_EQ((*store)->SessionForToken("h").status().code(), absl::StatusCode::kNotFound);
 }
 
+TEST(RedisSentinelStore, AKilledPrimaryIsFollowedToThePromotedReplicaWithEveryAcknowledgedWrite) {
+  LocalSentinels redis;
+  std::string error;
+  ASSERT_TRUE(redis.Start(&error)) << error;
+  SessionStoreOptions options;
+  options.timeout = absl::Milliseconds(500);
+  auto store = OpenSessionStore(redis.url(), options);
+  ASSERT_TRUE(store.ok()) << store.status();
+  // Acknowledged writes: each confirmed by the replica (WAIT) before it
+  // returned.
+  constexpr int kSessions = 20;
+  for (int i = 0; i < kSessions; ++i) {
+    const std::string id = absl::StrCat("s", i);
+    ASSERT_TRUE((*store)->Insert(id, absl::StrCat("h", i), "spec", "state 0", absl::Now()).ok());
+    ASSERT_TRUE((*store)->CompareAndSwap(id, absl::StrCat("h", i), 0, "state 1", absl::Now()).ok());
+  }
+  const int old_primary = redis.primary().port();
+  redis.primary().Kill();
+  const auto killed = std::chrono::steady_clock::now();
+  // Until a replica is promoted every write fails UNAVAILABLE, naming the
+  // store by its role; then the next one goes to the new primary.
+  absl::Status last;
+  double seconds = 0;
+  while (true) {
+    last = (*store)->Insert("after", "ha", "spec", "state", absl::Now());
+    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - killed).count();
+    if (last.ok() || seconds > 60) break;
+    EXPECT_EQ(last.code(), absl::StatusCode::kUnavailable) << last;
+    EXPECT_TRUE(IsSessionStoreError(last)) << last;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ASSERT_TRUE(last.ok()) << "no write succeeded within 60 s of the kill: " << last;
+  std::fprintf(stderr, "the first write after the primary's kill succeeded %.1f s after it\n",
+               seconds);
+  EXPECT_TRUE(redis.IsReplicaPort(redis.NamedPrimary())) << redis.NamedPrimary();
+  EXPECT_NE(redis.NamedPrimary(), old_primary);
+  for (int i = 0; i < kSessions; ++i) {
+    absl::StatusOr<StoredSession> kept = (*store)->Load(absl::StrCat("s", i));
+    ASSERT_TRUE(kept.ok()) << kept.status();
+    EXPECT_EQ(kept->version, 1);
+    EXPECT_EQ(kept->state, "state 1");
+  }
+}
+
+TEST(RedisSentinelStore, AWriteThatNoReplicaConfirmsIsNotAcknowledged) {
+  LocalSentinels redis;
+  std::string error;
+  ASSERT_TRUE(redis.Start(&error)) << error;
+  SessionStoreOptions options;
+  options.replica_timeout = absl::Milliseconds(200);
+  auto store = OpenSessionStore(redis.url(), options);
+  ASSERT_TRUE(store.ok()) << store.status();
+  ASSERT_TRUE((*store)->Insert("s", "h", "spec", "state", absl::Now()).ok());
+  redis.replica(0).Kill();
+  redis.replica(1).Kill();
+  const absl::Status unconfirmed = (*store)->CompareAndSwap("s", "h", 0, "next", absl::Now());
+  EXPECT_EQ(unconfirmed.code(), absl::StatusCode::kUnavailable) << unconfirmed;
+  EXPECT_NE(unconfirmed.message().find("0 of 1 replicas confirmed the write within 200ms"),
+            std::string::npos)
+      << unconfirmed;
+  // Reads need no replica.
+  EXPECT_TRUE((*store)->Load("s").ok());
+  // A store asked for no confirmation acknowledges at once.
+  options.replicas = 0;
+  auto unconfirming = OpenSessionStore(redis.url(), options);
+  ASSERT_TRUE(unconfirming.ok());
+  EXPECT_TRUE((*unconfirming)->Insert("t", "h2", "spec", "state", absl::Now()).ok());
+}
+
 TEST(OpenSessionStore, RefusesSpecsOfNoKnownFormAndMemoryIsNoStore) {
   EXPECT_EQ(OpenSessionStore("postgres://x", {}).status().code(),
             absl::StatusCode::kInvalidArgument);
@@ -230,6 +307,13 @@ TEST(OpenSessionStore, RefusesSpecsOfNoKnownFormAndMemoryIsNoStore) {
             absl::StatusCode::kInvalidArgument);
   EXPECT_EQ(OpenSessionStore("redis://host:6379/x", {}).status().code(),
             absl::StatusCode::kInvalidArgument);
+  for (const char* bad : {"redis-sentinel://", "redis-sentinel://host:1", "redis-sentinel://host:1/",
+                          "redis-sentinel://host:1,host/name", "redis-sentinel://host:1/name/x",
+                          "redis://a:1,b:2"}) {
+    EXPECT_EQ(OpenSessionStore(bad, {}).status().code(), absl::StatusCode::kInvalidArgument)
+        << bad;
+  }
+  EXPECT_TRUE(OpenSessionStore("redis-sentinel://a:1,b:2,c:3/name/2", {}).ok());
   auto memory = OpenSessionStore("memory", {});
   ASSERT_TRUE(memory.ok());
   EXPECT_EQ(*memory, nullptr);
