@@ -89,9 +89,9 @@ ABSL_FLAG(absl::Duration, timeout, absl::Seconds(120), "deadline of each call");
 ABSL_FLAG(bool, wait_for_server, false,
           "wait (up to --timeout) for an unreachable server instead of failing at once, "
           "e.g. when started beside it by compose");
-ABSL_FLAG(absl::Duration, retry_for, absl::Seconds(10),
-          "retry calls that fail UNAVAILABLE (a replica that died, a store briefly away) "
-          "for this long, with backoff (0: never)");
+ABSL_FLAG(absl::Duration, retry_for, absl::Seconds(30),
+          "retry calls that fail UNAVAILABLE (a replica that died, a store briefly away, "
+          "a Redis Sentinel failover) for this long, with backoff (0: never)");
 ABSL_FLAG(int, step, -1,
           "advance: the step the session is at (default: asked of the server first), so "
           "that a retried Advance is never applied twice");

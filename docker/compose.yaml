@@ -2,9 +2,13 @@
 #   One server (its sessions in the volume pomcpe-state), and a one-shot
 #   client that plays a few Long Hallway episodes against it and exits.
 # podman compose / docker compose -f docker/compose.yaml --profile scale up
-#   Also: Redis, three replicas sharing it, and nginx in front of them on
-#   127.0.0.1:50052 (docker/nginx/pomcpe.conf); any replica serves any
-#   session, and one that dies loses only its search trees.
+#   Also: a Redis primary with two replicas and three Sentinels that fail it
+#   over by themselves, three pomcpe replicas sharing it, and nginx in front
+#   of them on 127.0.0.1:50052 (docker/nginx/pomcpe.conf). Any replica
+#   serves any session; a pomcpe replica that dies loses only its search
+#   trees, and the Redis primary's death loses no acknowledged step (each
+#   write is confirmed by a Redis replica first). scripts/compose-test runs
+#   it and kills one of each; docs/deploying.md says what each failure costs.
 services:
   server:
     build:
@@ -35,13 +39,37 @@ services:
     image: pomcpe-redis:latest
     volumes:
       - pomcpe-redis:/data
+  # Two replicas: after a failover the promoted one still has one to
+  # confirm each write (--session_store_replicas=1).
+  redis-replica1: &redis-replica
+    profiles: ["scale"]
+    image: pomcpe-redis:latest
+    depends_on:
+      - redis
+    command: ["--replicaof", "redis", "6379"]
+  redis-replica2: *redis-replica
+  # Quorum 2 of 3: any one sentinel (or its machine) may be lost. The
+  # primary is declared down after 1 s without an answer.
+  sentinel1: &sentinel
+    profiles: ["scale"]
+    image: pomcpe-redis:latest
+    depends_on:
+      - redis
+      - redis-replica1
+      - redis-replica2
+    entrypoint: ["sh", "-c", "printf 'port 26379\nsentinel resolve-hostnames yes\nsentinel monitor pomcpe redis 6379 2\nsentinel down-after-milliseconds pomcpe 1000\nsentinel failover-timeout pomcpe 5000\n' > /tmp/sentinel.conf && exec redis-sentinel /tmp/sentinel.conf"]
+  sentinel2: *sentinel
+  sentinel3: *sentinel
   replica1: &replica
     profiles: ["scale"]
     image: pomcpe:latest
     init: true
     depends_on:
-      - redis
-    command: ["--session_store=redis://redis:6379", "--v=1"]
+      - sentinel1
+      - sentinel2
+      - sentinel3
+    command: ["--session_store=redis-sentinel://sentinel1:26379,sentinel2:26379,sentinel3:26379/pomcpe",
+              "--v=1"]
     restart: unless-stopped
   replica2: *replica
   replica3: *replica

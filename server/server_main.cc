@@ -85,6 +85,10 @@ ABSL_FLAG(int, session_store_replicas, -1,
           "redis-sentinel://, 0 with redis://");
 ABSL_FLAG(absl::Duration, session_store_replica_timeout, absl::Seconds(1),
           "Redis: how long a write waits for --session_store_replicas to confirm it");
+ABSL_FLAG(absl::Duration, shutdown_grace, absl::Seconds(2),
+          "after SIGTERM or SIGINT, how long calls in flight may finish before they are "
+          "cancelled (UNAVAILABLE, which clients retry); no new call is taken meanwhile. "
+          "Longer than the Plans' budgets for an upgrade that cuts none");
 ABSL_FLAG(std::string, state_dir, "pomcpe-state",
           "directory of the default SQLite session store (created mode 0700)");
 ABSL_FLAG(std::string, session_store_password_file, "",
@@ -211,6 +215,10 @@ int main(int argc, char** argv) {
                  "and --max_budget positive\n";
     return 2;
   }
+  if (absl::GetFlag(FLAGS_shutdown_grace) < absl::ZeroDuration()) {
+    std::cerr << "pomcpe-server: --shutdown_grace must not be negative\n";
+    return 2;
+  }
   absl::StatusOr<std::shared_ptr<pomcpe::SessionStore>> store = OpenStore(limits);
   if (!store.ok()) {
     std::cerr << "pomcpe-server: " << store.status().message() << "\n";
@@ -255,9 +263,13 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, OnSignal);
   while (g_signal == 0) absl::SleepFor(absl::Milliseconds(50));
   std::cerr << "pomcpe-server: signal " << g_signal << ", shutting down\n";
-  // Give in-flight calls two seconds, then cancel them (a Plan polls its
-  // cancellation every few simulations, so it stops within milliseconds).
-  running->server->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));
+  // gRPC's Shutdown takes no new call from here on (its health service says
+  // NOT_SERVING) and lets the calls in flight finish for the grace, then
+  // cancels them: their clients see UNAVAILABLE and retry elsewhere (a Plan
+  // polls its cancellation every few simulations, so it stops within
+  // milliseconds).
+  running->server->Shutdown(std::chrono::system_clock::now() +
+                            absl::ToChronoMilliseconds(absl::GetFlag(FLAGS_shutdown_grace)));
   running->server->Wait();
   return 0;
 }

@@ -61,18 +61,21 @@ class Failover : public ::testing::Test {
       ASSERT_TRUE(redis_.Start()) << "redis-server did not start (scripts/setup installs it)";
       store_url_ = redis_.url();
     }
-    for (int i = 0; i < 3; ++i) {
-      ASSERT_TRUE(replicas_[i].Start(Bin("pomcpe-server"),
-                                     {"--session_store=" + store_url_, "--v=1"},
-                                     Log(i), &error))
-          << error;
-    }
+    for (int i = 0; i < 3; ++i) ASSERT_TRUE(StartReplica(i, 0, &error)) << error;
     StartNginx();
   }
   void TearDown() override {
     nginx_.Kill(SIGTERM);
     std::error_code ignored;
     std::filesystem::remove_all(dir_, ignored);
+  }
+
+  // Replica i on `port` (0: any free one).
+  bool StartReplica(int i, int port, std::string* error) {
+    return replicas_[i].Start(Bin("pomcpe-server"),
+                              {"--session_store=" + store_url_, "--v=1",
+                               absl::StrCat("--address=127.0.0.1:", port)},
+                              Log(i), error);
   }
 
   // A replicated store (Sentinel) rather than one redis-server.
@@ -112,10 +115,10 @@ class Failover : public ::testing::Test {
 
   // `pomcpe run` through nginx, started (not waited for), with the CLI's
   // own retry: a failover must fit in its default.
-  void StartRun(ChildProcess& run, const std::string& name) {
+  void StartRun(ChildProcess& run, const std::string& name, int episodes = kEpisodes) {
     ASSERT_TRUE(run.Start({Bin("pomcpe"), absl::StrCat("--server=127.0.0.1:", nginx_port_),
                            "run", "--domain=long_hallway", "--params=k1=1,k2=1",
-                           absl::StrCat("--episodes=", kEpisodes), "--parallel=4",
+                           absl::StrCat("--episodes=", episodes), "--parallel=4",
                            "--sims_per_step=4000", "--seed=3", "--json", "--keep_sessions",
                            "--history_out=" + dir_ + "/" + name + ".history"},
                           dir_ + "/" + name + ".out"));
@@ -258,6 +261,37 @@ TEST_F(Failover, EpisodesRideThroughAReplicaSigkilledMidRun) {
   std::cerr << "replica " << busiest << " killed; discounted return "
             << baseline.mean_discounted() << " +- " << baseline.se_discounted() << " calm, "
             << killed.mean_discounted() << " +- " << killed.se_discounted() << " with the kill\n";
+}
+
+// An upgrade without downtime: each replica in turn is stopped with SIGTERM
+// (it takes no new calls and finishes those in flight) and started again on
+// its address, while episodes run through nginx.
+TEST_F(Failover, EpisodesRideThroughARollingRestartOfEveryReplica) {
+  const v1::ExperimentSummary baseline = RunCalm();
+  const std::vector<int> before = PlansServedNow();
+  constexpr int kLongRun = 64;
+  ChildProcess run;
+  StartRun(run, "rolling", kLongRun);
+  WhenUnderWay(before, 30);
+  int restarted = 0;
+  for (int i = 0; i < 3 && run.running(); ++i) {
+    const int port = replicas_[i].port();
+    const auto stop = std::chrono::steady_clock::now();
+    replicas_[i].Signal(SIGTERM);
+    EXPECT_EQ(replicas_[i].Wait(), 0) << Read(Log(i));
+    std::fprintf(stderr, "replica %d stopped %.2f s after its SIGTERM\n", i,
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - stop).count());
+    std::string error;
+    ASSERT_TRUE(StartReplica(i, port, &error)) << error;
+    ++restarted;
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  }
+  EXPECT_EQ(restarted, 3) << "the run ended before every replica was restarted";
+  ASSERT_EQ(run.Wait(), 0) << Read(dir_ + "/rolling.out");
+  const v1::ExperimentSummary rolled = Summary("rolling");
+  ASSERT_EQ(rolled.episodes(), kLongRun);
+  ExpectStoredHistories("rolling", kLongRun);
+  ExpectSameReturns(baseline, rolled);
 }
 
 // The same deployment on a Redis primary, its replica and three sentinels:

@@ -31,13 +31,15 @@ class PomcpeClient:
     def __init__(self, address: str, timeout_s: float = 60.0,
                  channel: Optional[grpc.Channel] = None, tls_ca: Optional[str] = None,
                  tls_cert: Optional[str] = None, tls_key: Optional[str] = None,
-                 auth_token: Optional[str] = None, retry_for_s: float = 10.0) -> None:
+                 auth_token: Optional[str] = None, retry_for_s: float = 30.0) -> None:
         """address: HOST:PORT of the server. timeout_s: each call's deadline,
         in seconds. tls_ca: path of PEM CA certificates to verify a TLS
         server with (None: plaintext); tls_cert / tls_key: a client
         certificate for mutual TLS; auth_token: the server's
         --auth_token_file token, if it has one. retry_for_s: how long, in
-        seconds, calls that fail UNAVAILABLE are retried.
+        seconds, calls that fail UNAVAILABLE are retried: longer than a
+        replica's death or a Redis Sentinel failover, including one failed
+        election (docs/deploying.md).
 
         The client keeps the token of every session it creates and sends it
         with every call on that session (metadata "pomcpe-session-token")."""

@@ -37,8 +37,10 @@ struct ConnectionOptions {
   // same address (gRPC shares them by default), as separate agents have.
   bool own_connection = false;
   // How long calls that fail UNAVAILABLE are retried, with backoff (zero:
-  // never).
-  absl::Duration retry_for = absl::Seconds(10);
+  // never). Longer than a Redis Sentinel failover with one failed election
+  // (down-after 1 s, a second election 2 x failover-timeout 5 s later, the
+  // promotion about 1.3 s): docs/deploying.md has the measurements.
+  absl::Duration retry_for = absl::Seconds(30);
 };
 
 // A session as clients name it: "ID:TOKEN", what `pomcpe create` prints.
