@@ -177,5 +177,98 @@ class RestartTest(unittest.TestCase):
             shutil.rmtree(self.state, ignore_errors=True)
 
 
+def redis_cli(port, *args):
+    done = subprocess.run(["redis-cli", "-p", str(port), *args], capture_output=True, text=True,
+                          timeout=5)
+    return done.stdout
+
+
+def until(condition, seconds=20):
+    give_up = time.monotonic() + seconds
+    while time.monotonic() < give_up:
+        if condition():
+            return True
+        time.sleep(0.05)
+    return False
+
+
+class SentinelFailoverTest(unittest.TestCase):
+    """A server on a Redis primary, two replicas and three sentinels (all on
+    loopback, started here): the primary SIGKILLed between two steps, the
+    client's default retry carries its calls through the failover and the
+    session goes on at its step."""
+
+    def setUp(self):
+        self.dir = tempfile.mkdtemp()
+        self.processes = []
+
+    def tearDown(self):
+        for p in reversed(self.processes):
+            p.kill()
+            p.wait()
+            if p.stdout is not None:
+                p.stdout.close()
+        shutil.rmtree(self.dir, ignore_errors=True)
+
+    def spawn(self, argv, name):
+        with open(os.path.join(self.dir, name + ".log"), "w") as log:
+            p = subprocess.Popen(argv, stdout=log, stderr=subprocess.STDOUT, cwd=self.dir)
+        self.processes.append(p)
+        return p
+
+    def redis(self, name, *extra):
+        port = free_port()
+        os.mkdir(os.path.join(self.dir, name))
+        p = self.spawn(["redis-server", "--port", str(port), "--bind", "127.0.0.1", "--dir",
+                        os.path.join(self.dir, name), "--save", "", "--appendonly", "yes",
+                        *extra], name)
+        self.assertTrue(until(lambda: redis_cli(port, "ping").strip() == "PONG"))
+        return p, port
+
+    def test_calls_ride_through_a_failover(self):
+        primary, primary_port = self.redis("primary")
+        for name in ("replica1", "replica2"):
+            self.redis(name, "--replicaof", "127.0.0.1", str(primary_port))
+        self.assertTrue(until(lambda: redis_cli(primary_port, "info", "replication")
+                              .count("state=online") == 2))
+        sentinels = []
+        for i in range(3):
+            port = free_port()
+            config = os.path.join(self.dir, "sentinel%d.conf" % i)
+            with open(config, "w") as f:
+                f.write("port %d\nbind 127.0.0.1\ndir %s\n"
+                        "sentinel monitor pomcpe 127.0.0.1 %d 2\n"
+                        "sentinel down-after-milliseconds pomcpe 1000\n"
+                        "sentinel failover-timeout pomcpe 5000\n" % (port, self.dir, primary_port))
+            self.spawn(["redis-sentinel", config], "sentinel%d" % i)
+            sentinels.append(port)
+        for port in sentinels:
+            self.assertTrue(until(lambda: "num-other-sentinels\n2\n" in
+                                  redis_cli(port, "sentinel", "master", "pomcpe")), port)
+        url = "redis-sentinel://%s/pomcpe" % ",".join("127.0.0.1:%d" % p for p in sentinels)
+        server = subprocess.Popen([os.path.join(BIN, "pomcpe-server"), "--address=127.0.0.1:0",
+                                   "--session_store=" + url],
+                                  stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+        self.processes.append(server)
+        line = server.stdout.readline()
+        self.assertTrue(line.startswith("listening on "), line)
+        client = PomcpeClient(line.split()[-1], timeout_s=10)  # the default retry
+        try:
+            sid = client.create_session("tiger", seed=8).session_id
+            client.advance(sid, "listen", 0)
+            before = client.belief(sid, top_k=2)
+            primary.kill()
+            primary.wait()
+            killed = time.monotonic()
+            # No primary for a few seconds: retried until one is promoted.
+            self.assertEqual(client.advance(sid, "listen", 1).steps, 2)
+            print("an Advance sent at the primary's kill was applied %.1f s later"
+                  % (time.monotonic() - killed), file=sys.stderr)
+            self.assertNotEqual(before, client.belief(sid, top_k=2))
+            self.assertEqual(client.advance(sid, "listen", 0).steps, 3)
+        finally:
+            client.close()
+
+
 if __name__ == "__main__":
     unittest.main()
