@@ -46,10 +46,11 @@ services:
     image: pomcpe-redis:latest
     depends_on:
       - redis
-    command: ["--replicaof", "redis", "6379"]
+    entrypoint: ["pomcpe-redis-start", "replica", "redis"]
   redis-replica2: *redis-replica
   # Quorum 2 of 3: any one sentinel (or its machine) may be lost. The
-  # primary is declared down after 1 s without an answer.
+  # primary is declared down after 1 s without an answer
+  # (docker/redis/start.sh).
   sentinel1: &sentinel
     profiles: ["scale"]
     image: pomcpe-redis:latest
@@ -57,7 +58,7 @@ services:
       - redis
       - redis-replica1
       - redis-replica2
-    entrypoint: ["sh", "-c", "printf 'port 26379\nsentinel resolve-hostnames yes\nsentinel monitor pomcpe redis 6379 2\nsentinel down-after-milliseconds pomcpe 1000\nsentinel failover-timeout pomcpe 5000\n' > /tmp/sentinel.conf && exec redis-sentinel /tmp/sentinel.conf"]
+    entrypoint: ["pomcpe-redis-start", "sentinel", "redis"]
   sentinel2: *sentinel
   sentinel3: *sentinel
   replica1: &replica

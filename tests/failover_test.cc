@@ -28,7 +28,9 @@
 #include "absl/strings/str_split.h"
 #include "absl/time/time.h"
 #include "google/protobuf/util/json_util.h"
+#include "grpcpp/grpcpp.h"
 #include "gtest/gtest.h"
+#include "pomcpe/v1/planner_service.grpc.pb.h"
 #include "pomcpe/v1/session_record.pb.h"
 #include "pomcpe/v1/summary.pb.h"
 #include "server/session_record.h"
@@ -261,6 +263,23 @@ TEST_F(Failover, EpisodesRideThroughAReplicaSigkilledMidRun) {
   std::cerr << "replica " << busiest << " killed; discounted return "
             << baseline.mean_discounted() << " +- " << baseline.se_discounted() << " calm, "
             << killed.mean_discounted() << " +- " << killed.se_discounted() << " with the kill\n";
+}
+
+// With no replica to take a call, nginx's own answer is gRPC's UNAVAILABLE,
+// which clients retry, and not an HTTP error page that a gRPC client reads
+// as INTERNAL and gives up on (docker/nginx/pomcpe.conf's error_page).
+TEST_F(Failover, ACallNoReplicaTakesIsUnavailableThroughNginx) {
+  for (ServerProcess& replica : replicas_) replica.Kill(SIGKILL);
+  auto stub = v1::Planner::NewStub(grpc::CreateChannel(
+      absl::StrCat("127.0.0.1:", nginx_port_), grpc::InsecureChannelCredentials()));
+  for (int i = 0; i < 3; ++i) {  // refused, then marked down: each the same
+    grpc::ClientContext context;
+    context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
+    v1::ListDomainsResponse response;
+    const grpc::Status status = stub->ListDomains(&context, {}, &response);
+    EXPECT_EQ(status.error_code(), grpc::StatusCode::UNAVAILABLE) << status.error_message();
+    EXPECT_EQ(status.error_message(), "no replica answered (nginx)");
+  }
 }
 
 // An upgrade without downtime: each replica in turn is stopped with SIGTERM

@@ -7,7 +7,9 @@ bin=$1
 source "$(dirname "$0")/server_lib.sh"
 
 start_server
-cli() { timeout 30 "$bin/pomcpe" --server="$address" --timeout=25s "$@"; }
+# No retries: a call the shutdown cancels must come back as the error it is
+# (UNAVAILABLE), not be tried again against a server that has gone.
+cli() { timeout 30 "$bin/pomcpe" --server="$address" --timeout=25s --retry_for=0s "$@"; }
 
 clients=()
 for i in $(seq 16); do

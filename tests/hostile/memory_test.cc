@@ -139,7 +139,10 @@ TEST(HostileMemory, SmallTextsAtTheirLimitsLoadWithinTheStatedMemory) {
   const Memory after = server.memory();
   std::fprintf(stderr, "peak growth over %zu small texts at their limits: %ld KiB\n",
                texts.size(), after.peak_kib - before.peak_kib);
-  EXPECT_LT(after.peak_kib - before.peak_kib, 128 * 1024);
+  // The stated bound is the plain build's: ASan's redzones and its
+  // quarantine (freed memory kept, up to 256 MiB) raise the peak, and a
+  // bomb still passes the looser bound by far.
+  EXPECT_LT(after.peak_kib - before.peak_kib, (kSanitized ? 512 : 128) * 1024);
   // One row more than the first text's limit is refused, by name.
   v1::Session refused;
   const grpc::Status status = server.stub().CreateSession(
