@@ -265,8 +265,26 @@ class RedisStore final : public SessionStore {
   absl::StatusOr<Reply> Run(const std::vector<absl::string_view>& args, bool confirm = false) {
     absl::StatusOr<Pooled> c = Take();
     if (!c.ok()) return c.status();
-    Reply reply = Command(*c, args);
-    if (reply == nullptr) return Broken(*c);  // the connection is dropped with c
+    Reply reply, waited;
+    if (confirm) {
+      // The write and its WAIT go in one round trip. WAIT answers after up
+      // to replica_timeout: the connection's read timeout must not cut it
+      // short.
+      const std::string count = absl::StrCat(replicas_);
+      const std::string wait_ms =
+          absl::StrCat(std::max<int64_t>(1, absl::ToInt64Milliseconds(options_.replica_timeout)));
+      redisSetTimeout(c->connection.get(),
+                      ToTimeval(options_.timeout + options_.replica_timeout));
+      Append(*c, args);
+      Append(*c, {"WAIT", count, wait_ms});
+      reply = NextReply(*c);
+      if (reply != nullptr) waited = NextReply(*c);
+      if (reply == nullptr || waited == nullptr) return Broken(*c);
+      redisSetTimeout(c->connection.get(), ToTimeval(options_.timeout));
+    } else {
+      reply = Command(*c, args);
+      if (reply == nullptr) return Broken(*c);  // the connection is dropped with c
+    }
     if (reply->type == REDIS_REPLY_ERROR) {
       const std::string error(reply->str, reply->len);
       // A primary that a failover demoted answers writes READONLY: the
@@ -288,16 +306,6 @@ class RedisStore final : public SessionStore {
       return SessionStoreError(absl::StatusCode::kUnavailable, absl::StrCat("the server's session store: ", error));
     }
     if (confirm) {
-      const std::string count = absl::StrCat(replicas_);
-      const std::string wait_ms =
-          absl::StrCat(std::max<int64_t>(1, absl::ToInt64Milliseconds(options_.replica_timeout)));
-      // WAIT answers after up to replica_timeout: the connection's read
-      // timeout must not cut it short.
-      redisSetTimeout(c->connection.get(),
-                      ToTimeval(options_.timeout + options_.replica_timeout));
-      Reply waited = Command(*c, {"WAIT", count, wait_ms});
-      if (waited == nullptr) return Broken(*c);
-      redisSetTimeout(c->connection.get(), ToTimeval(options_.timeout));
       if (waited->type != REDIS_REPLY_INTEGER) return Unexpected("WAIT");
       if (waited->integer < replicas_) {
         // The primary has the write, but a failover now could lose it: the
@@ -315,16 +323,29 @@ class RedisStore final : public SessionStore {
     return reply;
   }
 
-  Reply Command(Pooled& c, const std::vector<absl::string_view>& args) {
+  // Queues a command on c's output buffer; NextReply sends what is queued
+  // and reads one reply (null when the connection failed).
+  void Append(Pooled& c, const std::vector<absl::string_view>& args) {
     std::vector<const char*> argv;
     std::vector<size_t> lengths;
     for (absl::string_view a : args) {
       argv.push_back(a.data());
       lengths.push_back(a.size());
     }
-    return Reply(static_cast<redisReply*>(redisCommandArgv(
-        c.connection.get(), static_cast<int>(argv.size()), argv.data(), lengths.data())));
+    redisAppendCommandArgv(c.connection.get(), static_cast<int>(argv.size()), argv.data(),
+                           lengths.data());
   }
+  Reply NextReply(Pooled& c) {
+    void* reply = nullptr;
+    if (redisGetReply(c.connection.get(), &reply) != REDIS_OK) return nullptr;
+    return Reply(static_cast<redisReply*>(reply));
+  }
+
+  Reply Command(Pooled& c, const std::vector<absl::string_view>& args) {
+    Append(c, args);
+    return NextReply(c);
+  }
+
 
   absl::StatusOr<Pooled> Take() {
     absl::StatusOr<RedisPrimary::Current> primary = primary_->Get();
