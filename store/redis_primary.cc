@@ -40,15 +40,24 @@ absl::StatusOr<RedisPrimary::Current> RedisPrimary::Get() {
     if (known_) return Current{primary_, generation_};
   }
   // Asked without the lock: a sentinel that does not answer takes a
-  // timeout, and other calls need not queue behind it.
+  // timeout, and other calls need not queue behind it. The one that
+  // answered last is asked first: a dead one would cost every call its
+  // timeout (or a name lookup that stalls) before the next is asked.
+  size_t first;
+  {
+    MutexLock lock(&mu_);
+    first = last_answered_;
+  }
   std::string why;
-  for (const RedisAddress& sentinel : sentinels_) {
-    absl::StatusOr<RedisAddress> named = Ask(sentinel);
+  for (size_t i = 0; i < sentinels_.size(); ++i) {
+    const size_t at = (first + i) % sentinels_.size();
+    absl::StatusOr<RedisAddress> named = Ask(sentinels_[at]);
     if (!named.ok()) {
       absl::StrAppend(&why, why.empty() ? "" : "; ", named.status().message());
       continue;
     }
     MutexLock lock(&mu_);
+    last_answered_ = at;
     if (!known_ || !(primary_ == *named)) {
       primary_ = *std::move(named);
       ++generation_;

@@ -74,6 +74,7 @@ class RedisPrimary {
   bool known_ ABSL_GUARDED_BY(mu_) = false;
   RedisAddress primary_ ABSL_GUARDED_BY(mu_);
   uint64_t generation_ ABSL_GUARDED_BY(mu_) = 0;
+  size_t last_answered_ ABSL_GUARDED_BY(mu_) = 0;  // index in sentinels_
 };
 
 }  // namespace pomcpe

@@ -8,6 +8,8 @@
 
 #include <sys/stat.h>
 
+#include <cstring>
+
 #include <atomic>
 #include <filesystem>
 #include <memory>
@@ -295,6 +297,31 @@ TEST(RedisSentinelStore, AWriteThatNoReplicaConfirmsIsNotAcknowledged) {
   auto unconfirming = OpenSessionStore(redis.url(), options);
   ASSERT_TRUE(unconfirming.ok());
   EXPECT_TRUE((*unconfirming)->Insert("t", "h2", "spec", "state", absl::Now()).ok());
+}
+
+TEST(RedisSentinelStore, ASentinelThatIsDownIsPassedOverAndNoneUpIsUnavailableNamingEach) {
+  const int dead = FreeLoopbackPort();  // nothing listens there
+  const std::string nobody = absl::StrCat("redis-sentinel://127.0.0.1:", dead, "/pomcpe");
+  auto lonely = OpenSessionStore(nobody, {});
+  ASSERT_TRUE(lonely.ok()) << lonely.status();
+  const absl::Status none = (*lonely)->Insert("s", "h", "spec", "state", absl::Now());
+  EXPECT_EQ(none.code(), absl::StatusCode::kUnavailable) << none;
+  EXPECT_TRUE(IsSessionStoreError(none)) << none;
+  EXPECT_NE(none.message().find(absl::StrCat("has no primary that a sentinel names (sentinel "
+                                             "127.0.0.1:", dead, ": ")),
+            std::string::npos)
+      << none;
+
+  LocalSentinels redis;
+  std::string error;
+  ASSERT_TRUE(redis.Start(&error)) << error;
+  const std::string url = redis.url();
+  const std::string with_dead_first = absl::StrCat(
+      "redis-sentinel://127.0.0.1:", dead, ",", url.substr(std::strlen("redis-sentinel://")));
+  auto store = OpenSessionStore(with_dead_first, {});
+  ASSERT_TRUE(store.ok()) << store.status();
+  EXPECT_TRUE((*store)->Insert("s", "h", "spec", "state", absl::Now()).ok());
+  EXPECT_TRUE((*store)->Load("s").ok());
 }
 
 TEST(OpenSessionStore, RefusesSpecsOfNoKnownFormAndMemoryIsNoStore) {
