@@ -8,9 +8,8 @@
 
 #include <sys/stat.h>
 
-#include <cstring>
-
 #include <atomic>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <string>
