@@ -2,6 +2,7 @@
 
 #include "domains/pomdp_file/lexer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -68,7 +69,10 @@ absl::Status Lexer::Next(Token* token) {
     } else if (c == ' ' || c == '\t' || c == '\r') {
       ++pos_;
     } else if (c == '#') {
-      while (pos_ < text_.size() && text_[pos_] != '\n') ++pos_;
+      // find() is memchr: a long comment costs microseconds, so a load
+      // reaches the parser's next interruption check soon whatever the
+      // comments hold.
+      pos_ = std::min(text_.find('\n', pos_), text_.size());
     } else {
       break;
     }

@@ -144,12 +144,17 @@ TEST(HostileDeadlines, AModelLoadStopsAtItsCallersDeadlineAndUsesNoCpuAfter) {
   EXPECT_TRUE(server.Answers());
 }
 
+// When, after a CreateSession of SlowModel() is sent, the server is loading
+// it: the 32 MiB text's transfer takes up to about 150 ms, several times
+// that in a sanitized build (whose generated code parses it instrumented).
+constexpr std::chrono::milliseconds kWhileItLoads(kSanitized ? 1000 : 300);
+
 TEST(HostileDeadlines, AModelLoadStopsWhenItsCallerCancels) {
   HostileServer server;
   server.Start({"--v=1", kSlowModelLimit});
   grpc::ClientContext context;
   std::thread cancel([&context] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    std::this_thread::sleep_for(kWhileItLoads);
     context.TryCancel();
   });
   v1::Session session;
@@ -159,10 +164,9 @@ TEST(HostileDeadlines, AModelLoadStopsWhenItsCallerCancels) {
   EXPECT_EQ(status.error_code(), grpc::StatusCode::CANCELLED);
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   const double ms = LoggedDuration(server.Log(), "CreateSession", "1");
-  // The server's part of the 300 ms: the 32 MiB text's transfer takes the
-  // rest (up to about 150 ms).
-  EXPECT_GT(ms, 100);
-  EXPECT_LT(ms, 900);
+  // The server's part of the wait: the text's transfer took the rest.
+  EXPECT_GT(ms, 100) << server.Log();
+  EXPECT_LT(ms, kWhileItLoads.count() + 600);
 }
 
 TEST(HostileDeadlines, AModelLoadWithoutADeadlineStopsAtTheServersLoadTimeLimit) {
@@ -188,7 +192,7 @@ TEST(HostileDeadlines, SigtermWhileAModelLoadsExitsWithinTheGrace) {
     v1::Session session;
     status = server.stub().CreateSession(context.get(), InlineModel(SlowModel()), &session);
   });
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  std::this_thread::sleep_for(kWhileItLoads);
   const auto signalled = std::chrono::steady_clock::now();
   server.process().Signal(SIGTERM);
   const int code = server.process().Wait();
