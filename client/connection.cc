@@ -81,6 +81,14 @@ std::unique_ptr<grpc::ClientContext> Connection::Context(
   return context;
 }
 
+bool Connection::Retryable(grpc::StatusCode code) {
+  // CANCELLED is never ours here (these contexts are not cancelled): a
+  // proxy reset the stream, as nginx does for a call that reached a replica
+  // just as it began to shut down. Like UNAVAILABLE, the call did not
+  // happen, or (an Advance with its step) repeating it applies nothing.
+  return code == grpc::StatusCode::UNAVAILABLE || code == grpc::StatusCode::CANCELLED;
+}
+
 grpc::Status Connection::Retry(
     const std::vector<std::string>& session_tokens,
     const std::function<grpc::Status(grpc::ClientContext*)>& call) const {
@@ -89,7 +97,7 @@ grpc::Status Connection::Retry(
   absl::Duration wait = absl::Milliseconds(50);
   while (true) {
     grpc::Status status = call(Context(session_tokens).get());
-    if (status.error_code() != grpc::StatusCode::UNAVAILABLE) return status;
+    if (!Retryable(status.error_code())) return status;
     const absl::Time now = absl::Now();
     if (now >= give_up) return status;
     // Full jitter: many clients of a replica that died come back spread out.

@@ -108,6 +108,10 @@ target_compile_definitions(durable_sessions_test PRIVATE POMCPE_BIN_DIR="${CMAKE
 add_dependencies(durable_sessions_test pomcpe-server)
 gtest_discover_tests(durable_sessions_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 
+add_executable(client_retry_test client_retry_test.cc)
+target_link_libraries(client_retry_test PRIVATE pomcpe_client GTest::gtest_main)
+gtest_discover_tests(client_retry_test DISCOVERY_TIMEOUT 60)
+
 add_executable(failover_test failover_test.cc)
 target_link_libraries(failover_test PRIVATE pomcpe_service GTest::gtest_main)
 target_compile_definitions(failover_test PRIVATE POMCPE_BIN_DIR="${CMAKE_BINARY_DIR}/bin"

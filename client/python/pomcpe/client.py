@@ -61,8 +61,8 @@ class PomcpeClient:
         self._timeout = timeout_s
 
     def _retry(self, call: Callable[..., T], *args, **kwargs) -> T:
-        """call(*args, **kwargs), again after UNAVAILABLE until retry_for_s has
-        passed: waits 50 ms doubling to 1 s, with jitter."""
+        """call(*args, **kwargs), again after UNAVAILABLE or CANCELLED until
+        retry_for_s has passed: waits 50 ms doubling to 1 s, with jitter."""
         give_up = time.monotonic() + self._retry_for
         wait = 0.05
         while True:
@@ -70,7 +70,11 @@ class PomcpeClient:
                 return call(*args, **kwargs)
             except grpc.RpcError as error:
                 now = time.monotonic()
-                if error.code() != grpc.StatusCode.UNAVAILABLE or now >= give_up:
+                # CANCELLED is never this client's own (it cancels no call):
+                # a proxy reset the stream, as nginx does for a call that
+                # reached a replica just as it began to shut down.
+                if (error.code() not in (grpc.StatusCode.UNAVAILABLE, grpc.StatusCode.CANCELLED)
+                        or now >= give_up):
                     raise
                 time.sleep(min(give_up - now, wait * random.uniform(0.5, 1.0)))
                 wait = min(wait * 2, 1.0)

@@ -36,8 +36,8 @@ struct ConnectionOptions {
   // A TCP connection of its own, not shared with other Connections to the
   // same address (gRPC shares them by default), as separate agents have.
   bool own_connection = false;
-  // How long calls that fail UNAVAILABLE are retried, with backoff (zero:
-  // never). Longer than a Redis Sentinel failover with one failed election
+  // How long calls that fail UNAVAILABLE (or CANCELLED by a proxy) are
+  // retried, with backoff (zero: never). Longer than a Redis Sentinel failover with one failed election
   // (down-after 1 s, a second election 2 x failover-timeout 5 s later, the
   // promotion about 1.3 s): docs/deploying.md has the measurements.
   absl::Duration retry_for = absl::Seconds(30);
@@ -71,12 +71,17 @@ class Connection {
   std::unique_ptr<grpc::ClientContext> Context(
       const std::vector<std::string>& session_tokens = {}) const;
 
-  // Runs `call` with a fresh Context(session_tokens) until it returns
-  // anything but UNAVAILABLE or retry_for has passed since the first try;
-  // waits 50 ms, doubling to 1 s, with jitter, between tries. Only for
+  // Runs `call` with a fresh Context(session_tokens) until it returns a
+  // status that is not Retryable or retry_for has passed since the first
+  // try; waits 50 ms, doubling to 1 s, with jitter, between tries. Only for
   // calls that are safe to repeat: Plan, GetBelief, Advance with its step.
   grpc::Status Retry(const std::vector<std::string>& session_tokens,
                      const std::function<grpc::Status(grpc::ClientContext*)>& call) const;
+
+  // UNAVAILABLE (a replica or store away), and CANCELLED, which a call of
+  // Retry's never causes itself (a proxy reset the stream: a replica shut
+  // down under it).
+  static bool Retryable(grpc::StatusCode code);
 
  private:
   Connection(ConnectionOptions options, std::shared_ptr<grpc::Channel> channel);
