@@ -12,6 +12,7 @@
 #include <string>
 #include <thread>
 
+#include "absl/cleanup/cleanup.h"
 #include "absl/strings/str_cat.h"
 #include "port/model_fault.h"
 #include "port/quote.h"
@@ -121,9 +122,15 @@ PlannerService::PlannerService(ServiceLimits limits)
   });
 }
 
+PlannerService::~PlannerService() {
+  while (calls_in_flight_.load(std::memory_order_acquire) != 0) std::this_thread::yield();
+}
+
 grpc::Status PlannerService::Serve(const grpc::ServerContext& context, const char* method,
                                    const std::string& session,
                                    absl::FunctionRef<absl::Status(Call&)> handler) {
+  calls_in_flight_.fetch_add(1, std::memory_order_relaxed);
+  const absl::Cleanup done = [this] { calls_in_flight_.fetch_sub(1, std::memory_order_release); };
   const absl::Time began = absl::Now();
   const SessionStore* store = sessions_.store();
   RpcLog log(limits_.verbosity, method, session, store != nullptr ? store->name() : "");

@@ -13,6 +13,7 @@
 #ifndef POMCPE_SERVER_SERVICE_H_
 #define POMCPE_SERVER_SERVICE_H_
 
+#include <atomic>
 #include <memory>
 
 #include "absl/functional/function_ref.h"
@@ -83,6 +84,12 @@ struct ServiceLimits {
 class PlannerService final : public pomcpe::v1::Planner::Service {
  public:
   explicit PlannerService(ServiceLimits limits);
+  // Destroy only after the server's Shutdown() and Wait(): then no handler
+  // runs. It waits for the last one's bookkeeping to be visible, so that
+  // what handlers wrote happens before the members are destroyed, through
+  // an edge ThreadSanitizer sees (gRPC's own, inside uninstrumented
+  // libgrpc, it does not).
+  ~PlannerService() override;
 
   grpc::Status ListDomains(grpc::ServerContext* context,
                            const pomcpe::v1::ListDomainsRequest* request,
@@ -170,6 +177,7 @@ class PlannerService final : public pomcpe::v1::Planner::Service {
   std::unique_ptr<CpuSlots> search_slots_;  // null: no admission control
   std::unique_ptr<SearchWorkers> search_workers_;  // null: searches on RPC threads
   CallAlarms call_alarms_;  // ends PlanStreams whose clients stopped reading
+  std::atomic<int> calls_in_flight_{0};  // handlers inside Serve
 };
 
 }  // namespace pomcpe
