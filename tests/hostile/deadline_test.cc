@@ -136,11 +136,14 @@ TEST(HostileDeadlines, AModelLoadStopsAtItsCallersDeadlineAndUsesNoCpuAfter) {
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   // Had the load gone on, it would have used 1.8 s of CPU by now.
   EXPECT_LT(server.cpu_seconds() - cpu_before, 1.2);
-  const double ms = LoggedDuration(server.Log(), "CreateSession", kGaveUp);
-  // The server's part of the 300 ms: the 32 MiB text's transfer takes the
-  // rest (up to about 150 ms).
-  EXPECT_GT(ms, 100);
-  EXPECT_LT(ms, 900);
+  const std::string log = server.Log();
+  const double ms = LoggedDuration(log, "CreateSession", kGaveUp);
+  // The server's part of the 300 ms (the 32 MiB text's transfer took the
+  // rest, more or less as the machine is loaded); the load was under way
+  // when it stopped: the parser names where it was.
+  EXPECT_GT(ms, 0) << log;
+  EXPECT_LT(ms, 900) << log;
+  EXPECT_THAT(log, HasSubstr("(the model was loading, at <model_text>:"));
   EXPECT_TRUE(server.Answers());
 }
 
@@ -163,10 +166,14 @@ TEST(HostileDeadlines, AModelLoadStopsWhenItsCallerCancels) {
   cancel.join();
   EXPECT_EQ(status.error_code(), grpc::StatusCode::CANCELLED);
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  const double ms = LoggedDuration(server.Log(), "CreateSession", "1");
-  // The server's part of the wait: the text's transfer took the rest.
-  EXPECT_GT(ms, 100) << server.Log();
-  EXPECT_LT(ms, kWhileItLoads.count() + 600);
+  const std::string log = server.Log();
+  const double ms = LoggedDuration(log, "CreateSession", "1");
+  // The server's part of the wait (the text's transfer took the rest); the
+  // load was under way when it stopped: the parser names where it was.
+  EXPECT_GT(ms, 0) << log;
+  EXPECT_LT(ms, kWhileItLoads.count() + 600) << log;
+  EXPECT_THAT(log, HasSubstr("the caller cancelled the call while its model loaded (the model "
+                             "was loading, at <model_text>:"));
 }
 
 TEST(HostileDeadlines, AModelLoadWithoutADeadlineStopsAtTheServersLoadTimeLimit) {
