@@ -263,8 +263,8 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, OnSignal);
   while (g_signal == 0) absl::SleepFor(absl::Milliseconds(50));
   std::cerr << "pomcpe-server: signal " << g_signal << ", shutting down\n";
-  // gRPC's Shutdown takes no new call from here on (its health service says
-  // NOT_SERVING) and lets the calls in flight finish for the grace, then
+  // gRPC's Shutdown takes no new call from here on (a health check is one
+  // too: it fails) and lets the calls in flight finish for the grace, then
   // cancels them: their clients see UNAVAILABLE and retry elsewhere (a Plan
   // polls its cancellation every few simulations, so it stops within
   // milliseconds).
