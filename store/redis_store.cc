@@ -257,8 +257,8 @@ class RedisStore final : public SessionStore {
   absl::StatusOr<Reply> Run(std::initializer_list<absl::string_view> args) {
     return Run(std::vector<absl::string_view>(args), /*confirm=*/false);
   }
-  // Run, then, on the same connection, WAIT for replicas_ replicas to hold
-  // the write: what a failover promotes then has it.
+  // Run with a WAIT for replicas_ replicas to hold the write, in the same
+  // round trip: what a failover promotes then has it.
   absl::StatusOr<Reply> RunWrite(std::initializer_list<absl::string_view> args) {
     return Run(std::vector<absl::string_view>(args), /*confirm=*/replicas_ > 0);
   }

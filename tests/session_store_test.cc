@@ -229,31 +229,45 @@ TEST(RedisStore, KeysExpireAfterTheIdleTimeout) {
   EXPECT_EQ((*store)->SessionForToken("h").status().code(), absl::StatusCode::kNotFound);
 }
 
-TEST(RedisSentinelStore, AKilledPrimaryIsFollowedToThePromotedReplicaWithEveryAcknowledgedWrite) {
-  LocalSentinels redis;
-  std::string error;
-  ASSERT_TRUE(redis.Start(&error)) << error;
+// A Redis primary, two replicas and three sentinels for each test.
+class RedisSentinelStore : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::string error;
+    ASSERT_TRUE(redis_.Start(&error)) << error;
+  }
+  std::unique_ptr<SessionStore> Open(const SessionStoreOptions& options,
+                                     const std::string& url = "") {
+    auto store = OpenSessionStore(url.empty() ? redis_.url() : url, options);
+    EXPECT_TRUE(store.ok()) << store.status();
+    return store.ok() ? *std::move(store) : nullptr;
+  }
+
+  LocalSentinels redis_;
+};
+
+TEST_F(RedisSentinelStore, AKilledPrimaryIsFollowedToThePromotedReplicaWithEveryAcknowledgedWrite) {
   SessionStoreOptions options;
   options.timeout = absl::Milliseconds(500);
-  auto store = OpenSessionStore(redis.url(), options);
-  ASSERT_TRUE(store.ok()) << store.status();
+  std::unique_ptr<SessionStore> store = Open(options);
+  ASSERT_NE(store, nullptr);
   // Acknowledged writes: each confirmed by the replica (WAIT) before it
   // returned.
   constexpr int kSessions = 20;
   for (int i = 0; i < kSessions; ++i) {
     const std::string id = absl::StrCat("s", i);
-    ASSERT_TRUE((*store)->Insert(id, absl::StrCat("h", i), "spec", "state 0", absl::Now()).ok());
-    ASSERT_TRUE((*store)->CompareAndSwap(id, absl::StrCat("h", i), 0, "state 1", absl::Now()).ok());
+    ASSERT_TRUE(store->Insert(id, absl::StrCat("h", i), "spec", "state 0", absl::Now()).ok());
+    ASSERT_TRUE(store->CompareAndSwap(id, absl::StrCat("h", i), 0, "state 1", absl::Now()).ok());
   }
-  const int old_primary = redis.primary().port();
-  redis.primary().Kill();
+  const int old_primary = redis_.primary().port();
+  redis_.primary().Kill();
   const auto killed = std::chrono::steady_clock::now();
   // Until a replica is promoted every write fails UNAVAILABLE, naming the
   // store by its role; then the next one goes to the new primary.
   absl::Status last;
   double seconds = 0;
   while (true) {
-    last = (*store)->Insert("after", "ha", "spec", "state", absl::Now());
+    last = store->Insert("after", "ha", "spec", "state", absl::Now());
     seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - killed).count();
     if (last.ok() || seconds > 60) break;
     EXPECT_EQ(last.code(), absl::StatusCode::kUnavailable) << last;
@@ -263,47 +277,44 @@ TEST(RedisSentinelStore, AKilledPrimaryIsFollowedToThePromotedReplicaWithEveryAc
   ASSERT_TRUE(last.ok()) << "no write succeeded within 60 s of the kill: " << last;
   std::fprintf(stderr, "the first write after the primary's kill succeeded %.1f s after it\n",
                seconds);
-  EXPECT_TRUE(redis.IsReplicaPort(redis.NamedPrimary())) << redis.NamedPrimary();
-  EXPECT_NE(redis.NamedPrimary(), old_primary);
+  EXPECT_TRUE(redis_.IsReplicaPort(redis_.NamedPrimary())) << redis_.NamedPrimary();
+  EXPECT_NE(redis_.NamedPrimary(), old_primary);
   for (int i = 0; i < kSessions; ++i) {
-    absl::StatusOr<StoredSession> kept = (*store)->Load(absl::StrCat("s", i));
+    absl::StatusOr<StoredSession> kept = store->Load(absl::StrCat("s", i));
     ASSERT_TRUE(kept.ok()) << kept.status();
     EXPECT_EQ(kept->version, 1);
     EXPECT_EQ(kept->state, "state 1");
   }
 }
 
-TEST(RedisSentinelStore, AWriteThatNoReplicaConfirmsIsNotAcknowledged) {
-  LocalSentinels redis;
-  std::string error;
-  ASSERT_TRUE(redis.Start(&error)) << error;
+TEST_F(RedisSentinelStore, AWriteThatNoReplicaConfirmsIsNotAcknowledged) {
   SessionStoreOptions options;
   options.replica_timeout = absl::Milliseconds(200);
-  auto store = OpenSessionStore(redis.url(), options);
-  ASSERT_TRUE(store.ok()) << store.status();
-  ASSERT_TRUE((*store)->Insert("s", "h", "spec", "state", absl::Now()).ok());
-  redis.replica(0).Kill();
-  redis.replica(1).Kill();
-  const absl::Status unconfirmed = (*store)->CompareAndSwap("s", "h", 0, "next", absl::Now());
+  std::unique_ptr<SessionStore> store = Open(options);
+  ASSERT_NE(store, nullptr);
+  ASSERT_TRUE(store->Insert("s", "h", "spec", "state", absl::Now()).ok());
+  redis_.replica(0).Kill();
+  redis_.replica(1).Kill();
+  const absl::Status unconfirmed = store->CompareAndSwap("s", "h", 0, "next", absl::Now());
   EXPECT_EQ(unconfirmed.code(), absl::StatusCode::kUnavailable) << unconfirmed;
   EXPECT_NE(unconfirmed.message().find("0 of 1 replicas confirmed the write within 200ms"),
             std::string::npos)
       << unconfirmed;
   // Reads need no replica.
-  EXPECT_TRUE((*store)->Load("s").ok());
+  EXPECT_TRUE(store->Load("s").ok());
   // A store asked for no confirmation acknowledges at once.
   options.replicas = 0;
-  auto unconfirming = OpenSessionStore(redis.url(), options);
-  ASSERT_TRUE(unconfirming.ok());
-  EXPECT_TRUE((*unconfirming)->Insert("t", "h2", "spec", "state", absl::Now()).ok());
+  std::unique_ptr<SessionStore> unconfirming = Open(options);
+  ASSERT_NE(unconfirming, nullptr);
+  EXPECT_TRUE(unconfirming->Insert("t", "h2", "spec", "state", absl::Now()).ok());
 }
 
-TEST(RedisSentinelStore, ASentinelThatIsDownIsPassedOverAndNoneUpIsUnavailableNamingEach) {
+TEST_F(RedisSentinelStore, ASentinelThatIsDownIsPassedOverAndNoneUpIsUnavailableNamingEach) {
   const int dead = FreeLoopbackPort();  // nothing listens there
   const std::string nobody = absl::StrCat("redis-sentinel://127.0.0.1:", dead, "/pomcpe");
-  auto lonely = OpenSessionStore(nobody, {});
-  ASSERT_TRUE(lonely.ok()) << lonely.status();
-  const absl::Status none = (*lonely)->Insert("s", "h", "spec", "state", absl::Now());
+  std::unique_ptr<SessionStore> lonely = Open({}, nobody);
+  ASSERT_NE(lonely, nullptr);
+  const absl::Status none = lonely->Insert("s", "h", "spec", "state", absl::Now());
   EXPECT_EQ(none.code(), absl::StatusCode::kUnavailable) << none;
   EXPECT_TRUE(IsSessionStoreError(none)) << none;
   EXPECT_NE(none.message().find(absl::StrCat("has no primary that a sentinel names (sentinel "
@@ -311,16 +322,13 @@ TEST(RedisSentinelStore, ASentinelThatIsDownIsPassedOverAndNoneUpIsUnavailableNa
             std::string::npos)
       << none;
 
-  LocalSentinels redis;
-  std::string error;
-  ASSERT_TRUE(redis.Start(&error)) << error;
-  const std::string url = redis.url();
+  const std::string url = redis_.url();
   const std::string with_dead_first = absl::StrCat(
       "redis-sentinel://127.0.0.1:", dead, ",", url.substr(std::strlen("redis-sentinel://")));
-  auto store = OpenSessionStore(with_dead_first, {});
-  ASSERT_TRUE(store.ok()) << store.status();
-  EXPECT_TRUE((*store)->Insert("s", "h", "spec", "state", absl::Now()).ok());
-  EXPECT_TRUE((*store)->Load("s").ok());
+  std::unique_ptr<SessionStore> store = Open({}, with_dead_first);
+  ASSERT_NE(store, nullptr);
+  EXPECT_TRUE(store->Insert("s", "h", "spec", "state", absl::Now()).ok());
+  EXPECT_TRUE(store->Load("s").ok());
 }
 
 TEST(OpenSessionStore, RefusesSpecsOfNoKnownFormAndMemoryIsNoStore) {
