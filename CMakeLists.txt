@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.25)
 # The SDK's version: find_package(pomcpe 3 CONFIG) takes any 3.x (the
 # installed pomcpe-config-version.cmake says so); the plugin ABI has its own
 # number (include/pomcpe/plugin.h).
-project(pomcpe VERSION 3.0.0 LANGUAGES CXX)
+project(pomcpe VERSION 3.1.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -106,6 +106,7 @@ add_subdirectory(client)
 # CMakeLists use find_package(pomcpe) only when pomcpe::model is missing).
 add_subdirectory(examples/plugins/tag)
 add_subdirectory(examples/plugins/laser_tag)
+add_subdirectory(examples/plugins/light_dark)
 
 # `cmake --install build --prefix P`: the binaries, the SDK headers and the
 # CMake package (find_package(pomcpe CONFIG) -> pomcpe::model,
@@ -123,7 +124,7 @@ install(FILES cmake/pomcpe-config.cmake cmake/pomcpe_plugin.cmake
 # What a newcomer is pointed at, beside the SDK: the example plugins' sources
 # (each a CMake project that builds against this prefix) and the classic
 # .pomdp models with their sources and reference values.
-install(DIRECTORY examples/plugins/tag examples/plugins/laser_tag
+install(DIRECTORY examples/plugins/tag examples/plugins/laser_tag examples/plugins/light_dark
   DESTINATION share/pomcpe/examples/plugins)
 install(DIRECTORY models/ DESTINATION share/pomcpe/models)
 

@@ -9,6 +9,7 @@
 //   pomcpe create pomdp_file --params=path=tiger.95.pomdp  (under the server's --models_dir)
 //   pomcpe plan SESSION [--budget=200ms] [--sims=N] [--stream --interval=50ms]
 //   pomcpe advance SESSION ACTION OBSERVATION     (names, or numbers as indices)
+//   pomcpe advance SESSION ACTION --observation_values=V1,V2,...  (vector observations)
 //   pomcpe belief SESSION [--top_k=10]
 //   pomcpe tree SESSION [--depth=2 --min_visits=N --max_nodes=200 --format=text|json|dot]
 //   pomcpe sessions SESSION...                    (a server lists only the sessions named)
@@ -25,6 +26,7 @@
 
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -39,11 +41,13 @@
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
+#include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
+#include "absl/strings/str_split.h"
 #include "absl/time/time.h"
 #include "pomcpe/client/connection.h"
 #include "client/remote_planner.h"
@@ -92,6 +96,9 @@ ABSL_FLAG(bool, wait_for_server, false,
 ABSL_FLAG(absl::Duration, retry_for, absl::Seconds(30),
           "retry calls that fail UNAVAILABLE (a replica that died, a store briefly away, "
           "a Redis Sentinel failover) for this long, with backoff (0: never)");
+ABSL_FLAG(std::string, observation_values, "",
+          "advance: the observation of a domain with vector observations (describe says how "
+          "many values), comma-separated, e.g. --observation_values=9.93 or =1.5,-2");
 ABSL_FLAG(int, step, -1,
           "advance: the step the session is at (default: asked of the server first), so "
           "that a retried Advance is never applied twice");
@@ -240,7 +247,10 @@ int Describe(Connection& client, std::string domain) {
                                r.min_reward(), r.max_reward(),
                                r.episodic() ? ", has terminal states" : "");
   std::cout << "actions: " << absl::StrJoin(r.action_names(), ", ") << "\n";
-  if (r.observation_names_size() == r.num_observations()) {
+  if (r.observation_dimensions() > 0) {
+    std::cout << "observations: vectors of " << r.observation_dimensions()
+              << " values (advance SESSION ACTION --observation_values=V1,...)\n";
+  } else if (r.observation_names_size() == r.num_observations()) {
     std::cout << "observations: " << absl::StrJoin(r.observation_names(), ", ") << "\n";
   } else {
     std::cout << "observations: " << r.num_observations() << " (too many to list)\n";
@@ -319,8 +329,17 @@ int Plan(Connection& client, const std::string& session) {
   return 0;
 }
 
-int Advance(Connection& client, const std::string& session, const std::string& action,
-            const std::string& observation) {
+int Advance(Connection& client, const std::vector<std::string>& args) {
+  const std::string& session = args[0];
+  const std::string& action = args[1];
+  const std::string values = absl::GetFlag(FLAGS_observation_values);
+  if (args.size() == 3 && !values.empty()) {
+    return Usage("advance takes the observation as OBSERVATION or --observation_values, not both");
+  }
+  if (args.size() == 2 && values.empty()) {
+    return Usage("advance needs the observation: OBSERVATION (a name or an index), or "
+                 "--observation_values=V1,V2,... for a domain with vector observations");
+  }
   v1::AdvanceRequest request;
   request.set_session_id(IdOf(session));
   int index = 0;
@@ -329,10 +348,19 @@ int Advance(Connection& client, const std::string& session, const std::string& a
   } else {
     request.set_action_name(action);
   }
-  if (absl::SimpleAtoi(observation, &index)) {
+  if (!values.empty()) {
+    for (absl::string_view v : absl::StrSplit(values, ',')) {
+      double value = 0;
+      if (!absl::SimpleAtod(absl::StripAsciiWhitespace(v), &value) || !std::isfinite(value)) {
+        return Usage(absl::StrCat("--observation_values: ", pomcpe::Quote(v),
+                                  " is not a finite number"));
+      }
+      request.mutable_observation_values()->add_values(value);
+    }
+  } else if (absl::SimpleAtoi(args[2], &index)) {
     request.set_observation_index(index);
   } else {
-    request.set_observation_name(observation);
+    request.set_observation_name(args[2]);
   }
   int step = absl::GetFlag(FLAGS_step);
   if (step < 0) {
@@ -573,14 +601,15 @@ struct Command {
   int arguments;       // how many; -1: one or more
   const char* syntax;  // its arguments as the usage shows them
   int (*run)(Connection& client, const Arguments& args);
+  int optional = 0;    // how many more it may take
 };
 constexpr Command kCommands[] = {
     {"domains", 0, "", [](Connection& c, const Arguments&) { return Domains(c); }},
     {"describe", 1, "DOMAIN", [](Connection& c, const Arguments& a) { return Describe(c, a[0]); }},
     {"create", 1, "DOMAIN", [](Connection& c, const Arguments& a) { return Create(c, a[0]); }},
     {"plan", 1, "SESSION", [](Connection& c, const Arguments& a) { return Plan(c, a[0]); }},
-    {"advance", 3, "SESSION ACTION OBSERVATION",
-     [](Connection& c, const Arguments& a) { return Advance(c, a[0], a[1], a[2]); }},
+    {"advance", 2, "SESSION ACTION [OBSERVATION]",
+     [](Connection& c, const Arguments& a) { return Advance(c, a); }, 1},
     {"belief", 1, "SESSION", [](Connection& c, const Arguments& a) { return Belief(c, a[0]); }},
     {"tree", 1, "SESSION", [](Connection& c, const Arguments& a) { return Tree(c, a[0]); }},
     {"sessions", -1, "SESSION...", [](Connection& c, const Arguments& a) { return Sessions(c, a); }},
@@ -609,9 +638,11 @@ int main(int argc, char** argv) {
   const Arguments rest(args.begin() + 2, args.end());
   for (const Command& command : kCommands) {
     if (name != command.name) continue;
-    const bool count_ok = command.arguments >= 0
-                              ? rest.size() == static_cast<size_t>(command.arguments)
-                              : !rest.empty();
+    const bool count_ok =
+        command.arguments >= 0
+            ? rest.size() >= static_cast<size_t>(command.arguments) &&
+                  rest.size() <= static_cast<size_t>(command.arguments + command.optional)
+            : !rest.empty();
     if (!count_ok) {
       return Usage(absl::StrCat(name, " takes ",
                                 command.arguments == 0 ? "no arguments" : command.syntax,

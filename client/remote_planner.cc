@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
 #include "google/protobuf/util/time_util.h"
 
 namespace pomcpe {
@@ -50,10 +51,14 @@ absl::StatusOr<PlanResult> RemotePlanner::Plan() {
   return out;
 }
 
-absl::Status RemotePlanner::Advance(int action, int observation) {
-  absl::StatusOr<v1::AdvanceResponse> r = session_.Advance(action, observation);
+absl::Status RemotePlanner::Advance(int action, const Observation& observation) {
+  const bool values = !observation.values.empty();
+  absl::StatusOr<v1::AdvanceResponse> r = values ? session_.Advance(action, observation.values)
+                                                 : session_.Advance(action, observation.index);
   if (!r.ok()) return r.status();
-  steps_taken_.push_back(absl::StrCat(action, ":", observation));
+  steps_taken_.push_back(absl::StrCat(action, ":",
+                                      values ? absl::StrJoin(observation.values, ",")
+                                             : absl::StrCat(observation.index)));
   return absl::OkStatus();
 }
 

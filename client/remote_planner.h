@@ -60,14 +60,14 @@ class RemotePlanner final : public EpisodePlanner {
   // Sends the step with its number, so that a retry after a lost answer (a
   // replica that died after its store had the step) is answered, not
   // applied again.
-  absl::Status Advance(int action, int observation) override;
+  absl::Status Advance(int action, const Observation& observation) override;
 
  private:
   RemoteSession session_;
   absl::Duration time_budget_;
   int64_t max_simulations_;
   RemotePlannerOptions options_;
-  std::vector<std::string> steps_taken_;  // "action:observation" per step
+  std::vector<std::string> steps_taken_;  // "action:observation" per step (values joined by ",")
 };
 
 }  // namespace pomcpe

@@ -62,6 +62,14 @@ absl::StatusOr<v1::AdvanceResponse> RemoteSession::Advance(int action, int obser
   return Send(std::move(request));
 }
 
+absl::StatusOr<v1::AdvanceResponse> RemoteSession::Advance(int action,
+                                                           const std::vector<double>& observation) {
+  v1::AdvanceRequest request;
+  request.set_action_index(action);
+  for (double v : observation) request.mutable_observation_values()->add_values(v);
+  return Send(std::move(request));
+}
+
 absl::StatusOr<v1::AdvanceResponse> RemoteSession::Advance(const std::string& action,
                                                            const std::string& observation) {
   v1::AdvanceRequest request;

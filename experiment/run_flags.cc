@@ -40,6 +40,11 @@ ABSL_FLAG(std::optional<bool>, entropy_gamma_discount, std::nullopt,
 ABSL_FLAG(std::optional<std::string>, recommendation, std::nullopt, "q, visits, q_visited, visits_then_q or value_plus_information");
 ABSL_FLAG(std::optional<double>, shaping, std::nullopt,
           "weight of potential-based entropy shaping (0 = off)");
+ABSL_FLAG(std::optional<double>, k_observation, std::nullopt,
+          "observation widening: a new observation child only while children <= k_observation "
+          "* N^alpha_observation (default: 5 for vector observations, 0 = off otherwise)");
+ABSL_FLAG(std::optional<double>, alpha_observation, std::nullopt,
+          "observation widening's exponent, in [0, 1] (default 1/15 when widening)");
 ABSL_FLAG(std::optional<std::string>, value_scale, std::nullopt,
           "what c and e are measured in: absolute (units of return) or tree_range (multiples "
           "of the spread of Q in the tree)");
@@ -95,6 +100,8 @@ absl::StatusOr<ExperimentConfig> ExperimentConfigFromFlags() {
   add_number("entropy_discount", absl::GetFlag(FLAGS_entropy_discount));
   add_number("entropy_gate", absl::GetFlag(FLAGS_entropy_gate));
   add_number("shaping", absl::GetFlag(FLAGS_shaping));
+  add_number("k_observation", absl::GetFlag(FLAGS_k_observation));
+  add_number("alpha_observation", absl::GetFlag(FLAGS_alpha_observation));
   if (auto v = absl::GetFlag(FLAGS_entropy_decay)) settings.emplace_back("entropy_decay", *v);
   if (auto v = absl::GetFlag(FLAGS_recommendation)) settings.emplace_back("recommendation", *v);
   if (auto v = absl::GetFlag(FLAGS_value_scale)) settings.emplace_back("value_scale", *v);

@@ -56,7 +56,7 @@ class LocalPlanner final : public EpisodePlanner {
   LocalPlanner(std::unique_ptr<Planner> planner, const Budget& budget)
       : planner_(std::move(planner)), budget_(budget) {}
   absl::StatusOr<PlanResult> Plan() override { return planner_->Plan(budget_); }
-  absl::Status Advance(int action, int observation) override {
+  absl::Status Advance(int action, const Observation& observation) override {
     return planner_->Advance(action, observation);
   }
 
@@ -76,6 +76,9 @@ absl::StatusOr<EpisodeResult> PlayEpisodeOrThrow(const Model& model, EpisodePlan
   Rng world(world_seed);
   State state = model.SampleInitialState(world);
   EpisodeResult out;
+  // The world's observation: its index, or the model's vector of values.
+  Observation observed;
+  observed.values.resize(static_cast<size_t>(model.observation_dimensions()));
   double discount = 1.0;
   for (int t = 0; t < max_steps; ++t) {
     absl::StatusOr<PlanResult> plan = planner.Plan();
@@ -83,8 +86,12 @@ absl::StatusOr<EpisodeResult> PlayEpisodeOrThrow(const Model& model, EpisodePlan
     out.simulations += plan->simulations;
     out.model_steps += plan->model_steps;
     out.plan_seconds += absl::ToDoubleSeconds(plan->elapsed);
-    const StepResult step = model.Step(state, plan->best_action, world);
-    if (observer) observer(*plan, step);
+    const StepResult step = observed.values.empty()
+                                ? model.Step(state, plan->best_action, world)
+                                : model.StepObserving(state, plan->best_action, world,
+                                                      observed.values.data());
+    observed.index = step.observation;
+    if (observer) observer(*plan, step, observed);
     out.discounted += discount * step.reward;
     out.cumulative += step.reward;
     discount *= model.discount();
@@ -92,7 +99,7 @@ absl::StatusOr<EpisodeResult> PlayEpisodeOrThrow(const Model& model, EpisodePlan
     if (step.outcome == Outcome::kSuccess) ++out.successes;
     if (step.outcome == Outcome::kFailure) ++out.failures;
     if (step.terminal) return out;
-    const absl::Status advanced = planner.Advance(plan->best_action, step.observation);
+    const absl::Status advanced = planner.Advance(plan->best_action, observed);
     if (absl::IsFailedPrecondition(advanced)) {
       out.advance_failed = true;  // particle depletion: the planner lost the world
       return out;
@@ -227,13 +234,16 @@ absl::Status SetOption(const std::string& key, const std::string& value,
       return BadValue(key, value, "true or false");
     }
   } else if (key == "c" || key == "e" || key == "entropy_discount" ||
-             key == "entropy_gate" || key == "shaping") {
+             key == "entropy_gate" || key == "shaping" || key == "k_observation" ||
+             key == "alpha_observation") {
     if (!numeric || std::isnan(number)) return BadValue(key, value, "a number");
     if (key == "c") o.c = number;
     if (key == "e") o.e = number;
     if (key == "entropy_discount") o.entropy_discount = number;
     if (key == "entropy_gate") o.entropy_gate = number;
     if (key == "shaping") o.shaping = number;
+    if (key == "k_observation") o.k_observation = number;
+    if (key == "alpha_observation") o.alpha_observation = number;
   } else if (key == "k_threshold" || key == "particles" || key == "search_threads") {
     int integer = 0;
     if (!absl::SimpleAtoi(value, &integer)) return BadValue(key, value, "an integer");
@@ -268,8 +278,8 @@ absl::Status SetOption(const std::string& key, const std::string& value,
         "unknown option '", key,
         "'; allowed: algorithm, variant, c, e, k_threshold, entropy_discount, "
         "entropy_gate, entropy_gate_hard, entropy_cap, entropy_decay, entropy_gamma_discount, "
-        "recommendation, shaping, value_scale, leaf_value, particles, search_threads, parallel_search, "
-        "sims_per_step, time_per_step_ms"));
+        "recommendation, shaping, value_scale, leaf_value, k_observation, alpha_observation, "
+        "particles, search_threads, parallel_search, sims_per_step, time_per_step_ms"));
   }
   return absl::OkStatus();
 }
@@ -288,6 +298,8 @@ pomcpe::v1::ExperimentSummary Summarize(const ExperimentConfig& config, const Mo
   s.set_e(entropy ? o.e : 0);
   s.set_value_scale(ValueScaleName(o.value_scale));
   s.set_leaf_value(LeafValueName(o.leaf_value));
+  if (!std::isnan(o.k_observation)) s.set_k_observation(o.k_observation);
+  if (!std::isnan(o.alpha_observation)) s.set_alpha_observation(o.alpha_observation);
   s.set_k_threshold(o.k_threshold);
   s.set_entropy_discount(o.entropy_discount);
   s.set_entropy_gate(o.entropy_gate);
@@ -422,7 +434,7 @@ absl::StatusOr<EpisodeResult> TraceEpisodeOrThrow(const ExperimentConfig& config
   LocalPlanner local(*std::move(created), budget);
   int t = 0;
   absl::Status inspected;
-  auto print = [&](const PlanResult& plan, const StepResult& step) {
+  auto print = [&](const PlanResult& plan, const StepResult& step, const Observation& seen) {
     int64_t total = 0;
     for (const ActionStats& a : plan.actions) total += a.visits;
     std::string visits;
@@ -432,7 +444,7 @@ absl::StatusOr<EpisodeResult> TraceEpisodeOrThrow(const ExperimentConfig& config
     }
     out << absl::StrFormat("step %3d  %-12s visits:%s  -> %s  r=%g%s\n", ++t,
                            model->ActionName(plan.best_action), visits,
-                           model->ObservationName(step.observation), step.reward,
+                           ObservationText(*model, seen), step.reward,
                            step.terminal ? " (terminal)" : "");
     if (inspect && inspected.ok()) inspected = inspect(t, *model, planner);
   };

@@ -58,8 +58,10 @@ struct EpisodeResult {
 };
 
 // Called after every real step of an episode with the plan that chose the
-// action and what the world did.
-using StepObserver = std::function<void(const PlanResult& plan, const StepResult& step)>;
+// action, what the world did, and its observation (the index of
+// step.observation, or a vector model's values).
+using StepObserver = std::function<void(const PlanResult& plan, const StepResult& step,
+                                        const Observation& observation)>;
 
 // Seeds of episode i of a run with seed S.
 inline uint64_t WorldSeed(uint64_t run_seed, int episode) {
@@ -75,8 +77,9 @@ class EpisodePlanner {
   virtual ~EpisodePlanner() = default;
   virtual absl::StatusOr<PlanResult> Plan() = 0;
   // FAILED_PRECONDITION ends the episode as an advance failure (particle
-  // depletion); any other error ends the whole run.
-  virtual absl::Status Advance(int action, int observation) = 0;
+  // depletion); any other error ends the whole run. `observation` is an
+  // index, or the values of a model with vector observations.
+  virtual absl::Status Advance(int action, const Observation& observation) = 0;
 };
 
 // Plays one episode: the world is simulated with `model` from `world_seed`,

@@ -65,8 +65,41 @@ absl::Status ValidatePlannerOptions(const Model& model, const PlannerOptions& o)
                    o.search_threads);
   }
   if (!Weight(o.virtual_loss)) return Invalid("virtual_loss", "in [0, 1e102]", o.virtual_loss);
-  if (model.num_actions() < 1 || model.num_observations() < 1) {
+  const bool vector_observations = model.observation_dimensions() > 0;
+  if (model.num_actions() < 1 || (!vector_observations && model.num_observations() < 1)) {
     return absl::InvalidArgumentError("model has no actions or no observations");
+  }
+  if (!Weight(o.k_observation)) return Invalid("k_observation", "in [0, 1e102]", o.k_observation);
+  if (!(o.alpha_observation >= 0 && o.alpha_observation <= 1)) {
+    return Invalid("alpha_observation", "in [0, 1]", o.alpha_observation);
+  }
+  if (!WidensObservations(o)) {
+    if (vector_observations) {
+      return absl::InvalidArgumentError(
+          "planner option k_observation must be > 0 for a model with vector observations "
+          "(observation widening is how the search meets an observation twice)");
+    }
+    return absl::OkStatus();
+  }
+  if (!model.has_observation_probability()) {
+    return absl::InvalidArgumentError(
+        "planner option k_observation > 0 (observation widening) needs the model's "
+        "observation likelihood, which this model does not give");
+  }
+  if (o.search_threads > 1 && o.parallel_search == ParallelSearch::kSharedTree) {
+    return absl::InvalidArgumentError(
+        "observation widening (k_observation > 0) runs one tree per thread: use "
+        "parallel_search root_trees");
+  }
+  if (o.leaf_value == LeafValue::kBeliefBound) {
+    return absl::InvalidArgumentError(
+        "observation widening (k_observation > 0) values leaves by rollouts, not leaf_value "
+        "belief_bound");
+  }
+  if (o.algorithm == Algorithm::kPomcpe && !std::isnan(o.e) && o.e > 0) {
+    return absl::InvalidArgumentError(
+        "planner option e must be 0 with observation widening (k_observation > 0): POMCPe's "
+        "entropy term is not yet defined on a belief of weighted particles");
   }
   return absl::OkStatus();
 }

@@ -144,6 +144,20 @@ struct PlannerOptions {
   // belief is certain. 0 = off (the thesis has no shaping).
   double shaping = 0.0;
 
+  // Observation progressive widening (Couetoux et al. 2011; POMCPOW,
+  // Sunberg & Kochenderfer 2018): an action node (b, a) visited N times
+  // gets a new observation child only while it has at most k_observation *
+  // N^alpha_observation of them; otherwise a simulation goes on into one of
+  // them, chosen in proportion to the particles it holds, and the particle
+  // it adds there is weighted by the likelihood of that child's
+  // observation (planner/weighted_belief.h). For models with vector
+  // observations, or too many to meet one twice. NaN: on, with
+  // kDefaultObservationWidening, for a model with vector observations; off
+  // (each observation its own child, as POMCP) for one with indexed ones.
+  // 0: off, which a model with vector observations cannot be planned with.
+  double k_observation = std::numeric_limits<double>::quiet_NaN();
+  double alpha_observation = std::numeric_limits<double>::quiet_NaN();
+
   // Particles at the root: sampled from the model's initial distribution at
   // creation, and the target of the rejection top-up after Advance.
   int particles = 1000;
@@ -182,16 +196,34 @@ struct PlannerOptions {
 };
 
 inline constexpr int kMaxSearchThreads = 64;
+// k_observation and alpha_observation when widening is on by default: the
+// values Sunberg & Kochenderfer's Light Dark runs used (k = 5, alpha =
+// 1/15; docs/decisions/0022).
+inline constexpr double kDefaultObservationWidening = 5.0;
+inline constexpr double kDefaultObservationWideningExponent = 1.0 / 15.0;
 // The most particles a root may hold: PlannerOptions::particles and
 // min_particles, and the sum of a checkpoint's counts (Planner::Restore).
 inline constexpr int64_t kMaxParticles = 10'000'000;
 
 // OK, or INVALID_ARGUMENT naming the first field of `options` outside its
 // range (or a model whose reward range, which c's and e's defaults are made
-// from, is unordered or past +-1e100). `options` has c, gamma and
-// min_particles resolved; e may still be NaN (its default waits for the
-// leaf value). Planner::Create calls it; nothing else need.
+// from, is unordered or past +-1e100), or a combination the search cannot
+// run (observation widening without the model's observation likelihood,
+// with a shared tree, with the belief bound, or with POMCPe's entropy term,
+// which is not yet defined on a weighted belief). `options` has c, gamma,
+// min_particles and the widening resolved; e may still be NaN (its default
+// waits for the leaf value). Planner::Create calls it; nothing else need.
 absl::Status ValidatePlannerOptions(const Model& model, const PlannerOptions& options);
+
+// Whether `options` (with the widening resolved) widen observations.
+inline bool WidensObservations(const PlannerOptions& options) {
+  return options.k_observation > 0;
+}
+// Whether a search with `options` keeps POMCPe's entropy statistics: POMCPe
+// on a tree whose beliefs are particle multisets (not widened).
+inline bool TracksEntropy(const PlannerOptions& options) {
+  return options.algorithm == Algorithm::kPomcpe && !WidensObservations(options);
+}
 
 // The named parameter sets (ExperimentConfig::variant, PlannerConfig.variant).
 //   "thesis": the thesis's form exactly (K_threshold 10, log decay, no gate,

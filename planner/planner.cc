@@ -52,6 +52,16 @@ absl::StatusOr<std::unique_ptr<Planner>> Planner::CreateForModel(
   if (std::isnan(o.c)) o.c = DefaultExploration(*model, o.value_scale);
   if (std::isnan(o.gamma)) o.gamma = model->discount();
   if (o.min_particles == -1) o.min_particles = o.particles;
+  const bool vector_observations = model->observation_dimensions() > 0;
+  if (std::isnan(o.k_observation)) {
+    o.k_observation = vector_observations ? kDefaultObservationWidening : 0.0;
+  }
+  if (std::isnan(o.alpha_observation)) {
+    o.alpha_observation = WidensObservations(o) ? kDefaultObservationWideningExponent : 0.0;
+  }
+  // The belief bound needs indexed observations to filter by; a widened
+  // tree values its leaves by rollouts.
+  if (WidensObservations(o) && o.leaf_value == LeafValue::kAuto) o.leaf_value = LeafValue::kRollout;
   if (absl::Status s = ValidatePlannerOptions(*model, o); !s.ok()) return s;
   std::shared_ptr<const BeliefBound> bound;
   if (o.leaf_value == LeafValue::kAuto || o.leaf_value == LeafValue::kBeliefBound) {
@@ -71,8 +81,9 @@ absl::StatusOr<std::unique_ptr<Planner>> Planner::CreateForModel(
   }
   // After the leaf value: e's default and the recommendation depend on it.
   if (std::isnan(o.e)) {
-    o.e = o.algorithm == Algorithm::kPomcpe ? DefaultEntropyWeight(*model, o.value_scale, o.leaf_value)
-                                            : 0;
+    o.e = o.algorithm == Algorithm::kPomcpe && !WidensObservations(o)
+              ? DefaultEntropyWeight(*model, o.value_scale, o.leaf_value)
+              : 0;
   }
   if (o.recommendation == Recommendation::kAuto) {
     o.recommendation = DefaultRecommendation(o.algorithm, o.leaf_value);
@@ -123,7 +134,8 @@ absl::StatusOr<PlanResult> Planner::Plan(const Budget& budget) {
   }
 }
 
-absl::StatusOr<PendingAdvance> Planner::PrepareAdvance(int action, int observation) const {
+absl::StatusOr<PendingAdvance> Planner::PrepareAdvance(int action,
+                                                       const Observation& observation) const {
   try {
     return search_->PrepareAdvance(action, observation);
   } catch (...) {
@@ -133,7 +145,7 @@ absl::StatusOr<PendingAdvance> Planner::PrepareAdvance(int action, int observati
 
 void Planner::CommitAdvance(PendingAdvance pending) { search_->CommitAdvance(std::move(pending)); }
 
-absl::Status Planner::Advance(int action, int observation) {
+absl::Status Planner::Advance(int action, const Observation& observation) {
   absl::StatusOr<PendingAdvance> pending = PrepareAdvance(action, observation);
   if (!pending.ok()) return pending.status();
   CommitAdvance(*std::move(pending));

@@ -52,6 +52,27 @@
 // docs/pomcpe.md (decay of the entropy term, a noise gate on DH, distance
 // discounts, recommendation by visits), and ApplyVariant names the sets.
 //
+// Observation widening (PlannerOptions::k_observation; on by default for a
+// model with vector observations), after POMCPOW (Sunberg & Kochenderfer,
+// "Online Algorithms for POMDPs with Continuous State, Action, and
+// Observation Spaces", ICAPS 2018). Where observations are real vectors
+// (or too many to meet one twice) an action node would get a new child at
+// every visit and no simulation would ever go below depth one. Instead
+// (b, a), visited N times, gets a new observation child only while
+//
+//     children(b, a) <= k_o N^alpha_o;
+//
+// otherwise the step's particle joins an existing child, chosen in
+// proportion to the particles it holds, with the weight Z(o_child | s, a,
+// s') that the model's observation likelihood gives that child's
+// observation; the simulation goes on from a state drawn from the child's
+// weighted particles (planner/weighted_belief.h). A real step then keeps
+// no subtree: the new root is the old root's particles stepped with the
+// action and resampled by the real observation's likelihood. POMCPe's
+// entropy term is not yet defined on weighted particles: widening searches
+// as POMCP (e = 0; a positive e is refused). docs/decisions/0022 has the
+// measurements behind the defaults.
+//
 // Reproducibility: a Planner draws all randomness from one generator seeded by
 // PlannerOptions::seed; with a simulation-count budget its results are the
 // same bit for bit on every run.
@@ -143,13 +164,25 @@ class Planner {
   // consistent with the observation can be produced ("observation o is not
   // possible after action a"). On any error the planner is left exactly as it
   // was: same tree, same particles, same random state.
-  absl::Status Advance(int action, int observation);
+  absl::Status Advance(int action, int observation) {
+    return Advance(action, Observation::Index(observation));
+  }
+  // For a model with vector observations (or an index in an Observation):
+  // the same, where a widened tree keeps no subtree (the real observation
+  // is none the tree holds) and the new root is the old root's particles
+  // stepped with `action`, weighted by the observation's likelihood and
+  // resampled to min_particles (importance resampling, as above).
+  // INVALID_ARGUMENT for the wrong number of values or a value not finite.
+  absl::Status Advance(int action, const Observation& observation);
 
   // Advance in two halves, for a caller that must make the step durable
   // before it happens (a session store): PrepareAdvance does all the work
   // that can fail and changes nothing; CommitAdvance applies it and cannot
   // fail. Advance(a, o) is CommitAdvance(PrepareAdvance(a, o)).
-  absl::StatusOr<PendingAdvance> PrepareAdvance(int action, int observation) const;
+  absl::StatusOr<PendingAdvance> PrepareAdvance(int action, const Observation& observation) const;
+  absl::StatusOr<PendingAdvance> PrepareAdvance(int action, int observation) const {
+    return PrepareAdvance(action, Observation::Index(observation));
+  }
   void CommitAdvance(PendingAdvance pending);
 
   // The state without the tree (RootCheckpoint).

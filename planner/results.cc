@@ -4,7 +4,20 @@
 
 #include <algorithm>
 
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
+
 namespace pomcpe {
+
+std::string ObservationText(const Model& model, const Observation& observation) {
+  if (observation.values.empty()) return model.ObservationName(observation.index);
+  return absl::StrCat("(",
+                      absl::StrJoin(observation.values, ", ",
+                                    [](std::string* out, double v) {
+                                      absl::StrAppendFormat(out, "%g", v);
+                                    }),
+                      ")");
+}
 
 BeliefSummary SummarizeBelief(const Model& model, const ParticleCounts& particles, double entropy,
                               int top_k) {

@@ -62,6 +62,10 @@ struct BeliefSummary {
 BeliefSummary SummarizeBelief(const Model& model, const ParticleCounts& particles, double entropy,
                               int top_k);
 
+// An observation as people read it: its name, or a vector's values as
+// "(v1, v2, ...)" with six significant digits.
+std::string ObservationText(const Model& model, const Observation& observation);
+
 // What a planner's state is without its search tree: the root's particles,
 // the model's rollout memory at the root, and the generator. A session
 // store keeps this; Planner::Restore turns it back into a planner whose next
@@ -80,7 +84,8 @@ RootCheckpoint CheckpointOf(const ParticleCounts& particles, uint64_t memory, co
 // new root's particles and generator. Valid until the planner next changes.
 struct PendingAdvance {
   int action = -1;
-  int observation = -1;
+  int observation = -1;               // the index, or -1
+  std::vector<double> observation_values;  // or the vector
   int32_t child = -1;  // the kept subtree's root, or -1: the tree had no such child
   ParticleCounts particles;
   uint64_t memory = 0;
@@ -121,6 +126,13 @@ struct TreeNode {
   // Belief nodes: particles and the entropy of their distribution.
   int64_t particles = 0;
   double belief_entropy = 0;
+  // Belief nodes of a widened tree below the root: `particles` are
+  // weighted, worth `effective_particles` unweighted ones, and for a model
+  // with vector observations the child's observation is these values
+  // (`index` is then -1).
+  bool widened = false;
+  double effective_particles = 0;
+  std::vector<double> observation_values;
 };
 
 struct TreeView {

@@ -117,7 +117,7 @@ PlanResult RootParallelSearch::Merge(const std::vector<PlanResult>& parts) const
 
 void RootParallelSearch::CommitAdvance(PendingAdvance pending) {
   const int action = pending.action;
-  const int observation = pending.observation;
+  const Observation observation{pending.observation, pending.observation_values};
   // One flag per tree, written by that tree's thread only and read after
   // the join.
   std::vector<char> lost(others_.size(), 0);
@@ -126,7 +126,7 @@ void RootParallelSearch::CommitAdvance(PendingAdvance pending) {
     for (size_t i = 0; i < others_.size(); ++i) {
       TreeSearch* worker = others_[i].get();
       char* lost_i = &lost[i];
-      threads.Start([worker, lost_i, action, observation] {
+      threads.Start([worker, lost_i, action, &observation] {
         // The first tree's step is made already: a tree whose model throws
         // now loses its own tree, like one that cannot explain the step.
         try {

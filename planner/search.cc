@@ -47,7 +47,8 @@ MemoryReport Search::Memory() const { return first_->Memory(); }
 
 int64_t Search::node_count() const { return first_->tree().belief_count(); }
 
-absl::StatusOr<PendingAdvance> Search::PrepareAdvance(int action, int observation) const {
+absl::StatusOr<PendingAdvance> Search::PrepareAdvance(int action,
+                                                      const Observation& observation) const {
   return first_->PrepareAdvance(action, observation);
 }
 

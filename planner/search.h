@@ -64,7 +64,7 @@ class Search {
   virtual int64_t node_count() const;
 
   // The first tree's.
-  absl::StatusOr<PendingAdvance> PrepareAdvance(int action, int observation) const;
+  absl::StatusOr<PendingAdvance> PrepareAdvance(int action, const Observation& observation) const;
   RootCheckpoint Checkpoint() const;
   BeliefSummary Belief(int top_k) const;
   TreeView Tree(const TreeQuery& query) const;

@@ -18,12 +18,39 @@ int ActionBlockLog2(int num_actions) {
 
 }  // namespace
 
-SearchTree::SearchTree(int num_actions, bool entropy)
+SearchTree::SearchTree(int num_actions, bool entropy, bool widened, int observation_dimensions)
     : num_actions_(num_actions),
       entropy_(entropy),
+      widened_(widened),
+      observation_dimensions_(observation_dimensions),
       actions_(ActionBlockLog2(num_actions)),
       action_entropy_(ActionBlockLog2(num_actions)) {
   beliefs_.push_back();
+  if (widened_) weighted_.emplace_back();
+}
+
+int32_t SearchTree::AddWidenedChild(int32_t an, int observation, const double* values,
+                                    uint64_t memory, int64_t max_nodes, bool* tree_full) {
+  if (max_nodes > 0 && belief_count() >= max_nodes) {
+    *tree_full = true;
+    CountUnplaced(an);
+    return -1;
+  }
+  const int32_t child = static_cast<int32_t>(beliefs_.size());
+  beliefs_.push_back();
+  weighted_.emplace_back();
+  BeliefNode& node = beliefs_.back();
+  if (observation_dimensions_ > 0) {
+    const size_t d = static_cast<size_t>(observation_dimensions_);
+    node.observation = static_cast<int32_t>(observation_values_.size() / d);
+    observation_values_.insert(observation_values_.end(), values, values + d);
+  } else {
+    node.observation = observation;
+  }
+  node.memory = memory;
+  node.next_sibling = action(an).first_child;
+  action(an).first_child = child;
+  return child;
 }
 
 void SearchTree::Expand(int32_t b) {
@@ -54,6 +81,9 @@ void SearchTree::Clear() {
   action_runs_ = 0;
   free_runs_.clear();
   beliefs_.push_back();
+  weighted_.clear();
+  observation_values_.clear();
+  if (widened_) weighted_.emplace_back();
 }
 
 void SearchTree::SetRoot(int32_t child, ParticleCounts particles, uint64_t memory) {
@@ -131,6 +161,11 @@ SearchTree::Storage SearchTree::Measure() const {
     s.stored_particles += beliefs_[i].particles.total();
     s.particle_heap_bytes += beliefs_[i].particles.HeapBytes();
   }
+  for (const WeightedBelief& w : weighted_) {
+    s.stored_particles += w.size();
+    s.particle_heap_bytes += w.heap_bytes();
+  }
+  s.particle_heap_bytes += observation_values_.capacity() * sizeof(double);
   return s;
 }
 

@@ -20,6 +20,13 @@
 // POMCPe's statistics of an action node live in a parallel array with the
 // same indices, which a tree without them (POMCP) never allocates.
 //
+// A widened tree (observation progressive widening, planner/planner.h)
+// keeps, beside each belief node, its belief as weighted particles
+// (planner/weighted_belief.h) instead of the node's particle multiset, and
+// for a model with vector observations each child's observation values. A
+// real step never keeps a widened subtree (no real observation is one the
+// tree holds), so its nodes are never compacted: only Clear drops them.
+//
 // Internal to the planner. Not thread-safe: the shared-tree search holds its
 // lock around every access (planner/shared_tree.cc).
 
@@ -33,6 +40,7 @@
 
 #include "planner/node_arena.h"
 #include "planner/particle_counts.h"
+#include "planner/weighted_belief.h"
 #include "pomcpe/model.h"
 
 namespace pomcpe {
@@ -74,8 +82,10 @@ class SearchTree {
   };
 
   // A tree of one unexpanded root node without particles; `entropy` keeps
-  // POMCPe's statistics.
-  SearchTree(int num_actions, bool entropy);
+  // POMCPe's statistics. `widened`: the tree widens observations, whose
+  // vectors are `observation_dimensions` long (0: indexed observations).
+  SearchTree(int num_actions, bool entropy, bool widened = false,
+             int observation_dimensions = 0);
 
   int num_actions() const { return num_actions_; }
   bool entropy() const { return entropy_; }
@@ -118,6 +128,30 @@ class SearchTree {
   int32_t AddToChild(int32_t an, const StepResult& step, uint64_t child_memory,
                      int64_t max_nodes, bool* tree_full);
 
+  // Widened trees only. The children of an action node.
+  int ChildCount(const ActionNode& a) const {
+    int n = 0;
+    for (int32_t c = a.first_child; c >= 0; c = belief(c).next_sibling) ++n;
+    return n;
+  }
+  // A new child of `an` for an indexed observation, or for the vector
+  // `values` (observation_dimensions() of them; then `observation` is
+  // ignored), with rollout memory `memory`; -1, *tree_full set and the
+  // visit counted as unplaced, when the tree holds `max_nodes` belief nodes
+  // (0: no limit).
+  int32_t AddWidenedChild(int32_t an, int observation, const double* values, uint64_t memory,
+                          int64_t max_nodes, bool* tree_full);
+  WeightedBelief& weighted(int32_t b) { return weighted_[static_cast<size_t>(b)]; }
+  const WeightedBelief& weighted(int32_t b) const { return weighted_[static_cast<size_t>(b)]; }
+  // The observation values of a widened child of a model with vector
+  // observations.
+  const double* observation_values(const BeliefNode& child) const {
+    return &observation_values_[static_cast<size_t>(child.observation) *
+                                static_cast<size_t>(observation_dimensions_)];
+  }
+  bool widened() const { return widened_; }
+  int observation_dimensions() const { return observation_dimensions_; }
+
   // Makes `child` the root, keeping its subtree and freeing the rest; the
   // root takes `particles` and `memory`, is expanded if it was a leaf, and
   // its entropy and its actions' sums are recomputed so that DH at the root
@@ -139,8 +173,20 @@ class SearchTree {
   Storage Measure() const;
 
  private:
+  // Counts a visit of `an` whose particle found no child (the node limit).
+  void CountUnplaced(int32_t an) {
+    int32_t& unplaced = action(an).unplaced;
+    if (unplaced < std::numeric_limits<int32_t>::max()) ++unplaced;
+  }
+
   int num_actions_;
   bool entropy_;
+  bool widened_;
+  int observation_dimensions_;
+  // Widened trees: indexed as beliefs_, and the children's observation
+  // vectors, child.observation being the vector's number.
+  std::vector<WeightedBelief> weighted_;
+  std::vector<double> observation_values_;
   int32_t root_ = 0;
   NodeArena<BeliefNode> beliefs_;
   NodeArena<ActionNode> actions_;
@@ -161,8 +207,7 @@ inline int32_t SearchTree::AddToChild(int32_t an, const StepResult& step, uint64
   int32_t child = FindChild(action(an), step.observation);
   if (child < 0 && max_nodes > 0 && belief_count() >= max_nodes) {
     *tree_full = true;
-    int32_t& unplaced = action(an).unplaced;
-    if (unplaced < std::numeric_limits<int32_t>::max()) ++unplaced;
+    CountUnplaced(an);
     return -1;
   }
   if (child < 0) {

@@ -8,7 +8,7 @@
 namespace pomcpe {
 
 ActionSelection::ActionSelection(const PlannerOptions& options)
-    : options_(options), entropy_(options.algorithm == Algorithm::kPomcpe) {
+    : options_(options), entropy_(TracksEntropy(options)) {
   switch (options_.entropy_decay) {
     case EntropyDecay::kUcb:
       decay_table_ = kVisitTables.inv_sqrt;

@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
 #include "planner/budget_loop.h"
 #include "planner/deep_stack.h"
 #include "planner/entropy.h"
@@ -22,11 +23,14 @@ TreeSearch::TreeSearch(std::shared_ptr<const Model> model, const PlannerOptions&
     : model_(std::move(model)),
       options_(options),
       selection_(options),
-      entropy_(options.algorithm == Algorithm::kPomcpe),
+      entropy_(TracksEntropy(options)),
       rollout_knowledge_(model_->has_rollout_policy()),
+      widened_(WidensObservations(options)),
+      observation_dimensions_(model_->observation_dimensions()),
+      observation_buffer_(static_cast<size_t>(std::max(observation_dimensions_, 1))),
       gamma_(options.gamma),
       rng_(options.seed),
-      tree_(model_->num_actions(), entropy_),
+      tree_(model_->num_actions(), entropy_, widened_, observation_dimensions_),
       leaves_(MakeLeafEvaluator(*model_, options, std::move(bound))) {
   shaping_ = entropy_ && options_.shaping > 0;
   tree_range_ = options_.value_scale == ValueScale::kTreeRange;
@@ -111,6 +115,102 @@ TreeSearch::SimResult TreeSearch::Simulate(const Evaluator& leaves, typename Eva
   return {value, FinishBackUp(b, an, below, hb)};
 }
 
+double TreeSearch::ChildLikelihood(int32_t c, int action, State next) const {
+  const BeliefNode& child = tree_.belief(c);
+  return observation_dimensions_ > 0
+             ? model_->ObservationDensity(next, action, tree_.observation_values(child))
+             : model_->ObservationProbability(next, action, child.observation);
+}
+
+int32_t TreeSearch::WidenedChild(int32_t an, const StepResult& step, const double* values,
+                                 uint64_t child_memory, bool* created) {
+  *created = false;
+  const ActionNode& a = tree_.action(an);
+  const int children = tree_.ChildCount(a);
+  const double allowed =
+      options_.k_observation *
+      std::pow(static_cast<double>(a.visits), options_.alpha_observation);
+  if (children == 0 || children <= allowed) {
+    // An indexed observation the node already has is that child (POMCPOW's
+    // "o not in C(ha)" test); a vector one is new with probability 1.
+    const int32_t known =
+        observation_dimensions_ > 0 ? -1 : tree_.FindChild(a, step.observation);
+    if (known >= 0) return known;
+    const int32_t child = tree_.AddWidenedChild(an, step.observation, values, child_memory,
+                                                options_.max_nodes, &tree_full_);
+    *created = child >= 0;
+    if (child >= 0 || children == 0) return child;
+  }
+  // An existing child, in proportion to the particles each holds (how often
+  // simulations went into it: POMCPOW's M(hao)).
+  int64_t total = 0;
+  for (int32_t c = a.first_child; c >= 0; c = tree_.belief(c).next_sibling) {
+    total += tree_.weighted(c).size() + 1;
+  }
+  int64_t point = static_cast<int64_t>(rng_.UniformDouble() * static_cast<double>(total));
+  for (int32_t c = a.first_child; c >= 0; c = tree_.belief(c).next_sibling) {
+    point -= tree_.weighted(c).size() + 1;
+    if (point < 0 || tree_.belief(c).next_sibling < 0) return c;
+  }
+  return -1;  // not reached: the node has children
+}
+
+template <typename Evaluator>
+double TreeSearch::SimulateWidened(const Evaluator& leaves, typename Evaluator::Path& path,
+                                   State s, int32_t b, int depth, double gamma_pow) {
+  if (!Continues(depth, gamma_pow)) return 0.0;
+  max_depth_seen_ = std::max(max_depth_seen_, depth);
+  if (tree_.belief(b).first_action < 0) {  // expansion, then the leaf's value
+    tree_.Expand(b);
+    ++tree_.belief(b).visits;
+    return leaves.Value(path, depth, s, tree_.belief(b).memory, gamma_pow, rng_, steps_);
+  }
+
+  const int a = SelectAction(leaves, path, b, depth, 0.0, rng_);
+  const int32_t an = tree_.belief(b).first_action + a;
+  double* values = observation_buffer_.data();
+  const StepResult step = model_->StepObserving(s, a, rng_, values);
+  ++steps_;
+  const uint64_t child_memory =
+      rollout_knowledge_ ? model_->UpdateMemory(tree_.belief(b).memory, a, step.observation) : 0;
+  bool created = false;
+  const int32_t child = WidenedChild(an, step, values, child_memory, &created);
+
+  double value = step.reward;
+  const double next_pow = gamma_pow * gamma_;
+  if (child < 0) {  // the node limit: the value below, from the step's state
+    if (!step.terminal) {
+      value += gamma_ * leaves.Value(path, depth + 1, step.next, child_memory, next_pow, rng_,
+                                     steps_);
+    }
+  } else {
+    WeightedBelief& belief = tree_.weighted(child);
+    belief.Add(step.next, step.reward, step.terminal, ChildLikelihood(child, a, step.next));
+    // A new child goes on from the step's own state, which its observation
+    // came from; a known one from a state drawn from its weighted belief,
+    // with the reward that led there.
+    State next = step.next;
+    bool terminal = step.terminal;
+    if (!created) {
+      const WeightedBelief::Particle& drawn = belief.Sample(rng_);
+      next = drawn.state;
+      terminal = drawn.terminal;
+      value = drawn.reward;
+    }
+    if (!terminal) {
+      const double future =
+          depth + 1 < tree_depth_limit_
+              ? SimulateWidened(leaves, path, next, child, depth + 1, next_pow)
+              : leaves.Value(path, depth + 1, next, tree_.belief(child).memory, next_pow, rng_,
+                             steps_);
+      value += gamma_ * future;
+    }
+  }
+  CountVisit(b, an, value);
+  FinishBackUp(b, an, 0.0, 0.0);
+  return value;
+}
+
 void TreeSearch::CollectStats(PlanResult* result) const {
   const BeliefNode& root = tree_.belief(tree_.root());
   result->actions.clear();
@@ -193,7 +293,11 @@ PlanResult TreeSearch::SearchOnThisStack(const Budget& budget) {
         budget, start,
         [&] {
           const State s = root_samples_[rng_.Uniform(n)];
-          Simulate(leaves, path, s, tree_.root(), 0, 1.0, RootShapingEntropy());
+          if (widened_) {
+            SimulateWidened(leaves, path, s, tree_.root(), 0, 1.0);
+          } else {
+            Simulate(leaves, path, s, tree_.root(), 0, 1.0, RootShapingEntropy());
+          }
           return true;
         },
         &result.stopped_early);
@@ -223,13 +327,19 @@ void TreeSearch::InstallRoot(int32_t child, ParticleCounts particles, uint64_t m
   WithEvaluator([&](auto& leaves) { leaves.SetRoot(root_samples_); });
 }
 
+double TreeSearch::Likelihood(int action, const Observation& observation, State next) const {
+  return observation_dimensions_ > 0
+             ? model_->ObservationDensity(next, action, observation.values.data())
+             : model_->ObservationProbability(next, action, observation.index);
+}
+
 // Importance resampling: `candidates` steps from the old root's particles,
 // each next state weighted by the likelihood of the real observation, and
 // the missing particles drawn from them in proportion (systematic
 // resampling, one uniform draw). An observation of likelihood 0 everywhere
 // adds nothing, which PrepareAdvance reports as impossible.
-void TreeSearch::TopUpByLikelihood(int action, int observation, int64_t target, int64_t candidates,
-                                Rng& rng, ParticleCounts& particles) const {
+void TreeSearch::TopUpByLikelihood(int action, const Observation& observation, int64_t target,
+                                   int64_t candidates, Rng& rng, ParticleCounts& particles) const {
   std::vector<State> next;
   std::vector<double> cumulative;
   next.reserve(static_cast<size_t>(candidates));
@@ -238,13 +348,13 @@ void TreeSearch::TopUpByLikelihood(int action, int observation, int64_t target, 
   double total = 0;
   for (int64_t t = 0; t < candidates; ++t) {
     const StepResult r = model_->Step(root_samples_[rng.Uniform(n)], action, rng);
-    const double w = model_->ObservationProbability(r.next, action, observation);
-    if (!(w > 0)) continue;
+    const double w = Likelihood(action, observation, r.next);
+    if (!(w > 0) || !std::isfinite(w)) continue;
     total += w;
     next.push_back(r.next);
     cumulative.push_back(total);
   }
-  if (next.empty()) return;
+  if (next.empty() || !std::isfinite(total)) return;
   const int64_t need = target - particles.total();
   const double step = total / static_cast<double>(need);
   double point = rng.UniformDouble() * step;
@@ -255,29 +365,62 @@ void TreeSearch::TopUpByLikelihood(int action, int observation, int64_t target, 
   }
 }
 
-absl::StatusOr<PendingAdvance> TreeSearch::PrepareAdvance(int action, int observation) const {
+absl::Status TreeSearch::CheckObservation(const Observation& observation) const {
+  if (observation_dimensions_ > 0) {
+    if (static_cast<int>(observation.values.size()) != observation_dimensions_) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "the observation must be ", observation_dimensions_, " values, got ",
+          observation.values.size()));
+    }
+    for (size_t i = 0; i < observation.values.size(); ++i) {
+      if (!std::isfinite(observation.values[i])) {
+        return absl::InvalidArgumentError(absl::StrCat(
+            "the observation's value ", i, " must be finite, got ", observation.values[i]));
+      }
+    }
+    return absl::OkStatus();
+  }
+  if (!observation.values.empty()) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "this model's observations are indices, not values (got ", observation.values.size(),
+        " values)"));
+  }
+  if (observation.index < 0 || observation.index >= model_->num_observations()) {
+    return absl::InvalidArgumentError(absl::StrCat("observation ", observation.index,
+                                                   " out of range [0, ",
+                                                   model_->num_observations(), ")"));
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<PendingAdvance> TreeSearch::PrepareAdvance(int action,
+                                                          const Observation& observation) const {
   if (action < 0 || action >= model_->num_actions()) {
     return absl::InvalidArgumentError(absl::StrCat(
         "action ", action, " out of range [0, ", model_->num_actions(), ")"));
   }
-  if (observation < 0 || observation >= model_->num_observations()) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "observation ", observation, " out of range [0, ", model_->num_observations(), ")"));
-  }
+  if (absl::Status s = CheckObservation(observation); !s.ok()) return s;
   if (terminal_) {
     return absl::FailedPreconditionError("the episode has ended: every particle is terminal");
   }
   const BeliefNode& root = tree_.belief(tree_.root());
   PendingAdvance pending;
   pending.action = action;
-  pending.observation = observation;
-  pending.child = tree_.FindChild(tree_.action(root.first_action + action), observation);
+  pending.observation = observation.index;
+  pending.observation_values = observation.values;
+  // A widened tree's children hold weighted beliefs of observations the
+  // real one is not (a vector observation never recurs): the new root is
+  // the old one's particles stepped and resampled by the real
+  // observation's likelihood, and the tree starts again.
+  pending.child =
+      widened_ ? -1
+               : tree_.FindChild(tree_.action(root.first_action + action), observation.index);
   ParticleCounts& particles = pending.particles;
   if (pending.child >= 0) particles = tree_.belief(pending.child).particles;
 
   // Works on a copy of the generator: until CommitAdvance nothing changes.
   Rng rng = rng_;
-  const int64_t target = options_.min_particles;
+  const int64_t target = std::max<int64_t>(options_.min_particles, widened_ ? 1 : 0);
   if (particles.total() < target) {
     const int64_t tries = (target - particles.total()) * options_.topup_tries_per_particle;
     if (model_->has_observation_probability()) {
@@ -287,20 +430,24 @@ absl::StatusOr<PendingAdvance> TreeSearch::PrepareAdvance(int action, int observ
       for (int64_t t = 0; t < tries && particles.total() < target; ++t) {
         const State s = root_samples_[rng.Uniform(n)];
         const StepResult r = model_->Step(s, action, rng);
-        if (r.observation == observation) particles.Add(r.next, /*track_entropy=*/false);
+        if (r.observation == observation.index) particles.Add(r.next, /*track_entropy=*/false);
       }
     }
   }
   if (particles.total() == 0) {
+    const std::string seen =
+        observation_dimensions_ > 0
+            ? absl::StrCat("observation (", absl::StrJoin(observation.values, ", "), ")")
+            : absl::StrCat("observation ", model_->ObservationName(observation.index), " (",
+                           observation.index, ")");
     return absl::FailedPreconditionError(absl::StrCat(
-        "observation ", model_->ObservationName(observation), " (", observation,
-        ") is not possible after action ", model_->ActionName(action), " (", action,
+        seen, " is not possible after action ", model_->ActionName(action), " (", action,
         ") from the current belief"));
   }
   pending.rng = rng;
   pending.memory = pending.child >= 0
                        ? tree_.belief(pending.child).memory
-                       : model_->UpdateMemory(root.memory, action, observation);
+                       : model_->UpdateMemory(root.memory, action, observation.index);
   pending.live = LiveSamples(particles);
   pending.terminal = pending.live.empty();
   return pending;
@@ -319,7 +466,7 @@ void TreeSearch::Commit(PendingAdvance pending) {
   }
 }
 
-absl::Status TreeSearch::Advance(int action, int observation) {
+absl::Status TreeSearch::Advance(int action, const Observation& observation) {
   absl::StatusOr<PendingAdvance> pending = PrepareAdvance(action, observation);
   if (!pending.ok()) return pending.status();
   Commit(*std::move(pending));

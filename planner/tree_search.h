@@ -65,9 +65,15 @@ class TreeSearch {
   PlanResult Plan(const Budget& budget);
 
   // Planner::PrepareAdvance / CommitAdvance / Advance for this tree.
-  absl::StatusOr<PendingAdvance> PrepareAdvance(int action, int observation) const;
+  absl::StatusOr<PendingAdvance> PrepareAdvance(int action, const Observation& observation) const;
+  absl::StatusOr<PendingAdvance> PrepareAdvance(int action, int observation) const {
+    return PrepareAdvance(action, Observation::Index(observation));
+  }
   void Commit(PendingAdvance pending);
-  absl::Status Advance(int action, int observation);
+  absl::Status Advance(int action, const Observation& observation);
+  absl::Status Advance(int action, int observation) {
+    return Advance(action, Observation::Index(observation));
+  }
   // Drops the tree and continues from `particles` and `memory`. Asks the
   // model which particles are terminal before it changes anything, so a
   // model that throws leaves the tree as it was.
@@ -181,6 +187,22 @@ class TreeSearch {
   template <typename Evaluator>
   SimResult Simulate(const Evaluator& leaves, typename Evaluator::Path& path, State s, int32_t b,
                      int depth, double gamma_pow, double h);
+  // Simulate on a widened tree (POMCPOW's simulation): the step from s
+  // joins a child of (b, a) chosen by observation widening, weighted by the
+  // likelihood of that child's observation, and the simulation goes on
+  // from a state drawn from the child's weighted belief. Returns the return.
+  template <typename Evaluator>
+  double SimulateWidened(const Evaluator& leaves, typename Evaluator::Path& path, State s,
+                         int32_t b, int depth, double gamma_pow);
+  // Observation widening at action node `an` for a step that observed
+  // `values` (vector observations) or step.observation: the child the
+  // step's particle joins (a new one while the widening allows, else an
+  // existing one in proportion to its particles), -1 at the node limit;
+  // *created says whether it is new.
+  int32_t WidenedChild(int32_t an, const StepResult& step, const double* values,
+                       uint64_t child_memory, bool* created);
+  // The likelihood of child c's observation after action a reaching `next`.
+  double ChildLikelihood(int32_t c, int action, State next) const;
   // Whether b's actions are as Expand left them, to be seeded before the
   // first selection: at most one visit (its expansion; the root is expanded
   // by SetRoot, unvisited) and none of its first action. Cheap: the second
@@ -213,8 +235,13 @@ class TreeSearch {
   // kStackBytesPerLevel a level (planner/deep_stack.h).
   static constexpr int kDepthOnAnyStack = 1000;
   static constexpr size_t kStackBytesPerLevel = 2048;
-  void TopUpByLikelihood(int action, int observation, int64_t target, int64_t candidates,
-                         Rng& rng, ParticleCounts& particles) const;
+  // The likelihood of the real `observation` after `action` reaching `next`.
+  double Likelihood(int action, const Observation& observation, State next) const;
+  void TopUpByLikelihood(int action, const Observation& observation, int64_t target,
+                         int64_t candidates, Rng& rng, ParticleCounts& particles) const;
+  // INVALID_ARGUMENT unless `observation` is one of the model's: an index
+  // in range, or observation_dimensions() finite values.
+  absl::Status CheckObservation(const Observation& observation) const;
   // The non-terminal particles of `particles`, flat: what a search samples
   // its simulations' start states from.
   std::vector<State> LiveSamples(const ParticleCounts& particles) const;
@@ -228,6 +255,12 @@ class TreeSearch {
   ActionSelection selection_;
   bool entropy_ = false;            // POMCPe bookkeeping on
   bool rollout_knowledge_ = false;  // the model keeps rollout memory
+  bool widened_ = false;            // observation progressive widening on
+  int observation_dimensions_ = 0;  // the model's, 0 for indexed observations
+  // The widened step's observation, written by the model (one search
+  // thread per tree, so one buffer serves every level of a simulation:
+  // each level reads it before it recurses).
+  std::vector<double> observation_buffer_;
   // What a reduction is worth one level up: entropy_discount, times gamma
   // with entropy_gamma_discount.
   double offer_per_level_ = 0.0;

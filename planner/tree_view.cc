@@ -36,6 +36,17 @@ TreeView TreeSearch::Tree(const TreeQuery& query) const {
     out.visits = node.visits;
     out.particles = node.particles.total();
     out.belief_entropy = node.particles.entropy();
+    if (widened_ && b != tree_.root()) {
+      const WeightedBelief& weighted = tree_.weighted(b);
+      out.widened = true;
+      out.particles = weighted.size();
+      out.effective_particles = weighted.effective_size();
+      if (observation_dimensions_ > 0) {
+        const double* values = tree_.observation_values(node);
+        out.observation_values.assign(values, values + observation_dimensions_);
+        out.index = -1;
+      }
+    }
     return out;
   };
   const int32_t root = add(belief_record(tree_.root(), -1, 0));

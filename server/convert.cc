@@ -2,6 +2,7 @@
 
 #include "server/convert.h"
 
+#include <cmath>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
@@ -102,13 +103,40 @@ absl::StatusOr<int> ActionOf(const Model& model, const v1::AdvanceRequest& reque
                  request.action_name(), request.action_index());
 }
 
-absl::StatusOr<int> ObservationOf(const Model& model, const v1::AdvanceRequest& request) {
+absl::StatusOr<Observation> ObservationOf(const Model& model, const v1::AdvanceRequest& request) {
+  const int dimensions = model.observation_dimensions();
+  if (dimensions > 0) {
+    if (request.observation_case() != v1::AdvanceRequest::kObservationValues) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "this domain's observations are vectors of ", dimensions,
+          " values: give them as observation_values"));
+    }
+    const auto& values = request.observation_values().values();
+    if (values.size() != dimensions) {
+      return absl::InvalidArgumentError(absl::StrCat("observation_values must be ", dimensions,
+                                                     " values, got ", values.size()));
+    }
+    for (int i = 0; i < values.size(); ++i) {
+      if (!std::isfinite(values[i])) {
+        return absl::InvalidArgumentError(
+            absl::StrCat("observation_values[", i, "] must be finite, got ", values[i]));
+      }
+    }
+    return Observation::Values({values.begin(), values.end()});
+  }
   if (request.observation_case() == v1::AdvanceRequest::OBSERVATION_NOT_SET) {
     return absl::InvalidArgumentError("give the observation as observation_index or observation_name");
   }
-  return Resolve(model, /*action=*/false,
-                 request.observation_case() == v1::AdvanceRequest::kObservationName,
-                 request.observation_name(), request.observation_index());
+  if (request.observation_case() == v1::AdvanceRequest::kObservationValues) {
+    return absl::InvalidArgumentError(
+        "this domain's observations are indices: give observation_index or observation_name, "
+        "not observation_values");
+  }
+  absl::StatusOr<int> index = Resolve(
+      model, /*action=*/false, request.observation_case() == v1::AdvanceRequest::kObservationName,
+      request.observation_name(), request.observation_index());
+  if (!index.ok()) return index.status();
+  return Observation::Index(*index);
 }
 
 absl::StatusOr<TreeQuery> TreeQueryOf(const v1::GetTreeRequest& request) {
@@ -138,6 +166,7 @@ void Describe(const Model& model, const std::string& domain, const std::string& 
   out->set_num_states(model.num_states());
   for (int a = 0; a < model.num_actions(); ++a) out->add_action_names(model.ActionName(a));
   out->set_num_observations(model.num_observations());
+  out->set_observation_dimensions(model.observation_dimensions());
   if (model.num_observations() <= kMaxListedObservations) {
     for (int o = 0; o < model.num_observations(); ++o) {
       out->add_observation_names(model.ObservationName(o));

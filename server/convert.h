@@ -37,11 +37,14 @@ absl::StatusOr<Budget> BudgetOf(const pomcpe::v1::PlanRequest& request, const Bu
 absl::StatusOr<absl::Duration> ReportIntervalOf(const pomcpe::v1::PlanStreamRequest& request);
 
 // The action and the observation of an Advance request, by name or index,
-// as the model's indices. INVALID_ARGUMENT when neither form is given, for
-// a name the model does not have (listing some it does), or an index out
-// of range.
+// as the model's indices, or a vector model's observation values.
+// INVALID_ARGUMENT when neither form is given, for a name the model does
+// not have (listing some it does), an index out of range, values for a
+// model with indexed observations or the wrong number of them, or a value
+// that is not finite.
 absl::StatusOr<int> ActionOf(const Model& model, const pomcpe::v1::AdvanceRequest& request);
-absl::StatusOr<int> ObservationOf(const Model& model, const pomcpe::v1::AdvanceRequest& request);
+absl::StatusOr<Observation> ObservationOf(const Model& model,
+                                          const pomcpe::v1::AdvanceRequest& request);
 
 // A GetTree request's query: max_depth in [1, 100] (default 2), max_nodes
 // in [1, 10000] (default 200, the limit), min_visits >= 0.

@@ -226,7 +226,7 @@ absl::Status DurableSessions::Sync(Session& s) {
 }
 
 absl::StatusOr<DurableSessions::Applied> DurableSessions::Advance(Session& s, int action,
-                                                                  int observation,
+                                                                  const Observation& observation,
                                                                   std::optional<int> step,
                                                                   BeliefSummary* belief,
                                                                   int top_k) {
@@ -249,7 +249,7 @@ absl::StatusOr<DurableSessions::Applied> DurableSessions::Advance(Session& s, in
         continue;
       }
       if (*step == s.steps - 1 && !s.history.empty() &&
-          s.history.back() == std::pair{action, observation}) {
+          s.history.back() == HistoryStep{action, observation}) {
         if (belief != nullptr) *belief = s.planner->Belief(top_k);
         return Applied::kAlready;
       }
@@ -268,7 +268,7 @@ absl::StatusOr<DurableSessions::Applied> DurableSessions::Advance(Session& s, in
     if (belief != nullptr) *belief = pending->Summary(*s.model, top_k);
     if (store_ != nullptr) {
       const absl::Time now = absl::Now();
-      s.history.emplace_back(action, observation);
+      s.history.push_back(HistoryStep{action, observation});
       const std::string state =
           SealedState(s.steps + 1, s.history, pending->Checkpoint(), pending->terminal);
       s.history.pop_back();
@@ -285,7 +285,7 @@ absl::StatusOr<DurableSessions::Applied> DurableSessions::Advance(Session& s, in
     }
     s.planner->CommitAdvance(*std::move(pending));
     ++s.steps;
-    s.history.emplace_back(action, observation);
+    s.history.push_back(HistoryStep{action, observation});
     return Applied::kNow;
   }
 }

@@ -99,7 +99,7 @@ class DurableSessions {
   // throws while it names them goes through to the caller, the step not
   // taken.
   enum class Applied { kNow, kAlready };
-  absl::StatusOr<Applied> Advance(Session& session, int action, int observation,
+  absl::StatusOr<Applied> Advance(Session& session, int action, const Observation& observation,
                                   std::optional<int> step, BeliefSummary* belief = nullptr,
                                   int top_k = 10) ABSL_EXCLUSIVE_LOCKS_REQUIRED(session.mu);
 

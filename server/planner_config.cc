@@ -33,7 +33,10 @@ absl::StatusOr<PlannerOptions> OptionsFromConfig(const v1::PlannerConfig& config
         std::tuple{"entropy_gate", config.has_entropy_gate(), config.entropy_gate()},
         std::tuple{"epsilon", config.has_epsilon(), config.epsilon()},
         std::tuple{"shaping", config.has_shaping(), config.shaping()},
-        std::tuple{"virtual_loss", config.has_virtual_loss(), config.virtual_loss()}}) {
+        std::tuple{"virtual_loss", config.has_virtual_loss(), config.virtual_loss()},
+        std::tuple{"k_observation", config.has_k_observation(), config.k_observation()},
+        std::tuple{"alpha_observation", config.has_alpha_observation(),
+                   config.alpha_observation()}}) {
     if (has && !std::isfinite(value)) {
       return absl::InvalidArgumentError(absl::StrCat("planner.", name, " must be finite"));
     }
@@ -49,6 +52,8 @@ absl::StatusOr<PlannerOptions> OptionsFromConfig(const v1::PlannerConfig& config
     o.entropy_gamma_discount = config.entropy_gamma_discount();
   }
   if (config.has_shaping()) o.shaping = config.shaping();
+  if (config.has_k_observation()) o.k_observation = config.k_observation();
+  if (config.has_alpha_observation()) o.alpha_observation = config.alpha_observation();
   if (config.has_epsilon()) o.epsilon = config.epsilon();
   if (config.has_max_depth()) o.max_depth = config.max_depth();
   if (!config.entropy_decay().empty()) {
@@ -105,6 +110,8 @@ v1::PlannerConfig ConfigFromOptions(const PlannerOptions& o, const std::string& 
   out.set_entropy_decay(EntropyDecayName(o.entropy_decay));
   out.set_recommendation(RecommendationName(o.recommendation));
   out.set_shaping(o.shaping);
+  if (!std::isnan(o.k_observation)) out.set_k_observation(o.k_observation);
+  if (!std::isnan(o.alpha_observation)) out.set_alpha_observation(o.alpha_observation);
   out.set_particles(o.particles);
   if (!std::isnan(o.epsilon)) out.set_epsilon(o.epsilon);
   out.set_max_depth(o.max_depth);

@@ -389,7 +389,7 @@ grpc::Status PlannerService::Advance(grpc::ServerContext* context, const v1::Adv
     Session& s = **session;
     absl::StatusOr<int> action = ActionOf(*s.model, *request);
     if (!action.ok()) return action.status();
-    absl::StatusOr<int> observation = ObservationOf(*s.model, *request);
+    absl::StatusOr<Observation> observation = ObservationOf(*s.model, *request);
     if (!observation.ok()) return observation.status();
     if (!WaitForSession(*context, s)) return GaveUpWaiting(*context);
     MutexLock lock(&s.mu, std::adopt_lock);

@@ -37,10 +37,11 @@ v1::SessionState StateOf(int steps, const History& history, const RootCheckpoint
   v1::SessionState state;
   state.set_format(1);
   state.set_steps(steps);
-  for (const auto& [action, observation] : history) {
+  for (const HistoryStep& h : history) {
     v1::SessionStep* step = state.add_history();
-    step->set_action(action);
-    step->set_observation(observation);
+    step->set_action(h.action);
+    step->set_observation(h.observation.index);
+    for (double v : h.observation.values) step->add_observation_values(v);
   }
   state.mutable_states()->Reserve(static_cast<int>(checkpoint.particles.size()));
   state.mutable_counts()->Reserve(static_cast<int>(checkpoint.particles.size()));
@@ -78,7 +79,10 @@ History HistoryOf(const v1::SessionState& state) {
   History history;
   history.reserve(state.history_size());
   for (const v1::SessionStep& step : state.history()) {
-    history.emplace_back(step.action(), step.observation());
+    history.push_back(HistoryStep{
+        step.action(),
+        Observation{step.observation(), {step.observation_values().begin(),
+                                         step.observation_values().end()}}});
   }
   return history;
 }

@@ -28,7 +28,18 @@ std::string Seal(const google::protobuf::MessageLite& message);
 absl::Status Unseal(absl::string_view bytes, absl::string_view what,
                     google::protobuf::MessageLite* message);
 
-using History = std::vector<std::pair<int, int>>;  // (action, observation) per step
+// One real step: the action and the observation (an index, or a vector
+// model's values).
+struct HistoryStep {
+  int action = -1;
+  Observation observation;
+
+  bool operator==(const HistoryStep& other) const {
+    return action == other.action && observation.index == other.observation.index &&
+           observation.values == other.observation.values;
+  }
+};
+using History = std::vector<HistoryStep>;  // every real step, in order
 
 pomcpe::v1::SessionState StateOf(int steps, const History& history,
                                  const RootCheckpoint& checkpoint, bool terminal);

@@ -108,6 +108,13 @@ target_compile_definitions(durable_sessions_test PRIVATE POMCPE_BIN_DIR="${CMAKE
 add_dependencies(durable_sessions_test pomcpe-server)
 gtest_discover_tests(durable_sessions_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 
+add_executable(vector_observations_test vector_observations_test.cc)
+target_link_libraries(vector_observations_test PRIVATE pomcpe_client GTest::gtest_main GTest::gmock)
+target_compile_definitions(vector_observations_test PRIVATE POMCPE_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+  LIGHT_DARK_PLUGIN="$<TARGET_FILE:light_dark>")
+add_dependencies(vector_observations_test pomcpe-server light_dark)
+gtest_discover_tests(vector_observations_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+
 add_executable(client_retry_test client_retry_test.cc)
 target_link_libraries(client_retry_test PRIVATE pomcpe_client GTest::gtest_main)
 gtest_discover_tests(client_retry_test DISCOVERY_TIMEOUT 60)
@@ -135,11 +142,12 @@ foreach(kind IN LISTS TEST_PLUGIN_KINDS)
   list(APPEND TEST_PLUGIN_DEFINES TEST_PLUGIN_${kind}="$<TARGET_FILE:test_plugin_${kind}>")
   math(EXPR kind_number "${kind_number} + 1")
 endforeach()
-pomcpe_test(plugins_test plugins_test.cc tag_test.cc laser_tag_test.cc)
+pomcpe_test(plugins_test plugins_test.cc tag_test.cc laser_tag_test.cc light_dark_test.cc)
 target_compile_definitions(plugins_test PRIVATE ${TEST_PLUGIN_DEFINES}
   TAG_PLUGIN="$<TARGET_FILE:tag>" LASER_TAG_PLUGIN="$<TARGET_FILE:laser_tag>"
+  LIGHT_DARK_PLUGIN="$<TARGET_FILE:light_dark>"
   POMCPE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
-add_dependencies(plugins_test tag laser_tag)
+add_dependencies(plugins_test tag laser_tag light_dark)
 foreach(kind IN LISTS TEST_PLUGIN_KINDS)
   add_dependencies(plugins_test test_plugin_${kind})
 endforeach()

@@ -25,7 +25,8 @@ help_names pomcpe-experiment domain episodes grid seed trace tree_dot
 help_names pomcpe-load sessions budget_ms deadline_ms overshoot_samples
 
 tag=$(dirname "$bin")/examples/plugins/tag/tag.so
-start_server --v=1 --models_dir="$models" --domain_plugins="$tag"
+light_dark=$(dirname "$bin")/examples/plugins/light_dark/light_dark.so
+start_server --v=1 --models_dir="$models" --domain_plugins="$tag,$light_dark"
 cli() { timeout 60 "$bin/pomcpe" --server="$address" "$@"; }
 
 # What a newcomer types wrong is answered with what to type instead: a
@@ -103,6 +104,34 @@ for k in mean_discounted mean_cumulative success_rate mean_steps c e leaf_value 
   [ "$(key "$remote" $k)" = "$(key "$local" $k)" ] || fail "run vs experiment differ on $k: $remote / $local"
 done
 grep -q '"leaf_value":"belief_bound"' <<<"$remote" || fail "run reports no leaf value in force: $remote"
+
+# Vector observations (Light Dark): describe says so, advance takes
+# --observation_values (and refuses a name or both forms), the tree shows
+# widened nodes named by their values, and run plays episodes through the
+# server with the same returns as in-process.
+cli describe light_dark | grep -q '^observations: vectors of 1 values' || fail "describe light_dark"
+session=$(cli create light_dark --seed=2)
+cli plan "$session" --sims=2000 --budget=0s | grep -q '^best action: ' || fail "plan light_dark"
+tree=$(cli tree "$session" --depth=2)
+grep -Eq '^ +b o=\(-?[0-9.e+-]+\)  n=[0-9]+  particles=[0-9]+ weighted \(worth [0-9.]+\)$' <<<"$tree" ||
+  fail "tree shows no widened node: $(head -5 <<<"$tree")"
+set +e
+cli advance "$session" move+1 position 2>"$tmp/e6"; rc6=$?
+cli advance "$session" move+1 3 --observation_values=10 2>"$tmp/e7"; rc7=$?
+cli advance "$session" move+1 --observation_values=10,x 2>"$tmp/e8"; rc8=$?
+set -e
+[ $rc6 -eq 1 ] && grep -q 'give them as observation_values' "$tmp/e6" || fail "advance by name: $rc6 $(cat "$tmp/e6")"
+[ $rc7 -eq 2 ] && grep -q 'not both' "$tmp/e7" || fail "advance with both: $rc7 $(cat "$tmp/e7")"
+[ $rc8 -eq 2 ] && grep -q "'x' is not a finite number" "$tmp/e8" || fail "advance with x: $rc8 $(cat "$tmp/e8")"
+cli advance "$session" move+1 --observation_values=10 | grep -q '^step 1$' || fail "advance with values"
+cli belief "$session" | grep -Eq '^ +(1\.0000|0\.99[0-9]{2})  at 10$' || fail "belief after the light: $(cli belief "$session")"
+cli delete "$session" >/dev/null
+args=(--domain=light_dark --episodes=2 --sims_per_step=300 --max_steps=40 --seed=6 --json)
+remote=$(cli run "${args[@]}" --domain_plugins="$light_dark")
+local=$(timeout 120 "$bin/pomcpe-experiment" "${args[@]}" --domain_plugins="$light_dark")
+for k in mean_discounted mean_cumulative mean_steps k_observation; do
+  [ "$(key "$remote" $k)" = "$(key "$local" $k)" ] || fail "light_dark run vs experiment differ on $k: $remote / $local"
+done
 
 # .pomdp models: inline from the client, by path under --models_dir, and a
 # built-in exported by pomcpe-experiment; run plays the same episodes as the

@@ -16,6 +16,7 @@ import unittest
 
 BIN, SOURCE = sys.argv[1], sys.argv[2]
 sys.argv = sys.argv[:1]
+LIGHT_DARK = os.path.join(BIN, "..", "examples", "plugins", "light_dark", "light_dark.so")
 sys.path.insert(0, os.path.join(BIN, "..", "python"))  # the package as the build assembles it
 
 import grpc  # noqa: E402
@@ -29,7 +30,8 @@ class PythonClientTest(unittest.TestCase):
     def setUpClass(cls):
         cls.server = subprocess.Popen([os.path.join(BIN, "pomcpe-server"), "--address=127.0.0.1:0",
                                        "--models_dir=" + os.path.join(SOURCE, "models"),
-                                       "--session_store=memory"],
+                                       "--session_store=memory",
+                                       "--domain_plugins=" + LIGHT_DARK],
                                       stdout=subprocess.PIPE, text=True)
         line = cls.server.stdout.readline()
         assert line.startswith("listening on "), line
@@ -94,6 +96,28 @@ class PythonClientTest(unittest.TestCase):
         self.assertIn("sessions left: 0", out.stdout)  # the agent cleaned up
         self.assertIn("step 0: root n=3000", out.stdout)  # --show_tree
         self.assertIn("entropy term=", out.stdout)
+
+    def test_light_dark_agent_reports_observations_as_floats(self):
+        described = self.client.describe_domain("light_dark", "")
+        self.assertEqual(described.observation_dimensions, 1)
+        session = self.client.create_session("light_dark", "", seed=3)
+        try:
+            self.client.plan(session.session_id, max_simulations=500)
+            moved = self.client.advance(session.session_id, "move+1", [10.0])
+            self.assertEqual(moved.belief.top[0].name, "at 10")
+            with self.assertRaises(grpc.RpcError) as refused:
+                self.client.advance(session.session_id, "move+1", [1.0, 2.0])
+            self.assertEqual(refused.exception.code(), grpc.StatusCode.INVALID_ARGUMENT)
+        finally:
+            self.client.delete_session(session.session_id)
+        out = subprocess.run(
+            [sys.executable,
+             os.path.join(SOURCE, "client", "python", "examples", "light_dark_agent.py"),
+             "--server=" + self.address, "--episodes=3", "--sims=2000"],
+            capture_output=True, text=True, timeout=120,
+            env=dict(os.environ, PYTHONPATH=os.path.join(BIN, "..", "python")))
+        self.assertEqual(out.returncode, 0, out.stderr)
+        self.assertIn("home in 3/3", out.stdout)
 
     def test_get_tree_returns_the_top_of_the_search_tree(self):
         session = self.client.create_session("tiger", seed=6)

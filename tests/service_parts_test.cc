@@ -82,7 +82,7 @@ TEST(Convert, AnAdvanceNamesItsStepByNameOrIndexAndARefusalListsTheNames) {
   request.set_observation_index(tiger->num_observations());
   EXPECT_THAT(ObservationOf(*tiger, request).status().message(), HasSubstr("out of range"));
   request.set_observation_index(0);
-  EXPECT_EQ(*ObservationOf(*tiger, request), 0);
+  EXPECT_EQ(ObservationOf(*tiger, request)->index, 0);
 }
 
 TEST(Convert, ATreeQueryHasItsDefaultsAndItsNodeLimit) {

@@ -36,9 +36,15 @@ std::string Describe(const v1::TreeNode& n) {
     }
     return text;
   }
-  return absl::StrFormat("%s  n=%d  particles=%d  H=%.3f",
-                         n.parent() < 0 ? std::string("root") : "o=" + n.name(), n.visits(),
-                         n.particles(), n.belief_entropy());
+  const std::string name = n.parent() < 0 ? std::string("root") : "o=" + n.name();
+  if (n.widened()) {
+    // Weighted particles: their entropy is not kept; how much they are
+    // worth is.
+    return absl::StrFormat("%s  n=%d  particles=%d weighted (worth %.1f)", name, n.visits(),
+                           n.particles(), n.effective_particles());
+  }
+  return absl::StrFormat("%s  n=%d  particles=%d  H=%.3f", name, n.visits(), n.particles(),
+                         n.belief_entropy());
 }
 
 std::vector<std::vector<int>> Children(const v1::Tree& tree) {

@@ -31,9 +31,12 @@
 //    range within +-1e100 (the planner refuses a model declaring more); the
 //    planner scales its exploration constants by that range, so it should
 //    be tight (the range of one step, not of an episode).
-//  - Actions are 0 .. num_actions() - 1 and observations 0 ..
-//    num_observations() - 1, each with a name, all available in every
-//    state; discount() is in (0, 1].
+//  - Actions are 0 .. num_actions() - 1, each with a name, all available
+//    in every state; discount() is in (0, 1].
+//  - Observations are either indices 0 .. num_observations() - 1, each
+//    with a name, or, for a model whose observation_dimensions() is above
+//    0, vectors of that many finite doubles (a position fix, a sonar's
+//    readings), which StepObserving draws and ObservationDensity weighs.
 
 #ifndef POMCPE_MODEL_H_
 #define POMCPE_MODEL_H_
@@ -59,11 +62,24 @@ enum class Outcome : uint8_t {
 
 struct StepResult {
   State next;
+  // The observation's index; -1 from a model with vector observations,
+  // whose StepObserving writes the vector instead.
   int observation;
   double reward;
   // True when `next` is terminal; must equal IsTerminal(next).
   bool terminal;
   Outcome outcome;
+};
+
+// An observation as a caller hands it to the planner: `index` for a model
+// with indexed observations, or `values` (observation_dimensions() of them)
+// for one with vector observations; the other is left empty (-1, none).
+struct Observation {
+  int index = -1;
+  std::vector<double> values;
+
+  static Observation Index(int o) { return Observation{o, {}}; }
+  static Observation Values(std::vector<double> v) { return Observation{-1, std::move(v)}; }
 };
 
 // One outcome of a step and its probability, for models that can list them.
@@ -82,7 +98,13 @@ class Model {
   virtual std::string name() const = 0;
 
   virtual int num_actions() const = 0;
+  // The observations' count; 0 for a model with vector observations.
   virtual int num_observations() const = 0;
+  // How many doubles one observation is, or 0 when observations are the
+  // indices 0 .. num_observations() - 1. A model above 0 defines
+  // StepObserving and ObservationDensity, and returns true from
+  // has_observation_probability().
+  virtual int observation_dimensions() const { return 0; }
   // Number of distinct states, or 0 when the model does not enumerate them.
   virtual int64_t num_states() const { return 0; }
 
@@ -120,6 +142,17 @@ class Model {
   virtual StepResult Step(State s, int action, Rng& rng) const = 0;
 
   virtual bool IsTerminal(State s) const = 0;
+
+  // One step of a model with vector observations: Step's result (with
+  // observation -1), and the observation's observation_dimensions() values
+  // written to `observation`. Step(s, a, rng) must give the same
+  // distribution of next state, reward and end as this, and may skip
+  // drawing the observation (rollouts never read it). The default, for a
+  // model with indexed observations, is Step.
+  virtual StepResult StepObserving(State s, int action, Rng& rng,
+                                   double* /*observation*/) const {
+    return Step(s, action, rng);
+  }
 
   // True when `s` is a state this model could produce: what a session
   // restored from a store checks of every stored particle before stepping
@@ -168,9 +201,21 @@ class Model {
   // (a laser's readings), matching observations exactly leaves the belief
   // empty; with the likelihood the planner advances by importance
   // resampling instead (planner/planner.h).
+  //
+  // For a model with vector observations, ObservationDensity is its form:
+  // the density p(observation | next, a) of the observation_dimensions()
+  // values at `observation`, with respect to any base measure that does not
+  // depend on `next` (the planner only compares densities of one
+  // observation under different states). Such a model must give it; it is
+  // what weighs the particles below a widened observation node and what
+  // updates the belief after a real step (planner/planner.h).
   virtual bool has_observation_probability() const { return false; }
   virtual double ObservationProbability(State /*next*/, int /*action*/,
                                         int /*observation*/) const {
+    return 0;
+  }
+  virtual double ObservationDensity(State /*next*/, int /*action*/,
+                                    const double* /*observation*/) const {
     return 0;
   }
 

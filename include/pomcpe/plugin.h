@@ -74,7 +74,7 @@ namespace pomcpe {
 
 // Changes whenever this header, pomcpe/model.h or pomcpe/random.h change in
 // a way that a plugin compiled against the old ones would misread.
-inline constexpr int kDomainPluginAbiVersion = 3;
+inline constexpr int kDomainPluginAbiVersion = 4;
 
 // A domain's parameter as DescribeDomain shows it. `description` states
 // its meaning and its range ("an integer in [1, 10]", "A or E").

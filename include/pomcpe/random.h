@@ -10,6 +10,7 @@
 #define POMCPE_RANDOM_H_
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 
 namespace pomcpe {
@@ -65,6 +66,15 @@ class Rng {
 
   // True with probability p.
   bool Bernoulli(double p) { return UniformDouble() < p; }
+
+  // A standard normal draw: Box-Muller, keeping one of the pair, so that
+  // the generator's state stays its four words (a checkpoint holds them).
+  // Two uniform draws per call.
+  double Normal() {
+    const double u1 = 1.0 - UniformDouble();  // (0, 1]: the log is finite
+    const double u2 = UniformDouble();
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
+  }
 
   State state() const { return {s_[0], s_[1], s_[2], s_[3]}; }
   // A generator that continues from `state` (which must not be all zero:

@@ -149,10 +149,13 @@ class PomcpeClient:
             timeout=self._timeout, metadata=self._metadata(session_id))
 
     def advance(self, session_id: str, action: Union[int, str],
-                observation: Union[int, str]) -> "pb.AdvanceResponse":
-        """Tells the server the action taken and the observation seen, each
-        an index (int) or a name (str); returns the new belief, the step
-        count and whether the episode has ended."""
+                observation: Union[int, str, Sequence[float]]) -> "pb.AdvanceResponse":
+        """Tells the server the action taken and the observation seen: the
+        action an index (int) or a name (str), the observation an index, a
+        name, or for a domain with vector observations
+        (describe_domain(...).observation_dimensions > 0) a list of floats;
+        returns the new belief, the step count and whether the episode has
+        ended."""
         request = pb.AdvanceRequest(session_id=session_id)
         if session_id in self._steps:
             request.step = self._steps[session_id]
@@ -162,8 +165,10 @@ class PomcpeClient:
             request.action_index = action
         if isinstance(observation, str):
             request.observation_name = observation
-        else:
+        elif isinstance(observation, int):
             request.observation_index = observation
+        else:
+            request.observation_values.values.extend(float(v) for v in observation)
         response = self._retry(self._stub.Advance, request, timeout=self._timeout,
                                metadata=self._metadata(session_id))
         self._steps[session_id] = response.steps

@@ -24,6 +24,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
@@ -53,6 +54,10 @@ class RemoteSession {
   absl::StatusOr<pomcpe::v1::AdvanceResponse> Advance(int action, int observation);
   absl::StatusOr<pomcpe::v1::AdvanceResponse> Advance(const std::string& action,
                                                       const std::string& observation);
+  // For a domain with vector observations (DomainDescription's
+  // observation_dimensions above 0): the observation's values.
+  absl::StatusOr<pomcpe::v1::AdvanceResponse> Advance(int action,
+                                                      const std::vector<double>& observation);
   // The root belief's `top_k` most probable states (at most 1000).
   absl::StatusOr<pomcpe::v1::Belief> Belief(int top_k = 10);
   // The top of the search tree: `max_depth` action levels, at most
