@@ -107,6 +107,7 @@ add_subdirectory(client)
 add_subdirectory(examples/plugins/tag)
 add_subdirectory(examples/plugins/laser_tag)
 add_subdirectory(examples/plugins/light_dark)
+add_subdirectory(examples/plugins/sub_hunt)
 
 # `cmake --install build --prefix P`: the binaries, the SDK headers and the
 # CMake package (find_package(pomcpe CONFIG) -> pomcpe::model,
@@ -125,6 +126,7 @@ install(FILES cmake/pomcpe-config.cmake cmake/pomcpe_plugin.cmake
 # (each a CMake project that builds against this prefix) and the classic
 # .pomdp models with their sources and reference values.
 install(DIRECTORY examples/plugins/tag examples/plugins/laser_tag examples/plugins/light_dark
+  examples/plugins/sub_hunt
   DESTINATION share/pomcpe/examples/plugins)
 install(DIRECTORY models/ DESTINATION share/pomcpe/models)
 

@@ -91,4 +91,5 @@ execute_process(
   OUTPUT_VARIABLE POMCPE_PYTHON_DIR OUTPUT_STRIP_TRAILING_WHITESPACE)
 install(DIRECTORY ${PY_OUT}/pomcpe DESTINATION ${POMCPE_PYTHON_DIR}
   FILES_MATCHING PATTERN "*.py" PATTERN "*.pyi")
-install(PROGRAMS python/examples/agent.py DESTINATION share/pomcpe/examples/python)
+install(PROGRAMS python/examples/agent.py python/examples/light_dark_agent.py
+  DESTINATION share/pomcpe/examples/python)

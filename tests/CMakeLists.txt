@@ -142,12 +142,13 @@ foreach(kind IN LISTS TEST_PLUGIN_KINDS)
   list(APPEND TEST_PLUGIN_DEFINES TEST_PLUGIN_${kind}="$<TARGET_FILE:test_plugin_${kind}>")
   math(EXPR kind_number "${kind_number} + 1")
 endforeach()
-pomcpe_test(plugins_test plugins_test.cc tag_test.cc laser_tag_test.cc light_dark_test.cc)
+pomcpe_test(plugins_test plugins_test.cc tag_test.cc laser_tag_test.cc light_dark_test.cc
+  sub_hunt_test.cc)
 target_compile_definitions(plugins_test PRIVATE ${TEST_PLUGIN_DEFINES}
   TAG_PLUGIN="$<TARGET_FILE:tag>" LASER_TAG_PLUGIN="$<TARGET_FILE:laser_tag>"
-  LIGHT_DARK_PLUGIN="$<TARGET_FILE:light_dark>"
+  LIGHT_DARK_PLUGIN="$<TARGET_FILE:light_dark>" SUB_HUNT_PLUGIN="$<TARGET_FILE:sub_hunt>"
   POMCPE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
-add_dependencies(plugins_test tag laser_tag light_dark)
+add_dependencies(plugins_test tag laser_tag light_dark sub_hunt)
 foreach(kind IN LISTS TEST_PLUGIN_KINDS)
   add_dependencies(plugins_test test_plugin_${kind})
 endforeach()

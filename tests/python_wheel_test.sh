@@ -12,7 +12,7 @@ bin=$build_dir/bin
 rm -rf "$build_dir/python/dist"
 cmake --build "$build_dir" --target pomcpe_python_wheel >"$tmp/wheel.log" 2>&1 ||
   fail "pomcpe_python_wheel: $(cat "$tmp/wheel.log")"
-wheel=$(ls "$build_dir"/python/dist/pomcpe-3.0.0-py3-none-any.whl) || fail "no wheel: $(cat "$tmp/wheel.log")"
+wheel=$(ls "$build_dir"/python/dist/pomcpe-3.1.0-py3-none-any.whl) || fail "no wheel: $(cat "$tmp/wheel.log")"
 start_server --session_store=memory
 out=$(cd "$tmp" && env -i PATH=/usr/bin:/bin /usr/bin/python3 - "$wheel" "$address" <<'PY'
 import sys, zipfile
@@ -21,11 +21,11 @@ names = zipfile.ZipFile(wheel).namelist()
 for want in ("pomcpe/__init__.py", "pomcpe/client.py", "pomcpe/v1/planner_service_pb2.py",
              "pomcpe/v1/planner_service_pb2_grpc.py"):
     assert want in names, (want, names)
-metadata = zipfile.ZipFile(wheel).read("pomcpe-3.0.0.dist-info/METADATA").decode()
+metadata = zipfile.ZipFile(wheel).read("pomcpe-3.1.0.dist-info/METADATA").decode()
 assert "Requires-Dist: grpcio" in metadata and "Requires-Dist: protobuf" in metadata, metadata
 sys.path.insert(0, wheel)
 import pomcpe
-assert pomcpe.__version__ == "3.0.0", pomcpe.__version__
+assert pomcpe.__version__ == "3.1.0", pomcpe.__version__
 assert pomcpe.__file__.startswith(wheel), pomcpe.__file__
 client = pomcpe.PomcpeClient(address, timeout_s=30)
 session = client.create_session("tiger", seed=2)

@@ -15,5 +15,5 @@ python3-grpcio and python3-protobuf.
 
 from pomcpe.client import PomcpeClient
 
-__version__ = "3.0.0"
+__version__ = "3.1.0"
 __all__ = ["PomcpeClient", "__version__"]
