@@ -65,7 +65,10 @@ def main(argv):
             mine = [r for r in rows if select(r)]
             for algorithm in ("pomcp", "pomcpe"):
                 curve(ax, mine, x_key, algorithm)
-            if best is not None:
+            if isinstance(best, list):  # several reference lines: (value, label) pairs
+                for (value, text), style in zip(best, ["--", ":", "-."]):
+                    ax.axhline(value, color="black", linestyle=style, linewidth=1, label=text)
+            elif best is not None:
                 ax.axhline(best, color="black", linestyle="--", linewidth=1, label=best_label)
                 if best_label == "optimum":
                     ax.axhline(0.9 * best, color="gray", linestyle=":", linewidth=1,
@@ -117,6 +120,23 @@ def main(argv):
                       "hallway-return-vs-time.png")
     else:
         skip("hallway-return-vs-time.png", "no curves/hallway-time.jsonl (scripts/reproduce curves)")
+
+    # Sunberg & Kochenderfer's table (ICAPS 2018), 1 s per step: POMCPOW's
+    # figure and the best in each row.
+    CONTINUOUS = [("light_dark", "Light Dark", [(56.11, "POMCPOW (paper, 1 s)"),
+                                                (61.06, "best in the paper's row (1 s)")])]
+    rows = [r for r in (lines("continuous/light_dark.jsonl") or []) +
+            (lines("continuous/light_dark-time.jsonl") or [])
+            if r.get("time_per_step_ms") and 0 < r.get("k_observation", 0) < 1e6]
+    if rows:
+        panels = [(lambda r, d=d: r["domain"] == d, label, refs, None)
+                  for d, label, refs in CONTINUOUS if any(r["domain"] == d for r in rows)]
+        return_figure(rows, panels, "time_per_step_ms", "planning time per step (ms)",
+                      "Continuous observations, default parameters, one search thread",
+                      "continuous-return-vs-time.png")
+    else:
+        skip("continuous-return-vs-time.png",
+             "no continuous/light_dark*.jsonl (scripts/reproduce continuous)")
 
     rows = lines("curves/files-sims.jsonl")
     if rows:
