@@ -28,6 +28,7 @@
 #include "pomcpe/v1/planner_service.grpc.pb.h"
 #include "server/planner_config.h"
 #include "tests/local_process.h"
+#include "tests/test_client.h"
 
 namespace pomcpe {
 namespace {
@@ -38,26 +39,6 @@ constexpr char kDomain[] = "long_hallway";
 constexpr char kParams[] = "k1=1,k2=1";
 
 std::string ServerBinary() { return std::string(POMCPE_BIN_DIR) + "/pomcpe-server"; }
-
-// A client of one server address (client/connection.h), without retries:
-// the tests see every error.
-class Client {
- public:
-  explicit Client(const std::string& address) {
-    ConnectionOptions options;
-    options.address = address;
-    options.timeout = absl::Seconds(30);
-    options.retry_for = absl::ZeroDuration();
-    connection_ = *Connection::Open(options);
-  }
-  std::unique_ptr<grpc::ClientContext> Context(const std::string& token) const {
-    return connection_->Context({token});
-  }
-  v1::Planner::StubInterface* operator->() { return &connection_->api(); }
-
- private:
-  std::unique_ptr<Connection> connection_;
-};
 
 v1::CreateSessionRequest Request() {
   v1::CreateSessionRequest request;

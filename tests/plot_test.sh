@@ -44,6 +44,14 @@ for run in "1 root_trees" "2 root_trees" "2 shared_tree"; do
   "${exp[@]}" --max_steps=10 --sims_per_step=0 --time_per_step_ms=1 --search_threads="$1" \
     --parallel_search="$2" >>"$results/bench/parallel.jsonl"
 done
+# The continuous figure: Light Dark (the plugin the build makes) at two
+# times per step.
+mkdir -p "$results/continuous"
+light_dark=$(dirname "$bin")/examples/plugins/light_dark/light_dark.so
+for a in pomcp pomcpe; do
+  "${exp[@]}" --domain_plugins="$light_dark" --domain=light_dark --algorithm=$a --max_steps=5 \
+    --sims_per_step=0 --grid='time_per_step_ms=1,2' >>"$results/continuous/light_dark-time.jsonl"
+done
 start_server
 for sessions in 1 2; do
   "$bin/pomcpe-load" --server="$address" --sessions=$sessions --rounds=3 --budget_ms=5 \
@@ -57,9 +65,9 @@ grep -q '"overshoot_ms": \[' "$results/bench/load.jsonl" || fail "pomcpe-load li
   fail "scripts/plot: $(cat "$tmp/plot.err")"
 grep -q skipped "$tmp/plot.err" && fail "scripts/plot skipped a figure: $(cat "$tmp/plot.err")"
 for png in hallway-return-vs-sims hallway-return-vs-time files-return-vs-sims plan-overshoot \
-           search-threads before-after; do
+           search-threads before-after continuous-return-vs-time; do
   f=$tmp/images/$png.png
   [ -s "$f" ] || fail "$png.png not written"
   [ "$(head -c 8 "$f" | od -An -tx1 | tr -d ' \n')" = 89504e470d0a1a0a ] || fail "$png.png is not a PNG"
 done
-echo "PASS: scripts/plot drew 6 figures"
+echo "PASS: scripts/plot drew 7 figures"

@@ -20,6 +20,7 @@
 #include "pomcpe/client/connection.h"
 #include "pomcpe/v1/planner_service.grpc.pb.h"
 #include "tests/local_process.h"
+#include "tests/test_client.h"
 
 namespace pomcpe {
 namespace {
@@ -27,24 +28,6 @@ namespace {
 using ::testing::HasSubstr;
 
 constexpr int kRight1 = 3;
-
-class Client {
- public:
-  explicit Client(const std::string& address) {
-    ConnectionOptions options;
-    options.address = address;
-    options.timeout = absl::Seconds(30);
-    options.retry_for = absl::ZeroDuration();
-    connection_ = *Connection::Open(options);
-  }
-  std::unique_ptr<grpc::ClientContext> Context(const std::string& token = "") const {
-    return connection_->Context({token});
-  }
-  v1::Planner::StubInterface* operator->() { return &connection_->api(); }
-
- private:
-  std::unique_ptr<Connection> connection_;
-};
 
 class VectorObservations : public ::testing::Test {
  protected:

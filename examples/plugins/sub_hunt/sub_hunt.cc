@@ -143,25 +143,8 @@ class SubHunt final : public pomcpe::Model {
     if (action == kEngage && InRange(s) && (!s.aware || rng.Bernoulli(kAwareKill))) {
       return {sunk_, -1, kSunkReward, true, pomcpe::Outcome::kSuccess};
     }
-    Sub next = s;
-    if (action < 4) {
-      next.ox = Clamp(s.ox + kOwnSpeed * kDx[action]);
-      next.oy = Clamp(s.oy + kOwnSpeed * kDy[action]);
-    } else if (action == kPing) {
-      next.aware = true;
-    }
-    // The enemy: two toward its goal (1/2), or one toward it and one to a
-    // side (1/4 each).
     const double u = rng.UniformDouble();
-    const int side = u < 0.5 ? -1 : (u < 0.75 ? Left(s.goal) : Right(s.goal));
-    const int g = s.goal;
-    if (side < 0) {
-      next.tx = Clamp(s.tx + 2 * kDx[g]);
-      next.ty = Clamp(s.ty + 2 * kDy[g]);
-    } else {
-      next.tx = Clamp(s.tx + kDx[g] + kDx[side]);
-      next.ty = Clamp(s.ty + kDy[g] + kDy[side]);
-    }
+    const Sub next = EnemyMoved(OwnMoved(s, action), s, u < 0.5 ? 0 : (u < 0.75 ? 1 : 2));
     const bool escaped = AtGoal(next);
     return {Encode(next), -1, 0.0, escaped,
             escaped ? pomcpe::Outcome::kFailure : pomcpe::Outcome::kNone};
@@ -223,6 +206,34 @@ class SubHunt final : public pomcpe::Model {
       return {BeamOf(dx, dy), distance, kDetectedStd, kPassiveRadius, kPassiveStd};
     }
     return {-1, 0, 1, kPassiveRadius, kPassiveStd};
+  }
+
+  // `s` after our part of `action`: a move of kOwnSpeed cells, or a ping
+  // that makes the enemy aware (an engagement moves no one).
+  Sub OwnMoved(const Sub& s, int action) const {
+    Sub next = s;
+    if (action < 4) {
+      next.ox = Clamp(s.ox + kOwnSpeed * kDx[action]);
+      next.oy = Clamp(s.oy + kOwnSpeed * kDy[action]);
+    } else if (action == kPing) {
+      next.aware = true;
+    }
+    return next;
+  }
+  // `next` with the enemy moved from its cell in `s`: way 0 (probability
+  // 1/2) two cells toward its goal, way 1 (1/4) one toward it and one to its
+  // left, way 2 (1/4) one toward it and one to its right; clamped.
+  Sub EnemyMoved(Sub next, const Sub& s, int way) const {
+    const int g = s.goal;
+    if (way == 0) {
+      next.tx = Clamp(s.tx + 2 * kDx[g]);
+      next.ty = Clamp(s.ty + 2 * kDy[g]);
+    } else {
+      const int side = way == 1 ? Left(g) : Right(g);
+      next.tx = Clamp(s.tx + kDx[g] + kDx[side]);
+      next.ty = Clamp(s.ty + kDy[g] + kDy[side]);
+    }
+    return next;
   }
 
   bool InRange(const Sub& s) const {
@@ -314,27 +325,12 @@ class SubHunt final : public pomcpe::Model {
   double Backup(const Sub& s, int a) const {
     double kill = 0;
     if (a == kEngage && InRange(s)) kill = s.aware ? kAwareKill : 1.0;
-    Sub next = s;
-    if (a < 4) {
-      next.ox = Clamp(s.ox + kOwnSpeed * kDx[a]);
-      next.oy = Clamp(s.oy + kOwnSpeed * kDy[a]);
-    } else if (a == kPing) {
-      next.aware = true;
-    }
+    const Sub next = OwnMoved(s, a);
+    static constexpr double kWay[3] = {0.5, 0.25, 0.25};
     double moved = 0;
-    const int g = s.goal;
-    const int sides[3] = {-1, Left(g), Right(g)};
-    const double p[3] = {0.5, 0.25, 0.25};
-    for (int k = 0; k < 3; ++k) {
-      Sub t = next;
-      if (sides[k] < 0) {
-        t.tx = Clamp(s.tx + 2 * kDx[g]);
-        t.ty = Clamp(s.ty + 2 * kDy[g]);
-      } else {
-        t.tx = Clamp(s.tx + kDx[g] + kDx[sides[k]]);
-        t.ty = Clamp(s.ty + kDy[g] + kDy[sides[k]]);
-      }
-      moved += p[k] * (AtGoal(t) ? 0.0 : value_[Encode(t)]);
+    for (int way = 0; way < 3; ++way) {
+      const Sub t = EnemyMoved(next, s, way);
+      moved += kWay[way] * (AtGoal(t) ? 0.0 : value_[Encode(t)]);
     }
     return kill * kSunkReward + (1 - kill) * kDiscount * moved;
   }
