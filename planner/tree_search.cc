@@ -420,6 +420,8 @@ absl::StatusOr<PendingAdvance> TreeSearch::PrepareAdvance(int action,
 
   // Works on a copy of the generator: until CommitAdvance nothing changes.
   Rng rng = rng_;
+  // A widened tree keeps no child's particles, so its new root is all
+  // top-up: at least one particle even with min_particles 0.
   const int64_t target = std::max<int64_t>(options_.min_particles, widened_ ? 1 : 0);
   if (particles.total() < target) {
     const int64_t tries = (target - particles.total()) * options_.topup_tries_per_particle;
