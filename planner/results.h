@@ -84,8 +84,7 @@ RootCheckpoint CheckpointOf(const ParticleCounts& particles, uint64_t memory, co
 // new root's particles and generator. Valid until the planner next changes.
 struct PendingAdvance {
   int action = -1;
-  int observation = -1;               // the index, or -1
-  std::vector<double> observation_values;  // or the vector
+  Observation observation;
   int32_t child = -1;  // the kept subtree's root, or -1: the tree had no such child
   ParticleCounts particles;
   uint64_t memory = 0;

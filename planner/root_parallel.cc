@@ -117,7 +117,7 @@ PlanResult RootParallelSearch::Merge(const std::vector<PlanResult>& parts) const
 
 void RootParallelSearch::CommitAdvance(PendingAdvance pending) {
   const int action = pending.action;
-  const Observation observation{pending.observation, pending.observation_values};
+  const Observation observation = pending.observation;
   // One flag per tree, written by that tree's thread only and read after
   // the join.
   std::vector<char> lost(others_.size(), 0);

@@ -406,8 +406,7 @@ absl::StatusOr<PendingAdvance> TreeSearch::PrepareAdvance(int action,
   const BeliefNode& root = tree_.belief(tree_.root());
   PendingAdvance pending;
   pending.action = action;
-  pending.observation = observation.index;
-  pending.observation_values = observation.values;
+  pending.observation = observation;
   // A widened tree's children hold weighted beliefs of observations the
   // real one is not (a vector observation never recurs): the new root is
   // the old one's particles stepped and resampled by the real

@@ -2,7 +2,6 @@
 
 #include "server/convert.h"
 
-#include <cmath>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
@@ -111,17 +110,8 @@ absl::StatusOr<Observation> ObservationOf(const Model& model, const v1::AdvanceR
           "this domain's observations are vectors of ", dimensions,
           " values: give them as observation_values"));
     }
+    // Their count and finiteness are the planner's to check (Advance).
     const auto& values = request.observation_values().values();
-    if (values.size() != dimensions) {
-      return absl::InvalidArgumentError(absl::StrCat("observation_values must be ", dimensions,
-                                                     " values, got ", values.size()));
-    }
-    for (int i = 0; i < values.size(); ++i) {
-      if (!std::isfinite(values[i])) {
-        return absl::InvalidArgumentError(
-            absl::StrCat("observation_values[", i, "] must be finite, got ", values[i]));
-      }
-    }
     return Observation::Values({values.begin(), values.end()});
   }
   if (request.observation_case() == v1::AdvanceRequest::OBSERVATION_NOT_SET) {

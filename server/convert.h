@@ -40,8 +40,8 @@ absl::StatusOr<absl::Duration> ReportIntervalOf(const pomcpe::v1::PlanStreamRequ
 // as the model's indices, or a vector model's observation values.
 // INVALID_ARGUMENT when neither form is given, for a name the model does
 // not have (listing some it does), an index out of range, values for a
-// model with indexed observations or the wrong number of them, or a value
-// that is not finite.
+// model with indexed observations, or an index or name for one with vector
+// observations (the values' count and finiteness Planner::Advance checks).
 absl::StatusOr<int> ActionOf(const Model& model, const pomcpe::v1::AdvanceRequest& request);
 absl::StatusOr<Observation> ObservationOf(const Model& model,
                                           const pomcpe::v1::AdvanceRequest& request);

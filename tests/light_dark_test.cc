@@ -13,10 +13,10 @@
 #include <string>
 #include <vector>
 
-#include "domains/plugins.h"
 #include "domains/registry.h"
 #include "experiment/runner.h"
 #include "planner/planner.h"
+#include "tests/plugin_domain.h"
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -30,16 +30,7 @@ State At(int position) { return static_cast<State>(position + 30); }
 constexpr State kStopped = 61;
 
 std::shared_ptr<const Model> LoadLightDark(const std::string& params = "") {
-  const absl::Status loaded = LoadDomainPlugins(LIGHT_DARK_PLUGIN);
-  EXPECT_TRUE(loaded.ok()) << loaded;
-  absl::StatusOr<std::unique_ptr<Model>> m = MakeModel("light_dark", params);
-  EXPECT_TRUE(m.ok()) << m.status();
-  return m.ok() ? std::shared_ptr<const Model>(*std::move(m)) : nullptr;
-}
-
-double Gaussian(double x, double mean, double sigma) {
-  const double z = (x - mean) / sigma;
-  return std::exp(-0.5 * z * z) / (sigma * std::sqrt(2 * M_PI));
+  return LoadPluginDomain(LIGHT_DARK_PLUGIN, "light_dark", params);
 }
 
 TEST(LightDarkPlugin, ItsSpacesRewardsAndStartAreTheSources) {
@@ -112,13 +103,13 @@ TEST(LightDarkPlugin, TheObservationDensityIsNormalWithDeviationTheDistanceFromT
   EXPECT_NEAR(m->ObservationDensity(At(10), kRight1, &o), 3989.4228 * std::exp(-0.5), 1e-3);
   // At 0 the deviation is 10.0001.
   o = 0;
-  EXPECT_NEAR(m->ObservationDensity(At(0), kLeft1, &o), Gaussian(0, 0, 10.0001), 1e-12);
+  EXPECT_NEAR(m->ObservationDensity(At(0), kLeft1, &o), GaussianDensity(0, 0, 10.0001), 1e-12);
   EXPECT_NEAR(m->ObservationDensity(At(0), kLeft1, &o), 0.0398938, 1e-6);
   o = -20.0002;
   EXPECT_NEAR(m->ObservationDensity(At(0), kLeft1, &o), 0.0398938 * std::exp(-2.0), 1e-7);
   // At -30: deviation 40.0001.
   o = 5;
-  EXPECT_NEAR(m->ObservationDensity(At(-30), kLeft1, &o), Gaussian(5, -30, 40.0001), 1e-12);
+  EXPECT_NEAR(m->ObservationDensity(At(-30), kLeft1, &o), GaussianDensity(5, -30, 40.0001), 1e-12);
 }
 
 TEST(LightDarkPlugin, ObservationsAreDrawnFromThatDensity) {

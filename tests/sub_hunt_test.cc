@@ -11,10 +11,10 @@
 #include <string>
 
 #include "absl/strings/str_cat.h"
-#include "domains/plugins.h"
 #include "domains/registry.h"
 #include "experiment/runner.h"
 #include "planner/planner.h"
+#include "tests/plugin_domain.h"
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -26,11 +26,7 @@ enum { kNorth = 0, kEast, kSouth, kWest, kPing, kEngage };
 enum Goal { kToNorth = 0, kToEast, kToSouth, kToWest };
 
 std::shared_ptr<const Model> LoadSubHunt(const std::string& params = "") {
-  const absl::Status loaded = LoadDomainPlugins(SUB_HUNT_PLUGIN);
-  EXPECT_TRUE(loaded.ok()) << loaded;
-  absl::StatusOr<std::unique_ptr<Model>> m = MakeModel("sub_hunt", params);
-  EXPECT_TRUE(m.ok()) << m.status();
-  return m.ok() ? std::shared_ptr<const Model>(*std::move(m)) : nullptr;
+  return LoadPluginDomain(SUB_HUNT_PLUGIN, "sub_hunt", params);
 }
 
 // The state of the default 20 x 20 grid, found by its name so that the test
@@ -42,11 +38,6 @@ State At(int ox, int oy, int tx, int ty, Goal goal, bool aware) {
   i = i * 20 + static_cast<State>(tx - 1);
   i = i * 20 + static_cast<State>(ty - 1);
   return (i * 4 + goal) * 2 + (aware ? 1 : 0);
-}
-
-double Gaussian(double x, double mean, double sd) {
-  const double z = (x - mean) / sd;
-  return std::exp(-0.5 * z * z) / (sd * std::sqrt(2 * M_PI));
 }
 
 TEST(SubHuntPlugin, ItsSpacesAndRewardsAreTheSources) {
@@ -160,25 +151,25 @@ TEST(SubHuntPlugin, TheSonarsDensityFollowsTheBeamsAndTheirNoise) {
   // reads Normal(3, 0.5) and the seven others Normal(20, 0.5).
   double o[8] = {20, 20, 20, 20, 20, 20, 20, 3};
   const State east3 = At(10, 10, 13, 10, kToNorth, true);
-  EXPECT_NEAR(m->ObservationDensity(east3, kPing, o), std::pow(Gaussian(0, 0, 0.5), 8), 1e-12);
+  EXPECT_NEAR(m->ObservationDensity(east3, kPing, o), std::pow(GaussianDensity(0, 0, 0.5), 8), 1e-12);
   o[7] = 3.5;
   EXPECT_NEAR(m->ObservationDensity(east3, kPing, o),
-              std::pow(Gaussian(0, 0, 0.5), 7) * Gaussian(3.5, 3, 0.5), 1e-12);
+              std::pow(GaussianDensity(0, 0, 0.5), 7) * GaussianDensity(3.5, 3, 0.5), 1e-12);
   // Bearing 90 degrees (3 north) is beam 2: (45, 90].
   double north[8] = {20, 3, 20, 20, 20, 20, 20, 20};
   EXPECT_NEAR(m->ObservationDensity(At(10, 10, 10, 13, kToNorth, true), kPing, north),
-              std::pow(Gaussian(0, 0, 0.5), 8), 1e-12);
+              std::pow(GaussianDensity(0, 0, 0.5), 8), 1e-12);
   // Passively within 3.0: (12, 11) is sqrt(5) away at 26.6 degrees, beam 1,
   // Normal(sqrt 5, 0.5); the others Normal(3, 5).
   double near[8] = {2.0, 1, 2, 3, 4, 5, 6, 7};
-  double want = Gaussian(2.0, std::sqrt(5.0), 0.5);
-  for (int b = 1; b < 8; ++b) want *= Gaussian(near[b], 3, 5);
+  double want = GaussianDensity(2.0, std::sqrt(5.0), 0.5);
+  for (int b = 1; b < 8; ++b) want *= GaussianDensity(near[b], 3, 5);
   EXPECT_NEAR(m->ObservationDensity(At(10, 10, 12, 11, kToNorth, false), kNorth, near), want,
               1e-15);
   // Further than 3.0: every beam Normal(3, 5), wherever the enemy is.
   double far[8] = {0, 1, 2, 3, 4, 5, 6, 7};
   double all = 1;
-  for (double v : far) all *= Gaussian(v, 3, 5);
+  for (double v : far) all *= GaussianDensity(v, 3, 5);
   EXPECT_NEAR(m->ObservationDensity(At(10, 10, 15, 15, kToNorth, false), kNorth, far), all, 1e-18);
   EXPECT_NEAR(m->ObservationDensity(At(1, 1, 20, 20, kToSouth, true), kWest, far), all, 1e-18);
 }
